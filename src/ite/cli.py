@@ -1,0 +1,228 @@
+"""Command-line interface: ``ite <command> ...``.
+
+Every command reports bad input as one line on stderr and exits with status 2
+(usage errors) or 1 (bad files or values), never with a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ite import __version__
+
+
+class CliError(Exception):
+    """A problem with the user's input, reported as one line and exit status 1."""
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
+    return value
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
+    return value
+
+
+def _settings(args: argparse.Namespace):
+    from ite.settings import load_settings
+
+    return load_settings(getattr(args, "config", None))
+
+
+def _check_damage(name: str) -> str:
+    from ite.robot import parse_damage
+
+    parse_damage(name)
+    return name
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+# --- export-model ---------------------------------------------------------
+
+
+def _add_export_model(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("export-model", help="write the MJCF of the robot the evaluator simulates")
+    p.add_argument("--damage", default="none", help="damage name (default: none)")
+    p.add_argument("-o", "--output", type=Path, help="output file (default: stdout)")
+    p.add_argument("--config", type=Path, help="config file for the simulation settings")
+    p.set_defaults(run=_run_export_model)
+
+
+def _run_export_model(args: argparse.Namespace) -> int:
+    from ite.robot import export_xml
+
+    settings = _settings(args)
+    xml = export_xml(_check_damage(args.damage), settings.simulation.timestep)
+    if args.output is None:
+        sys.stdout.write(xml)
+    else:
+        write_atomic(args.output, xml)
+    return 0
+
+
+# --- evaluate ---------------------------------------------------------------
+
+
+def read_params(path: Path) -> np.ndarray:
+    """Gaits from a CSV (comma-separated, one gait per row) or .npy file."""
+    if not path.is_file():
+        raise CliError(f"params file {path} does not exist or is not a file")
+    try:
+        if path.suffix == ".npy":
+            array = np.load(path, allow_pickle=False)
+        else:
+            array = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
+    except (ValueError, OSError, EOFError) as error:
+        raise CliError(f"cannot read params file {path}: {error}") from None
+    if array.ndim == 1:
+        array = array[None, :]
+    if array.ndim != 2 or array.size == 0:
+        raise CliError(f"params file {path} must hold one gait per row, got shape {array.shape}")
+    if not np.issubdtype(array.dtype, np.number):
+        raise CliError(f"params file {path} holds {array.dtype} values, not numbers")
+    return array.astype(float)
+
+
+def _add_evaluate(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("evaluate", help="simulate gaits and print their descriptor and fitness")
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--gait", choices=["tripod"], help="a reference gait")
+    source.add_argument("--params", type=Path, metavar="FILE", help="CSV or .npy file, one gait per row")
+    source.add_argument("--random", type=_positive_int, metavar="N", help="N random gaits on the grid")
+    p.add_argument("--seed", type=_non_negative_int, default=0, help="seed of random gaits and reality gap")
+    p.add_argument("--damage", default="none", help="damage name (default: none)")
+    p.add_argument(
+        "--reality-gap", action="store_true", help="perturb the physics with the seed's reality gap"
+    )
+    p.add_argument("--threads", type=_positive_int, default=1)
+    p.add_argument("--json", action="store_true", help="print a JSON list and nothing else")
+    p.add_argument("--config", type=Path, help="config file (simulation, reality_gap, fitness)")
+    p.set_defaults(run=_run_evaluate)
+
+
+# Random gaits draw from their own stream so that they never coincide with
+# the reality-gap draw of the same seed.
+RANDOM_GAIT_STREAM = 0x6A17
+
+
+def _run_evaluate(args: argparse.Namespace) -> int:
+    from ite.controller import check_params, random_gaits, tripod
+    from ite.simulation import STATUS_NAMES, make_evaluator
+
+    settings = _settings(args)
+    layout = settings.simulation.layout
+    damage = _check_damage(args.damage)
+    if args.gait == "tripod":
+        params = tripod(layout)[None, :]
+    elif args.random is not None:
+        params = random_gaits(np.random.default_rng([args.seed, RANDOM_GAIT_STREAM]), args.random, layout)
+    else:
+        try:
+            params = check_params(read_params(args.params), layout)
+        except ValueError as error:
+            raise CliError(f"params file {args.params}: {error}") from None
+    gap = settings.reality_gap if args.reality_gap else None
+    with make_evaluator(damage, settings.simulation, gap, args.seed, threads=args.threads) as evaluator:
+        result = evaluator.evaluate(params)
+    rows = []
+    for i in range(len(result)):
+        rows.append(
+            {
+                "forward_distance": float(result.forward_distance[i]),
+                "max_forward": float(result.max_forward[i]),
+                "lateral_variance": float(result.lateral_variance[i]),
+                "descriptor": [float(v) for v in result.descriptor[i]],
+                "fitness_original": float(result.fitness("original", settings.fitness)[i]),
+                "fitness_modified": float(result.fitness("modified", settings.fitness)[i]),
+                "valid": bool(result.valid[i]),
+                "status": STATUS_NAMES[int(result.status[i])],
+            }
+        )
+    if args.json:
+        json.dump(rows, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+    else:
+        for i, row in enumerate(rows):
+            descriptor = " ".join(f"{v:.3f}" for v in row["descriptor"])
+            print(
+                f"gait {i}: forward_distance={row['forward_distance']:.4f} m "
+                f"max_forward={row['max_forward']:.4f} m "
+                f"lateral_variance={row['lateral_variance']:.6f} m^2 "
+                f"descriptor=[{descriptor}] "
+                f"fitness_original={row['fitness_original']:.4f} "
+                f"fitness_modified={row['fitness_modified']:.4f} "
+                f"valid={row['valid']} ({row['status']})"
+            )
+    return 0
+
+
+# --- registry ----------------------------------------------------------------
+
+#: One function per command, each adding its subparser. Commands of other
+#: modules register here too.
+COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
+    _add_export_model,
+    _add_evaluate,
+]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit status 2, no traceback
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="ite", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for add in COMMANDS:
+        add(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    from ite.robot import DamageError
+    from ite.settings import ConfigError
+
+    try:
+        return int(args.run(args) or 0)
+    except (CliError, ConfigError, DamageError) as error:
+        print(f"ite {args.command}: error: {error}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:  # the reader went away (e.g. `| head`): not an error of ours
+        sys.stderr.close()
+        return 0
+    except KeyboardInterrupt:
+        print(f"ite {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,315 @@
+"""Typed settings built from a config mapping: the one place defaults live.
+
+Each section of the config file (``simulation``, ``reality_gap``,
+``fitness``, ...) maps onto a frozen dataclass below. Unknown keys, wrong
+types and out-of-range values raise :class:`ConfigError` naming the key.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any, get_type_hints
+
+import yaml
+
+from ite.controller import LAYOUTS, SAMPLE_INTERVAL
+
+
+class ConfigError(ValueError):
+    """A config value or file that cannot be used, with the offending key named."""
+
+
+def _positive(section: str, name: str, value: float) -> None:
+    if not (math.isfinite(value) and value > 0):
+        raise ConfigError(f"{section}.{name} must be a finite number > 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class SimulationSettings:
+    """How one evaluation is simulated.
+
+    Attributes
+    ----------
+    timestep : float
+        Physics step (s); must divide the 10 ms control and sampling interval.
+    duration : float
+        Length of one evaluation (s); a whole number of 10 ms samples.
+    layout : str
+        Controller parameter layout, ``"36"`` (original IT&E) or ``"54"``.
+    """
+
+    timestep: float = 0.01
+    duration: float = 5.0
+    layout: str = "36"
+
+    def __post_init__(self) -> None:
+        _positive("simulation", "timestep", self.timestep)
+        _positive("simulation", "duration", self.duration)
+        ratio = SAMPLE_INTERVAL / self.timestep
+        if abs(ratio - round(ratio)) > 1e-9:
+            raise ConfigError(
+                f"simulation.timestep {self.timestep!r} must divide the 10 ms control interval "
+                "(0.01, 0.005, 0.0025, 0.002, 0.001, ...)"
+            )
+        samples = self.duration / SAMPLE_INTERVAL
+        if abs(samples - round(samples)) > 1e-9:
+            raise ConfigError(f"simulation.duration {self.duration!r} must be a multiple of 0.01 s")
+        if self.layout not in LAYOUTS:
+            raise ConfigError(f"simulation.layout must be one of {list(LAYOUTS)}, got {self.layout!r}")
+
+    @property
+    def steps_per_sample(self) -> int:
+        """Physics steps per 10 ms sample."""
+        return round(SAMPLE_INTERVAL / self.timestep)
+
+    @property
+    def n_samples(self) -> int:
+        """Samples of the path and contacts per evaluation (500 for 5 s)."""
+        return round(self.duration / SAMPLE_INTERVAL)
+
+    @property
+    def n_steps(self) -> int:
+        """Physics steps simulated: one more than the samples span, to record t = duration."""
+        return self.n_samples * self.steps_per_sample + 1
+
+
+@dataclass(frozen=True)
+class RealityGap:
+    """Ranges of the seeded physics perturbation (the "reality gap").
+
+    Each relative range r scales a quantity by a factor drawn uniformly from
+    [1 - r, 1 + r]; the heading is turned by an angle drawn uniformly from
+    [-heading_deg, +heading_deg]. All zero reproduces the nominal robot.
+
+    Attributes
+    ----------
+    friction : float
+        Relative range of one factor on the sliding friction of every contact
+        pair.
+    mass : float
+        Relative range of an independent factor on each geom's mass.
+    gain : float
+        Relative range of an independent factor on each actuator's stiffness.
+    heading_deg : float
+        Range of the initial heading error, degrees: the robot is turned, the
+        frame in which paths are measured stays the nominal one.
+    """
+
+    friction: float = 0.2
+    mass: float = 0.1
+    gain: float = 0.1
+    heading_deg: float = 5.0
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ConfigError(f"reality_gap.{f.name} must be a finite number >= 0, got {value!r}")
+        for name in ("friction", "mass", "gain"):
+            if getattr(self, name) >= 1:
+                raise ConfigError(f"reality_gap.{name} must be < 1 so that every factor stays positive")
+
+    @classmethod
+    def nominal(cls) -> RealityGap:
+        """No perturbation at all."""
+        return cls(friction=0.0, mass=0.0, gain=0.0, heading_deg=0.0)
+
+
+LENGTH_UNITS: dict[str, float] = {"m": 1.0, "cm": 100.0, "mm": 1000.0}
+
+
+@dataclass(frozen=True)
+class FitnessSettings:
+    """Weights of the modified fitness (eq 7) and the unit paths are measured in.
+
+    The paper states no unit; the lateral penalty's weight relative to the
+    distance term depends on it, since x^2 scales with the unit squared.
+    """
+
+    w_distance: float = 0.6
+    w_variance: float = 0.4
+    length_unit: str = "m"
+
+    def __post_init__(self) -> None:
+        for name in ("w_distance", "w_variance"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ConfigError(f"fitness.{name} must be a finite number >= 0, got {value!r}")
+        if self.length_unit not in LENGTH_UNITS:
+            raise ConfigError(
+                f"fitness.length_unit must be one of {list(LENGTH_UNITS)}, got {self.length_unit!r}"
+            )
+
+    @property
+    def unit_scale(self) -> float:
+        """Factor from metres to the configured length unit."""
+        return LENGTH_UNITS[self.length_unit]
+
+
+@dataclass(frozen=True)
+class MapElitesSettings:
+    """MAP-Elites budget and bookkeeping (phase 1).
+
+    Attributes
+    ----------
+    evaluations : int
+        Total evaluations of the map, the tripod start included (paper: 300,000).
+    random_init : int
+        Random controllers evaluated right after the tripod (paper: 1000).
+    batch_size : int
+        Controllers evaluated per batch; never depends on the thread count, so
+        the map is the same whatever the threads.
+    checkpoint_every : int
+        Evaluations between checkpoints.
+    """
+
+    evaluations: int = 300_000
+    random_init: int = 1000
+    batch_size: int = 256
+    checkpoint_every: int = 10_000
+
+    def __post_init__(self) -> None:
+        for name in ("evaluations", "batch_size", "checkpoint_every"):
+            if getattr(self, name) < 1:
+                raise ConfigError(f"map_elites.{name} must be >= 1, got {getattr(self, name)!r}")
+        if self.random_init < 0:
+            raise ConfigError(f"map_elites.random_init must be >= 0, got {self.random_init!r}")
+
+
+@dataclass(frozen=True)
+class AdaptationSettings:
+    """M-BOA hyperparameters (phase 2), as the paper sets them.
+
+    Attributes
+    ----------
+    max_trials : int
+        Trials on the damaged robot before giving up (paper: 30).
+    stop_ratio : float
+        Stop when the best observed performance reaches this share of the
+        largest posterior mean (eq 11, paper: 0.9).
+    length_scale : float
+        Matern 5/2 kernel length scale rho (paper: 0.1).
+    kappa : float
+        UCB exploration weight (eq 6, paper: 0.05).
+    noise : float
+        Observation noise variance sigma_noise^2 (eq 4, paper: 0.01).
+    """
+
+    max_trials: int = 30
+    stop_ratio: float = 0.9
+    length_scale: float = 0.1
+    kappa: float = 0.05
+    noise: float = 0.01
+
+    def __post_init__(self) -> None:
+        if self.max_trials < 1:
+            raise ConfigError(f"adaptation.max_trials must be >= 1, got {self.max_trials!r}")
+        for name in ("stop_ratio", "length_scale", "noise"):
+            _positive("adaptation", name, getattr(self, name))
+        if not (math.isfinite(self.kappa) and self.kappa >= 0):
+            raise ConfigError(f"adaptation.kappa must be a finite number >= 0, got {self.kappa!r}")
+
+
+def _coerce(section: str, name: str, kind: Any, value: Any) -> Any:
+    key = f"{section}.{name}"
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{key} must be a number, got {value!r}")
+        return float(value)
+    if kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{key} must be an integer, got {value!r}")
+        return value
+    if kind is str:
+        if isinstance(value, bool) or not isinstance(value, (str, int)):
+            raise ConfigError(f"{key} must be a string, got {value!r}")
+        return str(value)
+    if kind is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{key} must be true or false, got {value!r}")
+        return value
+    return value
+
+
+def section_from_mapping(cls: type, section: str, mapping: Any) -> Any:
+    """Build the dataclass ``cls`` from ``mapping``, rejecting unknown keys."""
+    if mapping is None:
+        mapping = {}
+    if not isinstance(mapping, dict):
+        raise ConfigError(f"{section} must be a mapping of keys to values, got {mapping!r}")
+    hints = get_type_hints(cls)
+    known = {f.name for f in fields(cls)}
+    unknown = sorted(set(mapping) - known)
+    if unknown:
+        raise ConfigError(
+            f"unknown key {section}.{unknown[0]}; known keys of {section}: {', '.join(sorted(known))}"
+        )
+    values = {k: _coerce(section, k, hints[k], v) for k, v in mapping.items()}
+    return cls(**values)
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Every setting the package reads from a config file."""
+
+    simulation: SimulationSettings = field(default_factory=SimulationSettings)
+    reality_gap: RealityGap = field(default_factory=RealityGap)
+    fitness: FitnessSettings = field(default_factory=FitnessSettings)
+    map_elites: MapElitesSettings = field(default_factory=MapElitesSettings)
+    adaptation: AdaptationSettings = field(default_factory=AdaptationSettings)
+
+    @classmethod
+    def from_mapping(cls, config: dict[str, Any] | None, strict: bool = False) -> Settings:
+        """Settings from a parsed config.
+
+        Parameters
+        ----------
+        config : dict
+            The parsed config; missing sections and keys take their defaults.
+        strict : bool
+            Reject top-level keys that are not sections of this class. The
+            workflow's config has more top-level keys (variants, damages, ...)
+            that its schema checks, so the package ignores those by default.
+        """
+        config = config or {}
+        if not isinstance(config, dict):
+            raise ConfigError("a config file must hold a mapping of sections")
+        sections = {f.name: f for f in fields(cls)}
+        if strict:
+            unknown = sorted(set(config) - set(sections))
+            if unknown:
+                raise ConfigError(f"unknown config key {unknown[0]}")
+        hints = get_type_hints(cls)
+        return cls(
+            **{name: section_from_mapping(hints[name], name, config.get(name)) for name in sections}
+        )
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def read_config(path: str | Path) -> dict[str, Any]:
+    """Parse a YAML config file safely (no arbitrary objects)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as error:
+        raise ConfigError(f"cannot read config file {path}: {error.strerror or error}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        raise ConfigError(f"config file {path} is not valid YAML: {error}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"config file {path} must hold a mapping of sections, not {type(data).__name__}")
+    return data
+
+
+def load_settings(path: str | Path | None = None) -> Settings:
+    """Settings from a YAML config file, or the defaults when ``path`` is None."""
+    if path is None:
+        return Settings()
+    return Settings.from_mapping(read_config(path))
