@@ -23,6 +23,7 @@ Every parameter lies on the grid {0, 0.05, ..., 1}. Commanded angles are
 
 from __future__ import annotations
 
+import functools
 from typing import Literal
 
 import numpy as np
@@ -34,9 +35,7 @@ LAYOUTS: tuple[str, ...] = ("36", "54")
 N_LEGS = 6
 JOINTS: tuple[str, ...] = ("hip", "knee", "ankle")
 #: Joint names in the canonical order of the targets' last axis: leg-major.
-JOINT_NAMES: tuple[str, ...] = tuple(
-    f"leg{leg}_{joint}" for leg in range(1, N_LEGS + 1) for joint in JOINTS
-)
+JOINT_NAMES: tuple[str, ...] = tuple(f"leg{leg}_{joint}" for leg in range(1, N_LEGS + 1) for joint in JOINTS)
 #: Angle (rad) that a signal of 1 commands, per joint of a leg.
 JOINT_SCALE = np.array([np.pi / 8, np.pi / 4, -np.pi / 4])
 
@@ -108,13 +107,26 @@ def smooth(wave: np.ndarray) -> np.ndarray:
     normalised to sum 1, applied with wrap-around boundaries so that the
     result stays periodic and within the wave's bounds.
     """
-    return gaussian_filter1d(
-        wave, sigma=SMOOTHING_SIGMA, axis=-1, mode="wrap", radius=SMOOTHING_RADIUS
-    )
+    return gaussian_filter1d(wave, sigma=SMOOTHING_SIGMA, axis=-1, mode="wrap", radius=SMOOTHING_RADIUS)
+
+
+@functools.cache
+def _smoothed_unit_waves() -> np.ndarray:
+    """Smoothed unit square waves with phase 0, one row per number of high samples (0..200).
+
+    Smoothing commutes with a circular shift, so every smoothed wave is one of
+    these rows, rotated and scaled by its amplitude: a lookup replaces one
+    filter per joint and gait on the evaluation's hot path.
+    """
+    high = np.arange(SAMPLES_PER_PERIOD + 1)
+    return smooth(square_wave(1.0, 0.0, high / SAMPLES_PER_PERIOD))
 
 
 def joint_signals(params: np.ndarray, layout: Layout = "36") -> np.ndarray:
     """Smoothed signals in [-1, 1] of every joint over one period.
+
+    Equal to ``smooth(square_wave(amplitude, phase, duty))`` for each driven
+    joint.
 
     Parameters
     ----------
@@ -137,7 +149,11 @@ def joint_signals(params: np.ndarray, layout: Layout = "36") -> np.ndarray:
             f"got {params.shape}"
         )
     grouped = params.reshape(len(params), N_LEGS, per_leg, 3)
-    signals = smooth(square_wave(grouped[..., 0], grouped[..., 1], grouped[..., 2]))
+    samples = SAMPLES_PER_PERIOD
+    high = np.floor(samples * grouped[..., 2] + _FLOOR_EPS).astype(np.intp)
+    shift = np.floor(samples * grouped[..., 1] + _FLOOR_EPS).astype(np.intp) % samples
+    source = (np.arange(samples) + shift[..., None]) % samples
+    signals = grouped[..., 0, None] * _smoothed_unit_waves()[high[..., None], source]
     if per_leg == 2:
         signals = np.concatenate([signals, signals[:, :, 1:2]], axis=2)
     return signals
@@ -200,8 +216,7 @@ def check_params(params: np.ndarray, layout: Layout = "36") -> np.ndarray:
     if array.ndim != 2 or array.shape[1] != expected:
         got = array.shape[-1] if array.ndim >= 1 else 0
         raise ValueError(
-            f"a gait has {expected} parameters in layout {layout}, got {got} "
-            f"(array of shape {array.shape})"
+            f"a gait has {expected} parameters in layout {layout}, got {got} (array of shape {array.shape})"
         )
     if not np.all(np.isfinite(array)):
         row = int(np.argwhere(~np.isfinite(array))[0, 0])
@@ -209,7 +224,5 @@ def check_params(params: np.ndarray, layout: Layout = "36") -> np.ndarray:
     outside = (array < 0) | (array > 1)
     if outside.any():
         row, col = (int(v) for v in np.argwhere(outside)[0])
-        raise ValueError(
-            f"gait {row} parameter {col + 1} is {array[row, col]!r}, outside [0, 1]"
-        )
+        raise ValueError(f"gait {row} parameter {col + 1} is {array[row, col]!r}, outside [0, 1]")
     return array

@@ -190,8 +190,7 @@ def _intact_spec() -> mujoco.MjSpec:
 
 
 _INTACT_GEOMS: tuple[str, ...] = tuple(
-    ["torso"]
-    + [f"leg{leg}_{part}" for leg in LEGS for part in ("coxa", "femur", "tibia", "foot")]
+    ["torso"] + [f"leg{leg}_{part}" for leg in LEGS for part in ("coxa", "femur", "tibia", "foot")]
 )
 _INTACT_ACTUATORS: tuple[str, ...] = tuple(f"leg{leg}_{j}" for leg in LEGS for j in JOINTS)
 

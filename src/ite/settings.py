@@ -148,6 +148,10 @@ class FitnessSettings:
         return LENGTH_UNITS[self.length_unit]
 
 
+#: Readings of the paper's "null" initial cell performance.
+NULL_PERFORMANCE: tuple[str, ...] = ("empty", "zero")
+
+
 @dataclass(frozen=True)
 class MapElitesSettings:
     """MAP-Elites budget and bookkeeping (phase 1).
@@ -163,12 +167,25 @@ class MapElitesSettings:
         the map is the same whatever the threads.
     checkpoint_every : int
         Evaluations between checkpoints.
+    null_performance : str
+        How the paper's "null" initial performance of a cell is read:
+        ``"empty"`` (default) - a cell starts without an elite and takes any
+        valid controller; ``"zero"`` - every cell starts at performance 0, so
+        a controller enters only with a fitness above 0 (and above the
+        occupant's).
+    qd_offset : float
+        Offset of the QD-score, in fitness units:
+        ``qd_score = sum over elites of (fitness - qd_offset)``. Fitness can
+        be negative (walking backwards, drifting sideways); an offset below
+        every fitness seen keeps each new elite adding to the score.
     """
 
     evaluations: int = 300_000
     random_init: int = 1000
     batch_size: int = 256
     checkpoint_every: int = 10_000
+    null_performance: str = "empty"
+    qd_offset: float = -1.0
 
     def __post_init__(self) -> None:
         for name in ("evaluations", "batch_size", "checkpoint_every"):
@@ -176,6 +193,13 @@ class MapElitesSettings:
                 raise ConfigError(f"map_elites.{name} must be >= 1, got {getattr(self, name)!r}")
         if self.random_init < 0:
             raise ConfigError(f"map_elites.random_init must be >= 0, got {self.random_init!r}")
+        if self.null_performance not in NULL_PERFORMANCE:
+            raise ConfigError(
+                f"map_elites.null_performance must be one of {list(NULL_PERFORMANCE)}, "
+                f"got {self.null_performance!r}"
+            )
+        if not math.isfinite(self.qd_offset):
+            raise ConfigError(f"map_elites.qd_offset must be a finite number, got {self.qd_offset!r}")
 
 
 @dataclass(frozen=True)
@@ -195,6 +219,11 @@ class AdaptationSettings:
         UCB exploration weight (eq 6, paper: 0.05).
     noise : float
         Observation noise variance sigma_noise^2 (eq 4, paper: 0.01).
+    fall_performance : float
+        The most a trial whose gait falls counts for in the Gaussian process:
+        it enters as ``min(measured, fall_performance)``. The paper does not
+        say; 0 reads a fall as no progress, which keeps the model from
+        proposing that gait again.
     """
 
     max_trials: int = 30
@@ -202,6 +231,7 @@ class AdaptationSettings:
     length_scale: float = 0.1
     kappa: float = 0.05
     noise: float = 0.01
+    fall_performance: float = 0.0
 
     def __post_init__(self) -> None:
         if self.max_trials < 1:
@@ -210,6 +240,10 @@ class AdaptationSettings:
             _positive("adaptation", name, getattr(self, name))
         if not (math.isfinite(self.kappa) and self.kappa >= 0):
             raise ConfigError(f"adaptation.kappa must be a finite number >= 0, got {self.kappa!r}")
+        if not math.isfinite(self.fall_performance):
+            raise ConfigError(
+                f"adaptation.fall_performance must be a finite number, got {self.fall_performance!r}"
+            )
 
 
 def _coerce(section: str, name: str, kind: Any, value: Any) -> Any:
@@ -282,9 +316,7 @@ class Settings:
             if unknown:
                 raise ConfigError(f"unknown config key {unknown[0]}")
         hints = get_type_hints(cls)
-        return cls(
-            **{name: section_from_mapping(hints[name], name, config.get(name)) for name in sections}
-        )
+        return cls(**{name: section_from_mapping(hints[name], name, config.get(name)) for name in sections})
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)

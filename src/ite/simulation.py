@@ -14,6 +14,8 @@ reset it no longer reads ``step * timestep``.
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import mujoco
@@ -51,11 +53,16 @@ class Evaluation:
         leg.
     status : numpy.ndarray
         ``(n,)`` int8, :data:`VALID` or the reason the gait is invalid.
+    mujoco_warnings : int
+        Warnings MuJoCo raised while simulating (instabilities mostly); they
+        are counted here instead of being appended to ``MUJOCO_LOG.TXT`` in
+        the working directory.
     """
 
     path: np.ndarray
     contacts: np.ndarray
     status: np.ndarray
+    mujoco_warnings: int = 0
 
     def __len__(self) -> int:
         return len(self.status)
@@ -94,7 +101,20 @@ class Evaluation:
             path=np.concatenate([p.path for p in parts]),
             contacts=np.concatenate([p.contacts for p in parts]),
             status=np.concatenate([p.status for p in parts]),
+            mujoco_warnings=sum(p.mujoco_warnings for p in parts),
         )
+
+
+@contextlib.contextmanager
+def _counting_mujoco_warnings() -> Iterator[list[str]]:
+    """Collect MuJoCo's warnings for the duration, then restore the previous handler."""
+    previous = mujoco.get_mju_user_warning()
+    messages: list[str] = []
+    mujoco.set_mju_user_warning(messages.append)
+    try:
+        yield messages
+    finally:
+        mujoco.set_mju_user_warning(previous)
 
 
 class Evaluator:
@@ -158,7 +178,14 @@ class Evaluator:
         self._pos = adr["torso_pos"]
         self._quat = adr["torso_quat"]
         self._torso_contact = adr["torso_contact"]
-        self._feet = [(leg, adr[f"leg{leg + 1}_contact"]) for leg in range(N_LEGS) if f"leg{leg + 1}_contact" in adr]
+        self._feet = [
+            (leg, adr[f"leg{leg + 1}_contact"]) for leg in range(N_LEGS) if f"leg{leg + 1}_contact" in adr
+        ]
+
+    @property
+    def initial_state(self) -> np.ndarray:
+        """The full physics state every evaluation starts from (a copy)."""
+        return self._initial_state.copy()
 
     def close(self) -> None:
         """Stop the worker threads."""
@@ -174,10 +201,9 @@ class Evaluator:
 
     def controls(self, params: np.ndarray) -> np.ndarray:
         """``(n, n_steps, nu)`` actuator targets of each gait, one row per physics step."""
-        targets = joint_targets(params, self.settings.layout)
-        return np.ascontiguousarray(
-            targets[:, self._step_sample[:, None], self._actuator_joint[None, :]]
-        )
+        targets = joint_targets(params, self.settings.layout)[:, :, self._actuator_joint]
+        # np.take along one axis copies rows far faster than a 2-D fancy index.
+        return np.take(targets, self._step_sample, axis=1)
 
     def evaluate(self, params: np.ndarray) -> Evaluation:
         """Simulate every gait of ``params`` (shape ``(n, P)``, values in [0, 1])."""
@@ -201,18 +227,21 @@ class Evaluator:
         model = self.model
         control = self.controls(params)
         sensordata = np.empty((n, self.settings.n_steps, model.nsensordata))
-        self._pool.rollout(
-            [model] * n,
-            self._datas,
-            np.tile(self._initial_state, (n, 1)),
-            control,
-            skip_checks=True,
-            nstep=self.settings.n_steps,
-            initial_warmstart=np.zeros((n, model.nv)),
-            state=None,
-            sensordata=sensordata,
-        )
-        return self._measure(sensordata)
+        with _counting_mujoco_warnings() as warnings:
+            self._pool.rollout(
+                [model] * n,
+                self._datas,
+                np.tile(self._initial_state, (n, 1)),
+                control,
+                skip_checks=True,
+                nstep=self.settings.n_steps,
+                initial_warmstart=np.zeros((n, model.nv)),
+                state=None,
+                sensordata=sensordata,
+            )
+        result = self._measure(sensordata)
+        result.mujoco_warnings = len(warnings)
+        return result
 
     def _measure(self, sensordata: np.ndarray) -> Evaluation:
         n, n_steps, _ = sensordata.shape

@@ -28,8 +28,8 @@
 
   <default>
     <geom contype="0" conaffinity="0" rgba="0.35 0.38 0.42 1"/>
-    <joint armature="0.005" damping="0.05"/>
-    <position kp="12" forcerange="-3 3"/>
+    <joint armature="0.005" damping="0.5"/>
+    <position kp="6" forcerange="-3 3"/>
     <default class="hip">
       <joint range="-90 90"/>
       <position ctrlrange="-90 90"/>
