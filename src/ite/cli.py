@@ -181,6 +181,103 @@ def _run_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- adapt -------------------------------------------------------------------
+
+#: Methods of ``ite adapt``; kept in step with :data:`ite.mboa.METHODS` (a test checks).
+ADAPT_METHODS: tuple[str, ...] = ("mboa", "none", "map-best", "random-map")
+
+
+def _add_adapt(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "adapt",
+        help="adapt to a damage with M-BOA on a map (or run a baseline) and write the trials as JSON",
+    )
+    p.add_argument("--map", type=Path, required=True, metavar="DIR", help="map directory of build-map")
+    p.add_argument("--damage", required=True, help="damage name, e.g. leg-1")
+    p.add_argument(
+        "--seed", type=_non_negative_int, required=True, help="seed of the reality gap (and random-map)"
+    )
+    p.add_argument("--method", choices=ADAPT_METHODS, default="mboa", help="default: mboa")
+    p.add_argument("--config", type=Path, help="config file (simulation, reality_gap, adaptation)")
+    p.add_argument("--out", type=Path, required=True, metavar="FILE", help="output JSON file")
+    p.set_defaults(run=_run_adapt)
+
+
+def _run_adapt(args: argparse.Namespace) -> int:
+    from ite import mboa
+
+    settings = _settings(args)
+    damage = _check_damage(args.damage)
+    try:
+        elites = mboa.load_elites(args.map, settings)
+    except (ValueError, OSError, KeyError) as error:
+        raise CliError(f"cannot use map {args.map}: {error}") from None
+    document = mboa.experiment_document(elites, damage, args.seed, settings, args.method)
+    try:
+        write_atomic(args.out, json.dumps(document, indent=1, allow_nan=False) + "\n")
+    except OSError as error:
+        raise CliError(f"cannot write {args.out}: {error.strerror or error}") from None
+    return 0
+
+
+# --- build-map ---------------------------------------------------------------
+
+
+def _add_build_map(sub: argparse._SubParsersAction) -> None:
+    from ite.fitness import NAMES
+
+    p = sub.add_parser("build-map", help="build a behaviour-performance map with MAP-Elites (phase 1)")
+    p.add_argument("--fitness", required=True, choices=NAMES, help="fitness the elites compete on")
+    p.add_argument(
+        "--evaluations", required=True, type=_positive_int, metavar="N", help="budget, tripod included"
+    )
+    p.add_argument("--seed", required=True, type=_non_negative_int, metavar="S")
+    p.add_argument(
+        "--out",
+        required=True,
+        type=Path,
+        metavar="DIR",
+        help="output directory (map.csv, log.csv); checkpoints go to its sibling DIR.checkpoint",
+    )
+    p.add_argument(
+        "--threads", type=_positive_int, default=1, metavar="T", help="simulation threads (any T, same map)"
+    )
+    p.add_argument(
+        "--checkpoint-every",
+        type=_positive_int,
+        metavar="K",
+        help="evaluations between checkpoints (default: map_elites.checkpoint_every of the config)",
+    )
+    p.add_argument("--config", type=Path, metavar="FILE", help="config (simulation, fitness, map_elites)")
+    p.add_argument("--overwrite", action="store_true", help="replace a finished map in DIR")
+    p.set_defaults(run=_run_build_map)
+
+
+def _run_build_map(args: argparse.Namespace) -> int:
+    from ite.map_elites import MapError, build_map
+
+    settings = _settings(args)
+    try:
+        frame = build_map(
+            args.fitness,
+            args.evaluations,
+            args.seed,
+            args.out,
+            settings,
+            threads=args.threads,
+            checkpoint_every=args.checkpoint_every,
+            overwrite=args.overwrite,
+        )
+    except MapError as error:
+        raise CliError(str(error)) from None
+    attrs = frame.attrs
+    print(
+        f"map written to {args.out / 'map.csv'}: {attrs['elites']} elites "
+        f"({attrs['coverage']:.1%} of cells), best fitness {attrs['best_fitness']:.4g}"
+    )
+    return 0
+
+
 # --- registry ----------------------------------------------------------------
 
 #: One function per command, each adding its subparser. Commands of other
@@ -188,6 +285,8 @@ def _run_evaluate(args: argparse.Namespace) -> int:
 COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_export_model,
     _add_evaluate,
+    _add_build_map,
+    _add_adapt,
 ]
 
 
