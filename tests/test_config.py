@@ -1,0 +1,46 @@
+"""The config files, the schema and the settings module agree on every default."""
+
+from dataclasses import asdict
+from pathlib import Path
+
+import yaml
+
+from ite.settings import Settings, load_settings
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def schema_defaults(node):
+    if node.get("type") == "object" and "properties" in node:
+        return {key: schema_defaults(child) for key, child in node["properties"].items()}
+    return node.get("default")
+
+
+def test_schema_defaults_equal_the_settings_defaults():
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    defaults = schema_defaults(schema)
+    for section, values in asdict(Settings()).items():
+        assert defaults[section] == values, section
+
+
+def test_main_config_is_the_papers_and_the_defaults():
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    assert config == schema_defaults(schema)
+    assert load_settings(ROOT / "config" / "config.yaml") == Settings()
+    assert config["map_elites"]["evaluations"] == 300_000 and config["seeds"] == 10
+
+
+def test_every_key_is_explained_in_the_config_readme():
+    readme = (ROOT / "config" / "README.md").read_text()
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    for key, value in config.items():
+        assert f"`{key}`" in readme, key
+        if isinstance(value, dict):
+            for inner in value:
+                assert f"`{inner}`" in readme, f"{key}.{inner}"
+
+
+def test_smaller_configs_load_as_settings():
+    for name in ("quick.yaml", "smoke.yaml"):
+        load_settings(ROOT / "config" / name)

@@ -1,0 +1,177 @@
+"""The Snakemake workflow: the smoke configuration end to end, dry runs, config checks.
+
+The smoke run happens once per test session, in a temporary directory, and
+every test that inspects its outputs shares it.
+"""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ite import analysis
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
+SMOKE = yaml_path = ROOT / "config" / "smoke.yaml"
+
+
+def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [*SNAKEMAKE, "--directory", str(workdir), *args],
+        capture_output=True,
+        text=True,
+        check=check,
+    )
+
+
+@pytest.fixture(scope="session")
+def smoke_run(tmp_path_factory):
+    workdir = tmp_path_factory.mktemp("smoke")
+    result = snakemake(workdir, "--configfile", str(SMOKE), "--cores", "2", check=False)
+    assert result.returncode == 0, result.stderr[-4000:]
+    report = snakemake(workdir, "--configfile", str(SMOKE), "--report", "results/report.html", check=False)
+    assert report.returncode == 0, report.stderr[-4000:]
+    return workdir / "results"
+
+
+def test_summary_has_a_row_per_variant_damage_seed(smoke_run):
+    summary = pd.read_csv(smoke_run / "summary.csv")
+    assert list(summary.columns) == list(analysis.SUMMARY_COLUMNS)
+    assert len(summary) == 2 * 2 * 2
+    assert set(summary.damage) == {"leg-1", "leg-3"} and set(summary.seed) == {0, 1}
+    numeric = summary[["iterations", "best_performance", "forward_distance", "max_forward"]]
+    assert np.all(np.isfinite(numeric.to_numpy(float))) and (summary.lateral_variance >= 0).all()
+    assert summary.valid.dtype == bool
+    assert summary.iterations.between(1, 8).all()
+    assert set(summary.stopped_by) <= {"ratio", "max_trials"}
+
+
+def test_baselines_table_has_every_method(smoke_run):
+    baselines = pd.read_csv(smoke_run / "baselines.csv")
+    assert list(baselines.columns) == ["method", *analysis.SUMMARY_COLUMNS]
+    assert len(baselines) == 3 * 8
+    assert set(baselines.method) == {"none", "map-best", "random-map"}
+    single = baselines[baselines.method != "random-map"]
+    assert (single.iterations == 1).all() and (single.stopped_by == "single").all()
+
+
+def test_statistics_rows_and_columns(smoke_run):
+    table = pd.read_csv(smoke_run / "statistics.csv")
+    assert list(table.columns) == list(analysis.STATISTICS_COLUMNS)
+    assert len(table) == 3 * 4
+    assert set(table.damage) == {"leg-1", "leg-3", "all"}
+    assert np.all(np.isfinite(table[["mean_original", "mean_modified"]].to_numpy(float)))
+
+
+def test_verdict_quotes_each_claim_and_decides(smoke_run):
+    text = (smoke_run / "verdict.md").read_text()
+    assert text.count("## Claim") == 3
+    assert text.count("**Agrees.**") + text.count("**Does not agree.**") == 3
+    assert "four times" in text
+
+
+FIGURES = [
+    "fig1_robot",
+    "fig2_map",
+    "fig3_paths_leg1",
+    "fig4_paths_leg3",
+    "fig5_iterations",
+    "fig6_distance",
+    "fig7_variance",
+    "figS1_map_progress",
+    "figS2_baselines",
+]
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_every_figure_is_written_as_png_and_pdf(smoke_run, name):
+    png = smoke_run / "figures" / f"{name}.png"
+    pdf = smoke_run / "figures" / f"{name}.pdf"
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+    assert pdf.read_bytes()[:5] == b"%PDF-" and pdf.stat().st_size > 5_000
+    width, height = (int.from_bytes(png.read_bytes()[16 + 4 * i : 20 + 4 * i], "big") for i in range(2))
+    assert width >= 600 and height >= 400
+
+
+def test_figure_1_fell_back_to_the_drawing(smoke_run):
+    log = (smoke_run / "logs" / "figures" / "fig1_robot.log").read_text()
+    assert "drawing the geoms" in log
+
+
+def test_adaptation_results_hold_paths(smoke_run):
+    document = json.loads((smoke_run / "adaptation" / "modified" / "leg-1" / "seed0.json").read_text())
+    path = np.asarray(document["path"])
+    assert path.shape == (500, 2)
+    assert document["forward_distance"] == pytest.approx(path[-1, 1])
+
+
+def test_report_is_self_contained_with_every_figure(smoke_run):
+    html = (smoke_run / "report.html").read_text()
+    assert len(html) > 100_000
+    for name in FIGURES:
+        assert f"{name}.png" in html
+    assert not re.search(r'<script[^>]+src="http', html)
+
+
+def test_map_jobs_log_progress_and_benchmarks(smoke_run):
+    log = pd.read_csv(smoke_run / "maps" / "original" / "log.csv")
+    assert log.evaluations.iloc[-1] == 2500
+    assert (smoke_run / "benchmarks" / "build_map" / "original.tsv").exists()
+
+
+def job_counts(output: str) -> dict[str, int]:
+    table = output.split("Job stats:")[1].split("Reasons:")[0]
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, flags=re.M)}
+
+
+def test_paper_config_dry_run_has_2_maps_and_120_adaptations(tmp_path):
+    result = snakemake(tmp_path, "-n", "--cores", "2")
+    counts = job_counts(result.stdout)
+    assert counts["build_map"] == 2
+    assert counts["adapt"] == 120
+    assert counts["baseline"] == 6
+
+
+def test_quick_config_layers_on_the_main_one(tmp_path):
+    result = snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(ROOT / "config" / "quick.yaml"))
+    assert job_counts(result.stdout)["adapt"] == 2 * 6 * 5
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("seeds: 3\ncolour: red\n", "colour"),
+        ("map_elites:\n  evalutions: 10\n", "evalutions"),
+        ("seeds: three\n", "seeds"),
+        ("damages: [leg-9]\n", "leg-9"),
+        ("figures:\n  paths: [leg-2, leg-5]\ndamages: [leg-1, leg-2]\n", "figures.paths"),
+    ],
+)
+def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, text, message):
+    extra = tmp_path / "extra.yaml"
+    extra.write_text(text)
+    result = snakemake(tmp_path, "-n", "--cores", "1", "--configfile", str(extra), check=False)
+    assert result.returncode != 0
+    assert message in result.stdout + result.stderr
+    assert not (tmp_path / "results").exists()
+
+
+def test_lint_and_format_are_clean():
+    lint = subprocess.run([*SNAKEMAKE, "--lint"], capture_output=True, text=True, cwd=ROOT)
+    assert lint.returncode == 0, lint.stdout + lint.stderr
+    files = [str(ROOT / "Snakefile"), *map(str, sorted((ROOT / "workflow" / "rules").glob("*.smk")))]
+    fmt = subprocess.run(
+        [sys.executable, "-m", "snakefmt", "--check", *files], capture_output=True, text=True
+    )
+    assert fmt.returncode == 0, fmt.stderr
+
+
+def test_package_never_imports_snakemake():
+    for path in (ROOT / "src" / "ite").rglob("*.py"):
+        assert not re.search(r"^\s*(import|from)\s+snakemake", path.read_text(), flags=re.M), path

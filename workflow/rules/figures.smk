@@ -1,0 +1,137 @@
+rule figure_robot:
+    output:
+        png=report(
+            "results/figures/fig1_robot.png",
+            caption="../report/fig1_robot.rst",
+            category="Figures",
+        ),
+        pdf="results/figures/fig1_robot.pdf",
+    log:
+        "results/logs/figures/fig1_robot.log",
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    params:
+        settings=settings_params("simulation"),
+        render=config["figures"]["render"],
+    script:
+        "../scripts/figure.py"
+
+
+rule figure_map:
+    input:
+        maps=expand("results/maps/{variant}/map.csv", variant=VARIANTS),
+    output:
+        png=report(
+            "results/figures/fig2_map.png",
+            caption="../report/fig2_map.rst",
+            category="Figures",
+        ),
+        pdf="results/figures/fig2_map.pdf",
+    log:
+        "results/logs/figures/fig2_map.log",
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    params:
+        variants=VARIANTS,
+    script:
+        "../scripts/figure.py"
+
+
+for _number, _damage in PATH_FIGURES.items():
+
+    rule:
+        name:
+            f"figure_paths_{_number}"
+        input:
+            results=expand(
+                "results/adaptation/{variant}/{damage}/seed{seed}.json",
+                variant=VARIANTS,
+                damage=[_damage],
+                seed=SEEDS,
+            ),
+        output:
+            png=report(
+                f"results/figures/fig{_number}_paths_{damage_tag(_damage)}.png",
+                caption=f"../report/fig{_number}_paths.rst",
+                category="Figures",
+            ),
+            pdf=f"results/figures/fig{_number}_paths_{damage_tag(_damage)}.pdf",
+        log:
+            f"results/logs/figures/fig{_number}_paths.log",
+        conda:
+            "../envs/ite.yaml"
+        threads: 1
+        params:
+            figure=f"fig{_number}_paths",
+            number=_number,
+            damage=_damage,
+            variants=VARIANTS,
+            seeds=SEEDS,
+        script:
+            "../scripts/figure.py"
+
+
+for _figure in ("fig5_iterations", "fig6_distance", "fig7_variance"):
+
+    rule:
+        name:
+            f"figure_{_figure.split('_', 1)[1]}"
+        input:
+            summary="results/summary.csv",
+        output:
+            png=report(
+                f"results/figures/{_figure}.png",
+                caption=f"../report/{_figure}.rst",
+                category="Figures",
+            ),
+            pdf=f"results/figures/{_figure}.pdf",
+        log:
+            f"results/logs/figures/{_figure}.log",
+        conda:
+            "../envs/ite.yaml"
+        threads: 1
+        script:
+            "../scripts/figure.py"
+
+
+rule figure_map_progress:
+    input:
+        logs=expand("results/maps/{variant}/log.csv", variant=VARIANTS),
+    output:
+        png=report(
+            "results/figures/figS1_map_progress.png",
+            caption="../report/figS1_map_progress.rst",
+            category="Supplementary figures",
+        ),
+        pdf="results/figures/figS1_map_progress.pdf",
+    log:
+        "results/logs/figures/figS1_map_progress.log",
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    params:
+        variants=VARIANTS,
+    script:
+        "../scripts/figure.py"
+
+
+rule figure_baselines:
+    input:
+        summary="results/summary.csv",
+        baselines="results/baselines.csv",
+    output:
+        png=report(
+            "results/figures/figS2_baselines.png",
+            caption="../report/figS2_baselines.rst",
+            category="Supplementary figures",
+        ),
+        pdf="results/figures/figS2_baselines.pdf",
+    log:
+        "results/logs/figures/figS2_baselines.log",
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    script:
+        "../scripts/figure.py"

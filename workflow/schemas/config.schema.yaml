@@ -1,0 +1,123 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: modified-ite workflow configuration
+description: >-
+  Checked before any job runs: unknown keys and wrong types are rejected with
+  the key named. Defaults equal those of the package's settings module
+  (tests/test_config.py keeps the two in step).
+type: object
+additionalProperties: false
+
+definitions:
+  damage:
+    type: string
+    pattern: "^(none|(leg|short)-[1-6]|(blocked|unpowered)-[1-6]-(hip|knee|ankle)(=[-+]?[0-9]+([.][0-9]+)?)?)(,(none|(leg|short)-[1-6]|(blocked|unpowered)-[1-6]-(hip|knee|ankle)(=[-+]?[0-9]+([.][0-9]+)?)?))*$"
+
+properties:
+  variants:
+    description: fitness variants compared, each gets its own map
+    type: array
+    items: {type: string, enum: [original, modified]}
+    minItems: 1
+    uniqueItems: true
+    default: [original, modified]
+  damages:
+    description: damages the adaptation runs on
+    type: array
+    items: {$ref: "#/definitions/damage"}
+    minItems: 1
+    uniqueItems: true
+    default: [leg-1, leg-2, leg-3, leg-4, leg-5, leg-6]
+  seeds:
+    description: number N of seeded experiments per damage (seeds 0..N-1)
+    type: integer
+    minimum: 1
+    default: 10
+  baselines:
+    description: baseline methods run beside M-BOA
+    type: array
+    items: {type: string, enum: [none, map-best, random-map]}
+    uniqueItems: true
+    default: [none, map-best, random-map]
+  map_seed:
+    description: seed of MAP-Elites (the same for every variant)
+    type: integer
+    minimum: 0
+    default: 0
+
+  simulation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      timestep: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 0.01}
+      duration: {type: number, exclusiveMinimum: 0, default: 5.0}
+      layout: {type: string, enum: ["36", "54"], default: "36"}
+
+  reality_gap:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      friction: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.2}
+      mass: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.1}
+      gain: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.1}
+      heading_deg: {type: number, minimum: 0, default: 5.0}
+
+  fitness:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      w_distance: {type: number, minimum: 0, default: 0.6}
+      w_variance: {type: number, minimum: 0, default: 0.4}
+      length_unit: {type: string, enum: [m, cm, mm], default: m}
+
+  map_elites:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      evaluations: {type: integer, minimum: 1, default: 300000}
+      random_init: {type: integer, minimum: 0, default: 1000}
+      batch_size: {type: integer, minimum: 1, default: 256}
+      checkpoint_every: {type: integer, minimum: 1, default: 10000}
+      null_performance: {type: string, enum: [empty, zero], default: empty}
+      qd_offset: {type: number, default: -1.0}
+
+  adaptation:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      max_trials: {type: integer, minimum: 1, default: 30}
+      stop_ratio: {type: number, exclusiveMinimum: 0, default: 0.9}
+      length_scale: {type: number, exclusiveMinimum: 0, default: 0.1}
+      kappa: {type: number, minimum: 0, default: 0.05}
+      noise: {type: number, exclusiveMinimum: 0, default: 0.01}
+      fall_performance: {type: number, default: 0.0}
+
+  statistics:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+      bootstrap: {type: integer, minimum: 100, default: 10000}
+      seed: {type: integer, minimum: 0, default: 0}
+
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      paths:
+        description: the two damages Figures 3 and 4 show (each must be in damages)
+        type: array
+        items: {$ref: "#/definitions/damage"}
+        minItems: 2
+        maxItems: 2
+        default: [leg-1, leg-3]
+      render:
+        description: try a MuJoCo offscreen rendering for Figure 1 (falls back to a drawing without GL)
+        type: boolean
+        default: true

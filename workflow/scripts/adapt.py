@@ -1,0 +1,24 @@
+"""Snakemake job: one adaptation experiment (M-BOA) on one damaged, perturbed robot."""
+
+import json
+import sys
+
+from ite import mboa
+from ite.settings import Settings
+
+with open(snakemake.log[0], "w") as log:  # noqa: F821 - injected by Snakemake
+    sys.stdout = sys.stderr = log
+    settings = Settings.from_mapping(snakemake.params.settings)  # noqa: F821
+    wildcards = snakemake.wildcards  # noqa: F821
+    elites = mboa.load_elites(snakemake.input.map, settings)  # noqa: F821
+    document = mboa.experiment_document(
+        elites,
+        wildcards.damage,
+        int(wildcards.seed),
+        settings,
+        snakemake.params.method,  # noqa: F821
+    )
+    with open(snakemake.output[0], "w") as out:  # noqa: F821
+        json.dump(document, out, indent=1, allow_nan=False)
+        out.write("\n")
+    print(f"{document['iterations']} trials, stopped by {document['stopped_by']}")

@@ -1,0 +1,64 @@
+"""Snakemake job: one figure, as PNG and PDF, from files in results/."""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ite import plots
+
+BY_DAMAGE = {
+    "fig5_iterations": ("iterations", 5, "trials to adapt", False),
+    "fig6_distance": ("max_forward", 6, "maximum distance forward (m)", False),
+    "fig7_variance": ("lateral_variance", 7, "lateral variance, mean x^2 (m^2)", True),
+}
+
+
+def make_figure(name, inputs, params):
+    if name == "fig1_robot":
+        from ite.robot import build_model
+        from ite.settings import Settings
+
+        settings = Settings.from_mapping(params.settings)
+        model = build_model(timestep=settings.simulation.timestep)
+        image = plots.render_robot(model) if params.render else None
+        print("MuJoCo rendering" if image is not None else "no GL backend: drawing the geoms")
+        return plots.plot_robot(model, image)
+    if name == "fig2_map":
+        from ite.map_elites import load_map
+
+        return plots.plot_maps({v: load_map(p) for v, p in zip(params.variants, inputs.maps, strict=True)})
+    if name.startswith(("fig3_paths", "fig4_paths")):
+        paths = {variant: [] for variant in params.variants}
+        files = iter(inputs.results)
+        for variant in params.variants:
+            for _ in params.seeds:
+                document = json.loads(Path(next(files)).read_text())
+                paths[variant].append(np.asarray(document["path"], float))
+        return plots.plot_paths(paths, params.damage, params.number)
+    if name in BY_DAMAGE:
+        metric, number, label, include_all = BY_DAMAGE[name]
+        summary = pd.read_csv(inputs.summary)
+        return plots.plot_metric_by_damage(summary, metric, number, label, include_all)
+    if name == "figS1_map_progress":
+        logs = {v: pd.read_csv(p) for v, p in zip(params.variants, inputs.logs, strict=True)}
+        return plots.plot_map_progress(logs)
+    if name == "figS2_baselines":
+        adapted = pd.read_csv(inputs.summary)
+        adapted.insert(0, "method", "mboa")
+        return plots.plot_baselines(pd.concat([adapted, pd.read_csv(inputs.baselines)], ignore_index=True))
+    raise ValueError(f"no figure called {name}")
+
+
+with open(snakemake.log[0], "w") as log:  # noqa: F821 - injected by Snakemake
+    sys.stdout = sys.stderr = log
+    output = snakemake.output  # noqa: F821
+    name = Path(output.png).stem
+    name = "fig3_paths" if name.startswith("fig3_paths") else name
+    name = "fig4_paths" if name.startswith("fig4_paths") else name
+    figure = make_figure(name, snakemake.input, snakemake.params)  # noqa: F821
+    figure.savefig(output.png, dpi=150)
+    figure.savefig(output.pdf)
+    print(f"wrote {output.png} and {output.pdf}")
