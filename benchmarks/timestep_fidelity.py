@@ -18,15 +18,12 @@ import time
 import numpy as np
 
 from ite.controller import random_gaits
+from ite.map_elites import cell_index
 from ite.settings import SimulationSettings
 from ite.simulation import make_evaluator
 
 REFERENCE_DT = 0.002
 CANDIDATES = (0.01, 0.005, 0.0025)
-
-
-def cells(descriptor: np.ndarray) -> np.ndarray:
-    return np.ravel_multi_index(np.rint(descriptor * 4).astype(int).T, (5,) * 6)
 
 
 def run(dt: float, gaits: np.ndarray, threads: int):
@@ -47,12 +44,12 @@ def main() -> None:
     gaits = random_gaits(np.random.default_rng(args.seed), args.gaits)
     reference, seconds = run(REFERENCE_DT, gaits, args.threads)
     print(f"reference dt {REFERENCE_DT}: {args.gaits / seconds:.1f} evals/s on {args.threads} threads")
-    ref_cells = cells(reference.descriptor)
+    ref_cells = cell_index(reference.descriptor)
     chosen = None
     for dt in CANDIDATES:
         result, seconds = run(dt, gaits, args.threads)
         both_valid = result.valid & reference.valid
-        same = (cells(result.descriptor) == ref_cells) & both_valid
+        same = (cell_index(result.descriptor) == ref_cells) & both_valid
         agreement = same.sum() / max(both_valid.sum(), 1)
         per_set = [
             same[s].sum() / max(both_valid[s].sum(), 1)

@@ -96,3 +96,27 @@ def test_a_result_missing_keys_is_named(tmp_path):
     path.write_text("{not json")
     with pytest.raises(ValueError, match="cannot read"):
         analysis.summary_table([("original", "leg-1", 0, path)])
+
+
+def test_smallest_wilcoxon_p_by_hand():
+    assert analysis.smallest_wilcoxon_p(4) == 0.125
+    assert analysis.smallest_wilcoxon_p(6) == pytest.approx(0.03125)
+
+
+def test_verdict_warns_when_too_few_pairs_to_decide(tmp_path):
+    values = {}
+    for seed in range(2):
+        for damage in ("leg-1", "leg-3"):
+            values[("original", damage, seed)] = (5, 0.5, 0.04)
+            values[("modified", damage, seed)] = (5, 0.6, 0.01)
+    summary = analysis.summary_table(write_results(tmp_path, values))
+    text = analysis.verdict_markdown(
+        analysis.statistics_table(summary, resamples=200), summary, map_evaluations=2500
+    )
+    assert "Too few pairs to decide" in text and "2,500 evaluations" in text
+
+
+def test_verdict_has_no_warning_with_enough_pairs(four_times):
+    text = analysis.verdict_markdown(analysis.statistics_table(four_times, resamples=200), four_times)
+    assert "Too few pairs" not in text
+    assert text.count("- direction: ") == 3 and "equivalence: the ratio's interval lies" in text

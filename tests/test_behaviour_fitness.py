@@ -47,8 +47,9 @@ def test_fitness_by_name_rejects_unknown_names():
         fitness.evaluate("fastest", PATH)
 
 
-paths = arrays(np.float64, st.tuples(st.integers(1, 4), st.integers(1, 30), st.just(2)),
-               elements=st.floats(-10, 10))
+paths = arrays(
+    np.float64, st.tuples(st.integers(1, 4), st.integers(1, 30), st.just(2)), elements=st.floats(-10, 10)
+)
 
 
 @given(paths)

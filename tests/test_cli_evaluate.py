@@ -12,8 +12,13 @@ from ite.cli import main
 from ite.controller import tripod
 
 KEYS = {
-    "forward_distance", "max_forward", "lateral_variance", "descriptor",
-    "fitness_original", "fitness_modified", "valid",
+    "forward_distance",
+    "max_forward",
+    "lateral_variance",
+    "descriptor",
+    "fitness_original",
+    "fitness_modified",
+    "valid",
 }
 
 
@@ -77,6 +82,15 @@ def bad_params(tmp_path):
     np.save(tmp_path / "objects.npy", np.array([{"a": 1}], dtype=object), allow_pickle=True)
     cases["objects.npy"] = "cannot read"
     cases["missing.csv"] = "does not exist"
+    (tmp_path / "empty.csv").write_text("")
+    cases["empty.csv"] = "one gait per row"
+    np.savez(tmp_path / "archive.npz", a=np.zeros((1, 36)))
+    (tmp_path / "archive.npz").rename(tmp_path / "archive.npy")
+    cases["archive.npy"] = "not a single .npy array"
+    np.save(tmp_path / "complex.npy", np.zeros((1, 36), complex))
+    cases["complex.npy"] = "not real numbers"
+    (tmp_path / "latin1.csv").write_bytes(b"\xff\xfe\x00" * 20)
+    cases["latin1.csv"] = "cannot read"
     return cases
 
 
@@ -92,12 +106,13 @@ def test_bad_params_files_give_one_line_and_exit_1(tmp_path, capsys):
     ("argv", "status", "message"),
     [
         (["evaluate", "--gait", "tripod", "--damage", "leg-7"], 1, "unknown damage 'leg-7'"),
-        (["evaluate", "--random", "0"], 2, "positive integer"),
+        (["evaluate", "--random", "0"], 2, "from 1 to 100,000"),
         (["evaluate", "--random", "2", "--threads", "0"], 2, "positive integer"),
         (["evaluate", "--random", "2", "--seed", "-1"], 2, "integer >= 0"),
         (["evaluate"], 2, "required"),
         (["evaluate", "--gait", "tripod", "--random", "2"], 2, "not allowed"),
         (["export-model", "--damage", "wing-1"], 1, "unknown damage"),
+        (["evaluate", "--random", "1000000000000"], 2, "from 1 to 100,000"),
     ],
 )
 def test_bad_arguments_name_the_problem(argv, status, message, capsys):
@@ -126,6 +141,30 @@ def test_bad_config_is_reported(tmp_path, capsys):
     assert "unknown key simulation.time_step" in capsys.readouterr().err
 
 
+def test_export_model_refuses_unwritable_outputs_and_leaves_nothing(tmp_path, capsys):
+    assert main(["export-model", "-o", str(tmp_path)]) == 1
+    assert "is a directory" in capsys.readouterr().err
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    assert main(["export-model", "-o", str(blocker / "robot.xml")]) == 1
+    assert "cannot write" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
+
+
+def test_config_that_is_not_utf8_or_not_yaml_is_one_line(tmp_path, capsys):
+    config = tmp_path / "c.yaml"
+    config.write_bytes(b"\xff\xfe simulation")
+    assert main(["evaluate", "--gait", "tripod", "--config", str(config)]) == 1
+    assert "not UTF-8" in capsys.readouterr().err
+    config.write_text("simulation: [1, 2\n")
+    assert main(["evaluate", "--gait", "tripod", "--config", str(config)]) == 1
+    err = capsys.readouterr().err
+    assert "not valid YAML" in err and "line" in err and err.count("\n") == 1
+    config.write_text("simulaton:\n  timestep: 0.01\n")
+    assert main(["evaluate", "--gait", "tripod", "--config", str(config)]) == 1
+    assert "unknown config key simulaton" in capsys.readouterr().err
+
+
 def test_export_model_writes_a_loadable_mjcf(tmp_path):
     out = tmp_path / "robot.xml"
     assert main(["export-model", "--damage", "leg-2", "-o", str(out)]) == 0
@@ -133,9 +172,24 @@ def test_export_model_writes_a_loadable_mjcf(tmp_path):
     assert model.nu == 15
 
 
+def test_exported_model_is_the_simulated_model_bit_for_bit(tmp_path):
+    from ite.simulation import Evaluator, make_evaluator
+
+    out = tmp_path / "robot.xml"
+    assert main(["export-model", "--damage", "leg-4", "-o", str(out)]) == 0
+    gaits = np.vstack([tripod(), np.full(36, 0.35)])
+    with Evaluator(mujoco.MjModel.from_xml_path(str(out))) as evaluator:
+        exported = evaluator.evaluate(gaits)
+    with make_evaluator("leg-4") as evaluator:
+        simulated = evaluator.evaluate(gaits)
+    assert exported.path.tobytes() == simulated.path.tobytes()
+
+
 def test_console_script_prints_only_json(tmp_path):
     result = subprocess.run(
         [sys.executable, "-m", "ite.cli", "evaluate", "--random", "2", "--threads", "2", "--json"],
-        capture_output=True, text=True, check=True,
+        capture_output=True,
+        text=True,
+        check=True,
     )
     assert len(json.loads(result.stdout)) == 2

@@ -102,6 +102,21 @@ def test_unknown_damage_names_are_rejected_with_the_name(name):
         parse_damage(name)
 
 
+@pytest.mark.parametrize(
+    ("name", "message"),
+    [
+        ("leg-1,leg-1", "names leg 1 twice"),
+        ("short-2,short-2", "names leg 2 twice"),
+        ("blocked-3-knee,unpowered-3-knee", "joint knee of leg 3 twice"),
+        ("blocked-1-knee=60", r"within \+-45 degrees"),
+        ("blocked-1-hip=-91", r"within \+-90 degrees"),
+    ],
+)
+def test_conflicting_or_impossible_damages_are_rejected(name, message):
+    with pytest.raises(DamageError, match=message):
+        parse_damage(name)
+
+
 def test_damaging_a_removed_leg_is_rejected():
     with pytest.raises(DamageError, match="removes leg 2"):
         parse_damage("leg-2,short-2")

@@ -8,36 +8,14 @@ import json
 import re
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import ROOT, snakemake
+from conftest import SNAKEMAKE as SNAKEMAKE_CMD
 
 from ite import analysis
-
-ROOT = Path(__file__).resolve().parents[1]
-SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
-SMOKE = yaml_path = ROOT / "config" / "smoke.yaml"
-
-
-def snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [*SNAKEMAKE, "--directory", str(workdir), *args],
-        capture_output=True,
-        text=True,
-        check=check,
-    )
-
-
-@pytest.fixture(scope="session")
-def smoke_run(tmp_path_factory):
-    workdir = tmp_path_factory.mktemp("smoke")
-    result = snakemake(workdir, "--configfile", str(SMOKE), "--cores", "2", check=False)
-    assert result.returncode == 0, result.stderr[-4000:]
-    report = snakemake(workdir, "--configfile", str(SMOKE), "--report", "results/report.html", check=False)
-    assert report.returncode == 0, report.stderr[-4000:]
-    return workdir / "results"
 
 
 def test_summary_has_a_row_per_variant_damage_seed(smoke_run):
@@ -163,7 +141,7 @@ def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, text, message)
 
 
 def test_lint_and_format_are_clean():
-    lint = subprocess.run([*SNAKEMAKE, "--lint"], capture_output=True, text=True, cwd=ROOT)
+    lint = subprocess.run([*SNAKEMAKE_CMD, "--lint"], capture_output=True, text=True, cwd=ROOT)
     assert lint.returncode == 0, lint.stdout + lint.stderr
     files = [str(ROOT / "Snakefile"), *map(str, sorted((ROOT / "workflow" / "rules").glob("*.smk")))]
     fmt = subprocess.run(

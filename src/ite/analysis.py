@@ -197,8 +197,8 @@ CLAIMS: tuple[dict[str, str], ...] = (
         ),
         "rule": (
             "agrees when the lateral variance is significantly lower with the modified fitness "
-            "(paired Wilcoxon p < alpha) and the 95 % interval of original / modified reaches "
-            "the band 3 to 5 around the claimed factor 4"
+            "(paired Wilcoxon p < alpha) and the ratio original / modified lies between 3 and 5 "
+            "(about four times)"
         ),
     },
     {
@@ -207,7 +207,11 @@ CLAIMS: tuple[dict[str, str], ...] = (
             "the number of iterations was not significantly affected by the modification "
             "despite additional restrictions"
         ),
-        "rule": "agrees when the paired Wilcoxon test finds no difference at level alpha",
+        "rule": (
+            "agrees when the paired Wilcoxon test finds no difference at level alpha; this is the "
+            "paper's own criterion, not a test of equivalence (the equivalence line says whether "
+            "the ratio's interval also lies within 0.8 to 1.25)"
+        ),
     },
     {
         "metric": "max_forward",
@@ -222,14 +226,25 @@ CLAIMS: tuple[dict[str, str], ...] = (
     },
 )
 
+#: Ratios within this band count as equivalent (a common +-20 % margin).
+EQUIVALENCE_BAND = (0.8, 1.25)
+
+
+def smallest_wilcoxon_p(n_pairs: int) -> float:
+    """Smallest two-sided p-value the exact signed-rank test can give with ``n_pairs`` pairs.
+
+    Reached when every pair differs in the same direction: 2 / 2^n.
+    """
+    return min(1.0, 2.0 / 2.0**n_pairs) if n_pairs > 0 else 1.0
+
 
 def judge(metric: str, row: pd.Series, alpha: float = 0.05) -> bool:
     """Whether the measured statistics ``row`` (damage ``all``) agree with the claim on ``metric``."""
     p = row["p_wilcoxon"]
     significant = bool(np.isfinite(p) and p < alpha)
     if metric == "lateral_variance":
-        reaches_band = row["ratio_ci_high"] >= 3.0 and row["ratio_ci_low"] <= 5.0
-        return significant and row["mean_modified"] < row["mean_original"] and bool(reaches_band)
+        about_four = bool(np.isfinite(row["ratio"]) and 3.0 <= row["ratio"] <= 5.0)
+        return significant and row["mean_modified"] < row["mean_original"] and about_four
     if metric == "iterations":
         return not significant
     if metric == "max_forward":
@@ -243,22 +258,62 @@ def _format(value: float, digits: int = 3) -> str:
     return f"{value:.{digits}g}"
 
 
-def verdict_markdown(statistics: pd.DataFrame, summary: pd.DataFrame, alpha: float = 0.05) -> str:
-    """The verdict page: each claim quoted, what this run measured, agrees or not."""
+def _direction(row: pd.Series, alpha: float) -> str:
+    if not (np.isfinite(row["mean_original"]) and np.isfinite(row["mean_modified"])):
+        return "n/a"
+    if row["mean_modified"] == row["mean_original"]:
+        side = "equal means"
+    else:
+        side = "higher" if row["mean_modified"] > row["mean_original"] else "lower"
+        side = f"{side} with the modified fitness"
+    p = row["p_wilcoxon"]
+    return f"{side} ({'significant' if np.isfinite(p) and p < alpha else 'not significant'} at alpha)"
+
+
+def verdict_markdown(
+    statistics: pd.DataFrame,
+    summary: pd.DataFrame,
+    alpha: float = 0.05,
+    map_evaluations: int | None = None,
+) -> str:
+    """The verdict page: each claim quoted, what this run measured, agrees or not.
+
+    Parameters
+    ----------
+    statistics, summary : pandas.DataFrame
+        :func:`statistics_table` and :func:`summary_table` outputs.
+    alpha : float
+        Significance level.
+    map_evaluations : int, optional
+        The maps' budget, stated in the header so that a small run's verdict
+        is not read as the paper-scale one.
+    """
     overall = statistics[statistics["damage"] == ALL].set_index("metric")
     per_damage = statistics[statistics["damage"] != ALL]
-    n_pairs = len(
-        summary.pivot_table(index=["damage", "seed"], columns="variant", values="iterations").dropna()
-    )
+    pairs = summary.pivot_table(index=["damage", "seed"], columns="variant", values="iterations").dropna()
+    n_pairs = len(pairs)
+    seeds = summary["seed"].nunique()
+    floor = smallest_wilcoxon_p(n_pairs)
+    scale = f"maps of {map_evaluations:,} evaluations, " if map_evaluations is not None else ""
     lines = [
         "# Verdict: the paper's claims against this run",
         "",
-        f"{n_pairs} paired experiments (damage x seed, the same perturbed robot for both variants), "
-        f"damages: {', '.join(sorted(summary['damage'].unique()))}. Ratios are original / modified "
-        "with a paired bootstrap 95 % interval; p-values are two-sided (Wilcoxon signed-rank, "
-        f"paired by seed; Mann-Whitney U, unpaired); alpha = {alpha}.",
+        f"Scale: {scale}{seeds} seeds per damage, {n_pairs} paired experiments (damage x seed, the "
+        f"same perturbed robot for both variants); damages: {', '.join(sorted(summary['damage'].unique()))}. "
+        "The paper: maps of 300,000 evaluations, 10 experiments for each of 6 damages.",
+        "",
+        "Ratios are original / modified with a paired bootstrap 95 % interval; p-values are "
+        "two-sided (Wilcoxon signed-rank, paired by seed; Mann-Whitney U, unpaired); "
+        f"alpha = {alpha}.",
         "",
     ]
+    if floor >= alpha:
+        lines += [
+            f"**Too few pairs to decide:** with {n_pairs} pairs the paired test cannot give p below "
+            f"{floor:.3g} >= alpha, so no difference can be significant: claims 1 and 3 cannot "
+            "agree and claim 2 agrees by default. Run more seeds or damages.",
+            "",
+        ]
     units = {"lateral_variance": "m^2", "max_forward": "m", "forward_distance": "m", "iterations": "trials"}
     for number, claim in enumerate(CLAIMS, start=1):
         metric = claim["metric"]
@@ -273,12 +328,22 @@ def verdict_markdown(statistics: pd.DataFrame, summary: pd.DataFrame, alpha: flo
             f"- measured, all damages: original {_format(row['mean_original'])} "
             f"(sd {_format(row['std_original'])}) {units[metric]}, modified "
             f"{_format(row['mean_modified'])} (sd {_format(row['std_modified'])}) {units[metric]}",
+            f"- direction: {_direction(row, alpha)}",
             f"- ratio original / modified: {_format(row['ratio'])} "
             f"[95 % CI {_format(row['ratio_ci_low'])}, {_format(row['ratio_ci_high'])}]",
             f"- p (Wilcoxon, paired): {_format(row['p_wilcoxon'])}; "
             f"p (Mann-Whitney): {_format(row['p_mannwhitney'])}",
             f"- damages with a significant paired difference: "
             f"{', '.join(significant_legs['damage']) or 'none'}",
+        ]
+        if metric == "iterations":
+            low, high = EQUIVALENCE_BAND
+            inside = bool(row["ratio_ci_low"] >= low and row["ratio_ci_high"] <= high)
+            lines.append(
+                f"- equivalence: the ratio's interval {'lies' if inside else 'does not lie'} within "
+                f"{low} to {high}"
+            )
+        lines += [
             f"- rule: {claim['rule']}",
             "",
             f"**{'Agrees' if agrees else 'Does not agree'}.**",

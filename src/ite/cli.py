@@ -7,8 +7,10 @@ Every command reports bad input as one line on stderr and exits with status 2
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -21,24 +23,26 @@ class CliError(Exception):
     """A problem with the user's input, reported as one line and exit status 1."""
 
 
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text!r}")
-    return value
+def _int_in_range(minimum: int, maximum: int | None, description: str) -> Callable[[str], int]:
+    """An argparse type accepting integers from ``minimum`` to ``maximum`` (None: no bound)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = minimum - 1
+        if value < minimum or (maximum is not None and value > maximum):
+            raise argparse.ArgumentTypeError(f"expected {description}, got {text!r}")
+        return value
+
+    return parse
 
 
-def _non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected an integer >= 0, got {text!r}")
-    return value
+_positive_int = _int_in_range(1, None, "a positive integer")
+_non_negative_int = _int_in_range(0, None, "an integer >= 0")
+#: `evaluate` keeps every path in memory (about 11 kB a gait): a bound keeps
+#: a typo from exhausting the machine.
+MAX_RANDOM_GAITS = 100_000
 
 
 def _settings(args: argparse.Namespace):
@@ -55,11 +59,24 @@ def _check_damage(name: str) -> str:
 
 
 def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+    """Write ``text`` to ``path`` through a temporary file and a rename.
+
+    Raises
+    ------
+    CliError
+        When the file cannot be written; nothing is left behind then.
+    """
+    if path.is_dir():
+        raise CliError(f"cannot write {path}: it is a directory")
     tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    tmp.replace(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp.write_text(text)
+        tmp.replace(path)
+    except OSError as error:
+        with contextlib.suppress(OSError):
+            tmp.unlink(missing_ok=True)
+        raise CliError(f"cannot write {path}: {error.strerror or error}") from None
 
 
 # --- export-model ---------------------------------------------------------
@@ -96,15 +113,20 @@ def read_params(path: Path) -> np.ndarray:
         if path.suffix == ".npy":
             array = np.load(path, allow_pickle=False)
         else:
-            array = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
-    except (ValueError, OSError, EOFError) as error:
+            with warnings.catch_warnings():
+                # An empty file is reported below as one line, not as numpy's warning.
+                warnings.simplefilter("ignore", UserWarning)
+                array = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
+    except (ValueError, OSError, EOFError, UnicodeDecodeError) as error:
         raise CliError(f"cannot read params file {path}: {error}") from None
+    if not isinstance(array, np.ndarray):  # an .npz archive under an .npy name
+        raise CliError(f"params file {path} is not a single .npy array")
+    if not (np.issubdtype(array.dtype, np.integer) or np.issubdtype(array.dtype, np.floating)):
+        raise CliError(f"params file {path} holds {array.dtype} values, not real numbers")
     if array.ndim == 1:
         array = array[None, :]
     if array.ndim != 2 or array.size == 0:
         raise CliError(f"params file {path} must hold one gait per row, got shape {array.shape}")
-    if not np.issubdtype(array.dtype, np.number):
-        raise CliError(f"params file {path} holds {array.dtype} values, not numbers")
     return array.astype(float)
 
 
@@ -113,7 +135,12 @@ def _add_evaluate(sub: argparse._SubParsersAction) -> None:
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--gait", choices=["tripod"], help="a reference gait")
     source.add_argument("--params", type=Path, metavar="FILE", help="CSV or .npy file, one gait per row")
-    source.add_argument("--random", type=_positive_int, metavar="N", help="N random gaits on the grid")
+    source.add_argument(
+        "--random",
+        type=_int_in_range(1, MAX_RANDOM_GAITS, f"an integer from 1 to {MAX_RANDOM_GAITS:,}"),
+        metavar="N",
+        help="N random gaits on the grid",
+    )
     p.add_argument("--seed", type=_non_negative_int, default=0, help="seed of random gaits and reality gap")
     p.add_argument("--damage", default="none", help="damage name (default: none)")
     p.add_argument(
@@ -149,20 +176,17 @@ def _run_evaluate(args: argparse.Namespace) -> int:
     gap = settings.reality_gap if args.reality_gap else None
     with make_evaluator(damage, settings.simulation, gap, args.seed, threads=args.threads) as evaluator:
         result = evaluator.evaluate(params)
-    rows = []
-    for i in range(len(result)):
-        rows.append(
-            {
-                "forward_distance": float(result.forward_distance[i]),
-                "max_forward": float(result.max_forward[i]),
-                "lateral_variance": float(result.lateral_variance[i]),
-                "descriptor": [float(v) for v in result.descriptor[i]],
-                "fitness_original": float(result.fitness("original", settings.fitness)[i]),
-                "fitness_modified": float(result.fitness("modified", settings.fitness)[i]),
-                "valid": bool(result.valid[i]),
-                "status": STATUS_NAMES[int(result.status[i])],
-            }
-        )
+    columns = {
+        "forward_distance": result.forward_distance.tolist(),
+        "max_forward": result.max_forward.tolist(),
+        "lateral_variance": result.lateral_variance.tolist(),
+        "descriptor": result.descriptor.tolist(),
+        "fitness_original": result.fitness("original", settings.fitness).tolist(),
+        "fitness_modified": result.fitness("modified", settings.fitness).tolist(),
+        "valid": result.valid.tolist(),
+        "status": [STATUS_NAMES[int(code)] for code in result.status],
+    }
+    rows = [dict(zip(columns, values, strict=True)) for values in zip(*columns.values(), strict=True)]
     if args.json:
         json.dump(rows, sys.stdout, indent=1)
         sys.stdout.write("\n")
@@ -270,6 +294,8 @@ def _run_build_map(args: argparse.Namespace) -> int:
         )
     except MapError as error:
         raise CliError(str(error)) from None
+    except OSError as error:  # e.g. a full disk while writing the map or a checkpoint
+        raise CliError(f"cannot write the map in {args.out}: {error.strerror or error}") from None
     attrs = frame.attrs
     print(
         f"map written to {args.out / 'map.csv'}: {attrs['elites']} elites "

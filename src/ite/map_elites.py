@@ -736,7 +736,14 @@ def _check_entries(directory: Path, allowed: set[str], what: str) -> None:
     except OSError as error:
         raise MapError(f"cannot list {what} {directory}: {error.strerror or error}") from None
     temporary = {f".{name}.tmp" for name in allowed}
-    foreign = [name for name in names if name not in allowed | temporary]
+    # A directory or link under a map file's name is as foreign as any other file.
+    foreign = [
+        name
+        for name in names
+        if name not in allowed | temporary
+        or (directory / name).is_symlink()
+        or not (directory / name).is_file()
+    ]
     if foreign:
         raise MapError(
             f"{what} {directory} holds files that are not a map's ({', '.join(foreign[:3])}); "

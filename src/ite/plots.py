@@ -29,7 +29,7 @@ def _map_image(cells: np.ndarray, values: np.ndarray) -> np.ndarray:
 
     A cell with per-leg bins ``b_1 .. b_6`` (0..4) lands at column
     ``25 b_1 + 5 b_2 + b_3`` and row ``25 b_4 + 5 b_5 + b_6``: each of the
-    25 x 25 blocks of 25 x 25 pixels holds one pair of leg 1 and leg 4 bins,
+    5 x 5 blocks of 25 x 25 pixels holds one pair of leg 1 and leg 4 bins,
     and so on inwards.
 
     Parameters
@@ -272,10 +272,15 @@ def plot_paths(paths: dict[str, list[np.ndarray]], damage: str, number: int) -> 
     number : int
         Figure number (3 or 4).
     """
-    fig = Figure(figsize=(9, 5), layout="constrained")
+    fig = Figure(figsize=(9, 6), layout="constrained")
     axes = fig.subplots(1, 2, sharex=True, sharey=True)
     all_points = [p for v in paths.values() for p in v if len(p)]
     reach = max([float(np.max(p[:, 1])) for p in all_points] + [0.1])
+    low = min([float(np.min(p[:, 1])) for p in all_points] + [0.0])
+    # Equal scales on both axes, so that a sideways drift looks as large as it
+    # is beside the distance walked; the lateral range covers every path.
+    lateral = max([float(np.max(np.abs(p[:, 0]))) for p in all_points] + [0.0])
+    half_width = max(1.1 * lateral, 0.3 * (reach - low))
     for ax, (letter, variant) in zip(axes, (("a", "modified"), ("b", "original")), strict=True):
         ax.axvline(0.0, color="k", ls="--", lw=1, label="straight line x = 0")
         for index, path in enumerate(paths.get(variant, [])):
@@ -291,7 +296,9 @@ def plot_paths(paths: dict[str, list[np.ndarray]], damage: str, number: int) -> 
         ax.set_title(f"({letter}) {VARIANT_LABELS[variant]}")
         ax.set_xlabel("x, lateral (m)")
         ax.grid(alpha=0.3)
-        ax.set_ylim(min(-0.05, -0.1 * reach), 1.1 * reach)
+        ax.set_xlim(-half_width, half_width)
+        ax.set_ylim(min(-0.05, low - 0.05 * reach), 1.1 * reach)
+        ax.set_aspect("equal", adjustable="box")
     axes[0].set_ylabel("y, forward (m)")
     axes[0].legend(loc="lower left", fontsize=8)
     fig.suptitle(

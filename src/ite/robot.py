@@ -53,6 +53,10 @@ _DAMAGE_PATTERN = re.compile(
 )
 
 
+#: Joint ranges of the MJCF (degrees), within which a blocked joint may be held.
+JOINT_RANGE_DEG: dict[str, float] = {"hip": 90.0, "knee": 45.0, "ankle": 45.0}
+
+
 class DamageError(ValueError):
     """A damage name that does not describe a known damage."""
 
@@ -102,6 +106,18 @@ def parse_damage(name: str) -> tuple[Damage, ...]:
     for d in parts:
         if d.kind != "leg" and d.leg in removed:
             raise DamageError(f"damage {name!r} both removes leg {d.leg} and damages it")
+    targets = [(d.leg, d.joint) for d in parts]
+    for target in targets:
+        if targets.count(target) > 1:
+            what = f"joint {target[1]} of leg {target[0]}" if target[1] else f"leg {target[0]}"
+            raise DamageError(f"damage {name!r} names {what} twice")
+    for d in parts:
+        limit = JOINT_RANGE_DEG.get(d.joint)
+        if d.kind == "blocked" and abs(d.angle_deg) > limit:
+            raise DamageError(
+                f"damage {name!r}: a {d.joint} can be blocked within +-{limit:g} degrees, "
+                f"not at {d.angle_deg:g}"
+            )
     return tuple(parts)
 
 
@@ -228,8 +244,13 @@ def build_model(
     gap: RealityGap | None = None,
     seed: int | None = None,
 ) -> mujoco.MjModel:
-    """Compile :func:`build_spec`'s robot."""
-    return build_spec(damage, timestep, gap, seed).compile()
+    """Compile :func:`build_spec`'s robot, through the MJCF that :func:`export_xml` writes.
+
+    MJCF output rounds some derived values (radian ranges, quaternions);
+    compiling from that text makes the exported file and the simulated model
+    the same model, bit for bit.
+    """
+    return mujoco.MjModel.from_xml_string(export_xml(damage, timestep, gap, seed))
 
 
 def export_xml(

@@ -284,6 +284,19 @@ def section_from_mapping(cls: type, section: str, mapping: Any) -> Any:
     return cls(**values)
 
 
+#: Top-level keys of the workflow's config that the package itself does not
+#: read (the workflow's schema checks them).
+WORKFLOW_KEYS: tuple[str, ...] = (
+    "variants",
+    "damages",
+    "seeds",
+    "baselines",
+    "map_seed",
+    "statistics",
+    "figures",
+)
+
+
 @dataclass(frozen=True)
 class Settings:
     """Every setting the package reads from a config file."""
@@ -295,7 +308,7 @@ class Settings:
     adaptation: AdaptationSettings = field(default_factory=AdaptationSettings)
 
     @classmethod
-    def from_mapping(cls, config: dict[str, Any] | None, strict: bool = False) -> Settings:
+    def from_mapping(cls, config: dict[str, Any] | None, strict: bool = True) -> Settings:
         """Settings from a parsed config.
 
         Parameters
@@ -303,18 +316,21 @@ class Settings:
         config : dict
             The parsed config; missing sections and keys take their defaults.
         strict : bool
-            Reject top-level keys that are not sections of this class. The
-            workflow's config has more top-level keys (variants, damages, ...)
-            that its schema checks, so the package ignores those by default.
+            Reject top-level keys that are neither a section of this class nor
+            one of the workflow's own keys (:data:`WORKFLOW_KEYS`), so that a
+            misspelt section is an error rather than silently ignored.
         """
         config = config or {}
         if not isinstance(config, dict):
             raise ConfigError("a config file must hold a mapping of sections")
-        sections = {f.name: f for f in fields(cls)}
+        sections = {f.name for f in fields(cls)}
         if strict:
-            unknown = sorted(set(config) - set(sections))
+            unknown = sorted(set(config) - sections - set(WORKFLOW_KEYS))
             if unknown:
-                raise ConfigError(f"unknown config key {unknown[0]}")
+                raise ConfigError(
+                    f"unknown config key {unknown[0]}; known keys: "
+                    f"{', '.join(sorted(sections | set(WORKFLOW_KEYS)))}"
+                )
         hints = get_type_hints(cls)
         return cls(**{name: section_from_mapping(hints[name], name, config.get(name)) for name in sections})
 
@@ -326,13 +342,18 @@ def read_config(path: str | Path) -> dict[str, Any]:
     """Parse a YAML config file safely (no arbitrary objects)."""
     path = Path(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as error:
         raise ConfigError(f"cannot read config file {path}: {error.strerror or error}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(f"config file {path} is not UTF-8 text") from None
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as error:
-        raise ConfigError(f"config file {path} is not valid YAML: {error}") from None
+        where = getattr(error, "problem_mark", None)
+        position = f" (line {where.line + 1}, column {where.column + 1})" if where is not None else ""
+        problem = getattr(error, "problem", None) or str(error).splitlines()[0]
+        raise ConfigError(f"config file {path} is not valid YAML: {problem}{position}") from None
     if data is None:
         return {}
     if not isinstance(data, dict):

@@ -5,6 +5,8 @@ rule adapt:
         "results/adaptation/{variant}/{damage}/seed{seed}.json",
     log:
         "results/logs/adapt/{variant}/{damage}/seed{seed}.log",
+    benchmark:
+        "results/benchmarks/adapt/{variant}/{damage}/seed{seed}.tsv"
     conda:
         "../envs/ite.yaml"
     threads: 1

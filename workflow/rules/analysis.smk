@@ -64,5 +64,6 @@ rule statistics:
     threads: 1
     params:
         statistics=config["statistics"],
+        map_evaluations=config["map_elites"]["evaluations"],
     script:
         "../scripts/statistics.py"

@@ -1,8 +1,18 @@
 import re
 
+from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
+from ite.settings import ConfigError, Settings
+
 validate(config, schema="../schemas/config.schema.yaml")
+
+# Checks the schema cannot express (a timestep must divide 10 ms, ...) run
+# here too, so that a bad value stops the workflow before any job starts.
+try:
+    Settings.from_mapping(config, strict=True)
+except ConfigError as error:
+    raise WorkflowError(f"invalid config: {error}") from None
 
 if sorted(config["variants"]) != ["modified", "original"]:
     raise ValueError(
@@ -37,6 +47,15 @@ wildcard_constraints:
 def settings_params(*sections):
     """The config sections a job reads, passed as params so a change reruns it."""
     return {section: config[section] for section in sections}
+
+
+def map_params():
+    """What a map depends on: the checkpoint interval is left out, as it changes no map."""
+    sections = settings_params("simulation", "fitness", "map_elites")
+    sections["map_elites"] = {
+        k: v for k, v in sections["map_elites"].items() if k != "checkpoint_every"
+    }
+    return sections
 
 
 def damage_tag(damage):

@@ -68,7 +68,6 @@ for _number, _damage in PATH_FIGURES.items():
             number=_number,
             damage=_damage,
             variants=VARIANTS,
-            seeds=SEEDS,
         script:
             "../scripts/figure.py"
 

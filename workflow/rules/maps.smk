@@ -11,7 +11,7 @@ rule build_map:
     # Snakemake caps this at --cores; the map is the same whatever the thread count.
     threads: 256
     params:
-        settings=settings_params("simulation", "fitness", "map_elites"),
+        settings=map_params(),
         seed=config["map_seed"],
     script:
         "../scripts/build_map.py"

@@ -116,6 +116,7 @@ properties:
         items: {$ref: "#/definitions/damage"}
         minItems: 2
         maxItems: 2
+        uniqueItems: true
         default: [leg-1, leg-3]
       render:
         description: try a MuJoCo offscreen rendering for Figure 1 (falls back to a drawing without GL)

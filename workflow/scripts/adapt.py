@@ -1,13 +1,13 @@
 """Snakemake job: one adaptation experiment (M-BOA) on one damaged, perturbed robot."""
 
 import json
-import sys
+
+from _job import logged
 
 from ite import mboa
 from ite.settings import Settings
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821 - injected by Snakemake
-    sys.stdout = sys.stderr = log
+with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     settings = Settings.from_mapping(snakemake.params.settings)  # noqa: F821
     wildcards = snakemake.wildcards  # noqa: F821
     elites = mboa.load_elites(snakemake.input.map, settings)  # noqa: F821

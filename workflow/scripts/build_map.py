@@ -1,20 +1,24 @@
 """Snakemake job: one behaviour-performance map (phase 1) for one fitness variant."""
 
-import sys
 from pathlib import Path
+
+from _job import logged
 
 from ite.map_elites import build_map
 from ite.settings import Settings
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821 - injected by Snakemake
-    sys.stdout = sys.stderr = log
-    settings = Settings.from_mapping(snakemake.params.settings)  # noqa: F821
-    out = Path(snakemake.output.map).parent  # noqa: F821
+with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
+    sections = dict(snakemake.params.settings)  # noqa: F821
+    # The checkpoint interval does not change the map, so it is read from the
+    # config rather than passed as a param that would trigger a rebuild.
+    checkpoint_every = snakemake.config["map_elites"]["checkpoint_every"]  # noqa: F821
+    sections["map_elites"] = {**sections["map_elites"], "checkpoint_every": checkpoint_every}
+    settings = Settings.from_mapping(sections)
     frame = build_map(
         snakemake.wildcards.variant,  # noqa: F821
         settings.map_elites.evaluations,
         snakemake.params.seed,  # noqa: F821
-        out,
+        Path(snakemake.output.map).parent,  # noqa: F821
         settings,
         threads=snakemake.threads,  # noqa: F821
     )

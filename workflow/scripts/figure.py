@@ -1,11 +1,11 @@
 """Snakemake job: one figure, as PNG and PDF, from files in results/."""
 
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from _job import logged, result_entry
 
 from ite import plots
 
@@ -32,11 +32,9 @@ def make_figure(name, inputs, params):
         return plots.plot_maps({v: load_map(p) for v, p in zip(params.variants, inputs.maps, strict=True)})
     if name.startswith(("fig3_paths", "fig4_paths")):
         paths = {variant: [] for variant in params.variants}
-        files = iter(inputs.results)
-        for variant in params.variants:
-            for _ in params.seeds:
-                document = json.loads(Path(next(files)).read_text())
-                paths[variant].append(np.asarray(document["path"], float))
+        for path in inputs.results:
+            document = json.loads(Path(path).read_text())
+            paths[result_entry(path)["variant"]].append(np.asarray(document["path"], float))
         return plots.plot_paths(paths, params.damage, params.number)
     if name in BY_DAMAGE:
         metric, number, label, include_all = BY_DAMAGE[name]
@@ -52,8 +50,7 @@ def make_figure(name, inputs, params):
     raise ValueError(f"no figure called {name}")
 
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821 - injected by Snakemake
-    sys.stdout = sys.stderr = log
+with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     output = snakemake.output  # noqa: F821
     name = Path(output.png).stem
     name = "fig3_paths" if name.startswith("fig3_paths") else name

@@ -1,24 +1,19 @@
 """Snakemake job: the summary table of adaptation results, or of the baselines."""
 
-import itertools
-import sys
-
 import pandas as pd
+from _job import logged, result_entry
 
 from ite import analysis
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821 - injected by Snakemake
-    sys.stdout = sys.stderr = log
-    params = snakemake.params  # noqa: F821
-    files = iter(snakemake.input)  # noqa: F821
-    methods = params.get("methods", [None])
+with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
+    by_method: dict = {}
+    for path in snakemake.input:  # noqa: F821
+        entry = result_entry(path)
+        by_method.setdefault(entry["method"], []).append(
+            (entry["variant"], entry["damage"], entry["seed"], path)
+        )
     tables = []
-    # Inputs come in the order the rule expands them: method, variant, damage, seed.
-    for method in methods:
-        entries = [
-            (variant, damage, seed, next(files))
-            for variant, damage, seed in itertools.product(params.variants, params.damages, params.seeds)
-        ]
+    for method, entries in sorted(by_method.items(), key=lambda item: str(item[0])):
         table = analysis.summary_table(entries)
         if method is not None:
             table.insert(0, "method", method)

@@ -29,14 +29,15 @@
   <default>
     <geom contype="0" conaffinity="0" rgba="0.35 0.38 0.42 1"/>
     <joint armature="0.005" damping="0.5"/>
+    <!-- No ctrlrange: the controller commands at most pi/8 (hip) and pi/4
+         (knee, ankle), inside the joint ranges, and a clamp would act on
+         rounding noise once the model is written out and read back. -->
     <position kp="6" forcerange="-3 3"/>
     <default class="hip">
       <joint range="-90 90"/>
-      <position ctrlrange="-90 90"/>
     </default>
     <default class="pitch">
       <joint axis="0 -1 0" range="-45 45"/>
-      <position ctrlrange="-45 45"/>
     </default>
     <default class="coxa">
       <geom type="capsule" size="0.012" fromto="0 0 0 0.06 0 0" mass="0.02"/>

@@ -1,0 +1,105 @@
+"""Figure functions on small constructed data (the smoke workflow draws them on real runs)."""
+
+import mujoco
+import numpy as np
+import pandas as pd
+import pytest
+
+from ite import plots
+from ite.robot import build_model
+
+
+def test_figure_1_falls_back_to_the_drawing_without_gl(monkeypatch):
+    def no_gl(*args, **kwargs):
+        raise RuntimeError("no OpenGL context")
+
+    monkeypatch.setattr(mujoco, "Renderer", no_gl)
+    model = build_model()
+    assert plots.render_robot(model) is None
+    figure = plots.plot_robot(model, None)
+    top = figure.axes[0]
+    assert len(figure.axes) == 2
+    labels = sorted(text.get_text() for text in top.texts if text.get_text())
+    assert labels == ["1", "2", "3", "4", "5", "6", "forward"]
+
+
+def test_figure_1_shows_a_rendering_beside_the_drawing():
+    figure = plots.plot_robot(build_model("leg-2"), np.zeros((48, 64, 3), np.uint8))
+    assert len(figure.axes) == 3
+    assert sorted(t.get_text() for t in figure.axes[1].texts if t.get_text().isdigit()) == [
+        "1",
+        "3",
+        "4",
+        "5",
+        "6",
+    ]
+
+
+def summary_frame():
+    rows = []
+    for variant, scale in (("original", 1.0), ("modified", 0.5)):
+        for damage in ("leg-1", "leg-2"):
+            for seed in range(3):
+                rows.append(
+                    {
+                        "variant": variant,
+                        "damage": damage,
+                        "seed": seed,
+                        "iterations": 3 + seed,
+                        "max_forward": 0.4 + 0.1 * seed,
+                        "lateral_variance": scale * 0.01,
+                        "valid": seed != 2,
+                    }
+                )
+    return pd.DataFrame(rows)
+
+
+def test_bar_figures_have_one_group_per_damage_and_all_for_figure_7():
+    summary = summary_frame()
+    figure = plots.plot_metric_by_damage(summary, "lateral_variance", 7, "lateral variance", include_all=True)
+    ax = figure.axes[0]
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["leg-1", "leg-2", "all"]
+    heights = sorted({round(bar.get_height(), 6) for bar in ax.patches})
+    assert heights == [0.005, 0.01]
+
+
+def test_baseline_figure_hatches_methods_whose_answer_fell():
+    results = summary_frame().assign(method="mboa")
+    fallen = results.assign(method="none")
+    fallen["valid"] = False
+    figure = plots.plot_baselines(pd.concat([results, fallen]))
+    hatches = [bar.get_hatch() for bar in figure.axes[0].patches]
+    # mboa's bars: seed 2 fell in each damage too, so every bar is hatched.
+    assert hatches.count("///") == 4
+
+
+def test_path_figure_draws_every_seed_in_both_panels():
+    paths = {
+        "modified": [np.c_[np.zeros(5), np.arange(5.0)]] * 3,
+        "original": [np.c_[np.arange(5.0), np.arange(5.0)]] * 2,
+    }
+    figure = plots.plot_paths(paths, "leg-1", 3)
+    a, b = figure.axes
+    assert a.get_title().startswith("(a) modified") and b.get_title().startswith("(b) original")
+    # One line and one end marker per seed, plus the x = 0 reference line.
+    assert len(a.get_lines()) == 2 * 3 + 1 and len(b.get_lines()) == 2 * 2 + 1
+
+
+def test_map_progress_has_three_panels():
+    log = pd.DataFrame(
+        {
+            "evaluations": [256, 512],
+            "coverage": [0.01, 0.02],
+            "qd_score": [1.0, 2.0],
+            "best_fitness": [0.1, 0.2],
+        }
+    )
+    figure = plots.plot_map_progress({"original": log, "modified": log})
+    assert len(figure.axes) == 3 and all(len(ax.get_lines()) == 2 for ax in figure.axes)
+
+
+@pytest.mark.parametrize("metric", ["iterations", "max_forward"])
+def test_bar_figures_render_to_png(tmp_path, metric):
+    figure = plots.plot_metric_by_damage(summary_frame(), metric, 5, metric)
+    figure.savefig(tmp_path / "f.png")
+    assert (tmp_path / "f.png").stat().st_size > 10_000
