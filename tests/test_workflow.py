@@ -116,6 +116,13 @@ def test_paper_config_dry_run_has_2_maps_and_120_adaptations(tmp_path):
     assert counts["baseline"] == 6
 
 
+def test_workflow_profile_sets_the_cores(tmp_path):
+    profile = ROOT / "workflow" / "profiles" / "default"
+    result = snakemake(tmp_path, "-n", "--workflow-profile", str(profile))
+    assert "Using workflow specific profile" in result.stdout + result.stderr
+    assert job_counts(result.stdout)["build_map"] == 2
+
+
 def test_quick_config_layers_on_the_main_one(tmp_path):
     result = snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(ROOT / "config" / "quick.yaml"))
     assert job_counts(result.stdout)["adapt"] == 2 * 6 * 5

@@ -319,7 +319,11 @@ def verdict_markdown(
         metric = claim["metric"]
         row = overall.loc[metric]
         agrees = judge(metric, row, alpha)
-        significant_legs = per_damage[(per_damage["metric"] == metric) & (per_damage["p_wilcoxon"] < alpha)]
+        significant = per_damage[(per_damage["metric"] == metric) & (per_damage["p_wilcoxon"] < alpha)]
+        significant_legs = [
+            f"{leg.damage} ({'higher' if leg.mean_modified > leg.mean_original else 'lower'})"
+            for leg in significant.itertuples()
+        ]
         lines += [
             f"## Claim {number}: {metric.replace('_', ' ')}",
             "",
@@ -333,8 +337,8 @@ def verdict_markdown(
             f"[95 % CI {_format(row['ratio_ci_low'])}, {_format(row['ratio_ci_high'])}]",
             f"- p (Wilcoxon, paired): {_format(row['p_wilcoxon'])}; "
             f"p (Mann-Whitney): {_format(row['p_mannwhitney'])}",
-            f"- damages with a significant paired difference: "
-            f"{', '.join(significant_legs['damage']) or 'none'}",
+            "- damages with a significant paired difference (modified against original): "
+            f"{', '.join(significant_legs) or 'none'}",
         ]
         if metric == "iterations":
             low, high = EQUIVALENCE_BAND
