@@ -237,10 +237,7 @@ def _run_adapt(args: argparse.Namespace) -> int:
     except (ValueError, OSError, KeyError) as error:
         raise CliError(f"cannot use map {args.map}: {error}") from None
     document = mboa.experiment_document(elites, damage, args.seed, settings, args.method)
-    try:
-        write_atomic(args.out, json.dumps(document, indent=1, allow_nan=False) + "\n")
-    except OSError as error:
-        raise CliError(f"cannot write {args.out}: {error.strerror or error}") from None
+    write_atomic(args.out, json.dumps(document, indent=1, allow_nan=False) + "\n")
     return 0
 
 

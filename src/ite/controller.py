@@ -145,8 +145,7 @@ def joint_signals(params: np.ndarray, layout: Layout = "36") -> np.ndarray:
     per_leg = driven_joints(layout)
     if params.ndim != 2 or params.shape[1] != n_params(layout):
         raise ValueError(
-            f"expected gaits of shape (n, {n_params(layout)}) for layout {layout}, "
-            f"got {params.shape}"
+            f"expected gaits of shape (n, {n_params(layout)}) for layout {layout}, got {params.shape}"
         )
     grouped = params.reshape(len(params), N_LEGS, per_leg, 3)
     samples = SAMPLES_PER_PERIOD

@@ -36,7 +36,7 @@ import numpy as np
 from scipy.linalg import cho_factor, solve_triangular
 from scipy.spatial.distance import cdist
 
-from ite.settings import LENGTH_UNITS, AdaptationSettings, FitnessSettings
+from ite.settings import AdaptationSettings, FitnessSettings
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -637,47 +637,34 @@ class ElitesMap:
         )
 
 
-def _find(attrs: Mapping[str, Any], key: str) -> Any:
-    """First value stored under ``key`` in ``attrs`` or a mapping nested in it (breadth first)."""
-    queue: list[Mapping[str, Any]] = [attrs]
-    while queue:
-        mapping = queue.pop(0)
-        if key in mapping and not isinstance(mapping[key], Mapping):
-            return mapping[key]
-        queue.extend(value for value in mapping.values() if isinstance(value, Mapping))
-    return None
-
-
 def map_fitness(attrs: Mapping[str, Any]) -> tuple[str, FitnessSettings]:
     """The fitness name, weights and length unit a map's metadata records.
 
-    The name is ``attrs["fitness"]`` (a string) or the ``name`` of a
-    ``fitness`` mapping; the weights and unit are the keys ``w_distance``,
-    ``w_variance`` and ``length_unit`` at the top level or in a nested
-    mapping.
+    The keys are those :func:`ite.map_elites.map_metadata` writes:
+    ``fitness`` (the name), ``fitness_weights`` (``w_distance``,
+    ``w_variance``) and ``length_unit``.
 
     Raises
     ------
     ValueError
         When an item is missing or unusable.
     """
-    fitness = attrs.get("fitness")
-    name = fitness.get("name") if isinstance(fitness, Mapping) else fitness
-    if name is None:
-        name = _find(attrs, "fitness_name")
+    name = attrs.get("fitness")
     if not isinstance(name, str):
         raise ValueError("the map's metadata does not name its fitness")
-    values = {key: _find(attrs, key) for key in ("w_distance", "w_variance", "length_unit")}
-    absent = [key for key, value in values.items() if value is None]
+    weights = attrs.get("fitness_weights")
+    if not isinstance(weights, Mapping):
+        raise ValueError("the map's metadata lacks the fitness weights")
+    absent = [key for key in ("w_distance", "w_variance") if key not in weights]
+    if "length_unit" not in attrs:
+        absent.append("length_unit")
     if absent:
         raise ValueError(f"the map's metadata lacks the fitness setting {absent[0]}")
-    if values["length_unit"] not in LENGTH_UNITS:
-        raise ValueError(f"the map's length unit {values['length_unit']!r} is unknown")
     try:
         settings = FitnessSettings(
-            w_distance=float(values["w_distance"]),
-            w_variance=float(values["w_variance"]),
-            length_unit=str(values["length_unit"]),
+            w_distance=float(weights["w_distance"]),
+            w_variance=float(weights["w_variance"]),
+            length_unit=str(attrs["length_unit"]),
         )
     except (TypeError, ValueError) as error:
         raise ValueError(f"the map's fitness settings are unusable: {error}") from None
