@@ -7,7 +7,6 @@ Every command reports bad input as one line on stderr and exits with status 2
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import sys
 import warnings
@@ -58,24 +57,22 @@ def _check_damage(name: str) -> str:
     return name
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename.
+def write_output(path: Path, text: str) -> None:
+    """Write a command's output file atomically (:func:`ite.files.write_atomic`).
 
     Raises
     ------
     CliError
         When the file cannot be written; nothing is left behind then.
     """
+    from ite.files import write_atomic
+
     if path.is_dir():
         raise CliError(f"cannot write {path}: it is a directory")
-    tmp = path.with_name(f".{path.name}.tmp")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp.write_text(text)
-        tmp.replace(path)
+        write_atomic(path, text)
     except OSError as error:
-        with contextlib.suppress(OSError):
-            tmp.unlink(missing_ok=True)
         raise CliError(f"cannot write {path}: {error.strerror or error}") from None
 
 
@@ -98,7 +95,7 @@ def _run_export_model(args: argparse.Namespace) -> int:
     if args.output is None:
         sys.stdout.write(xml)
     else:
-        write_atomic(args.output, xml)
+        write_output(args.output, xml)
     return 0
 
 
@@ -237,7 +234,7 @@ def _run_adapt(args: argparse.Namespace) -> int:
     except (ValueError, OSError, KeyError) as error:
         raise CliError(f"cannot use map {args.map}: {error}") from None
     document = mboa.experiment_document(elites, damage, args.seed, settings, args.method)
-    write_atomic(args.out, json.dumps(document, indent=1, allow_nan=False) + "\n")
+    write_output(args.out, json.dumps(document, indent=1, allow_nan=False) + "\n")
     return 0
 
 

@@ -63,7 +63,6 @@ import fcntl
 import hashlib
 import io
 import json
-import os
 import shutil
 import sys
 import tempfile
@@ -79,6 +78,7 @@ import pandas as pd
 
 from ite import __version__
 from ite.controller import GRID, N_LEGS, n_params, random_gaits, tripod
+from ite.files import write_atomic
 from ite.fitness import NAMES
 from ite.robot import model_fingerprint
 from ite.settings import Settings, SimulationSettings
@@ -476,18 +476,6 @@ def _map_bytes(frame: pd.DataFrame, metadata: dict[str, Any]) -> tuple[bytes, st
     return f"{_MAGIC}{FORMAT_VERSION}\n# sha256 {digest}\n".encode() + body, digest
 
 
-def _write_bytes_atomic(path: Path, data: bytes) -> None:
-    # A reader (or a rerun after a kill) sees the old file or the new one,
-    # never half of one; fsync first so that the rename cannot reach the disk
-    # before the data.
-    tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "wb") as handle:
-        handle.write(data)
-        handle.flush()
-        os.fsync(handle.fileno())
-    os.replace(tmp, path)
-
-
 def save_map(frame: pd.DataFrame, path: str | Path) -> str:
     """Write a map table with its metadata (``frame.attrs``) atomically; returns the checksum.
 
@@ -501,7 +489,7 @@ def save_map(frame: pd.DataFrame, path: str | Path) -> str:
     data, digest = _map_bytes(frame, metadata)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    _write_bytes_atomic(path, data)
+    write_atomic(path, data)
     return digest
 
 
@@ -680,7 +668,7 @@ def write_checkpoint(path: Path, identity: dict[str, Any], state: dict[str, Any]
     }
     buffer = io.BytesIO()
     np.savez(buffer, checksum=np.array(_array_digest(arrays)), **arrays)
-    _write_bytes_atomic(path, buffer.getvalue())
+    write_atomic(path, buffer.getvalue())
 
 
 def read_checkpoint(path: Path, identity: dict[str, Any]) -> tuple[dict[str, Any], np.ndarray]:
@@ -886,7 +874,7 @@ def build_map(
     try:
         rows = [np.asarray(row, float) for row in log]
         live_log = ckpt_dir / LOG_FILE
-        _write_bytes_atomic(live_log, _log_text(np.asarray(rows).reshape(-1, len(LOG_COLUMNS))).encode())
+        write_atomic(live_log, _log_text(np.asarray(rows).reshape(-1, len(LOG_COLUMNS))).encode())
         resumed = map_elites.evaluations
         if resumed and progress:
             tqdm.write(
@@ -952,7 +940,7 @@ def build_map(
         frame = map_elites.to_frame()
         frame.attrs.update(identity)
         frame.attrs.update(map_elites.summary())
-        _write_bytes_atomic(out / LOG_FILE, _log_text(np.asarray(rows)).encode())
+        write_atomic(out / LOG_FILE, _log_text(np.asarray(rows)).encode())
         frame.attrs["checksum"] = save_map(frame, out / MAP_FILE)
     except BaseException:
         # Leaves the checkpoints (and whatever is not empty) for the rerun.
