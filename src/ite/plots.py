@@ -344,6 +344,19 @@ def _grouped_bars(
     ax.grid(axis="y", alpha=0.3)
 
 
+def _mean_and_sd(
+    rows: pd.DataFrame, metric: str, damages: list[str], include_all: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mean and standard deviation of ``metric`` per damage (then over all rows); sd 0 for one value."""
+    grouped = rows.groupby("damage")[metric]
+    means = grouped.mean().reindex(damages)
+    sds = grouped.std(ddof=1).reindex(damages)
+    if include_all:
+        means = pd.concat([means, pd.Series({"all": rows[metric].mean()})])
+        sds = pd.concat([sds, pd.Series({"all": rows[metric].std(ddof=1)})])
+    return means.to_numpy(float), sds.fillna(0.0).to_numpy(float)
+
+
 def plot_metric_by_damage(
     summary: pd.DataFrame, metric: str, number: int, ylabel: str, include_all: bool = False
 ) -> Figure:
@@ -355,15 +368,10 @@ def plot_metric_by_damage(
     """
     damages = sorted(summary["damage"].unique())
     groups = [*damages, "all"] if include_all else damages
-    series = {}
-    for variant in ("original", "modified"):
-        rows = summary[summary["variant"] == variant]
-        means, errors = [], []
-        for group in groups:
-            values = rows[metric] if group == "all" else rows.loc[rows["damage"] == group, metric]
-            means.append(values.mean())
-            errors.append(values.std(ddof=1) if len(values) > 1 else 0.0)
-        series[variant] = (np.array(means), np.array(errors))
+    series = {
+        variant: _mean_and_sd(summary[summary["variant"] == variant], metric, damages, include_all)
+        for variant in ("original", "modified")
+    }
     fig = Figure(figsize=(8, 4.5), layout="constrained")
     ax = fig.subplots()
     _grouped_bars(ax, groups, series, VARIANT_COLOURS, VARIANT_LABELS)
@@ -438,11 +446,11 @@ def plot_baselines(results: pd.DataFrame, metric: str = "max_forward") -> Figure
         rows = results[results["variant"] == variant]
         series, fell = {}, {}
         for method in methods:
-            grouped = rows[rows["method"] == method].groupby("damage")
-            means = grouped[metric].mean().reindex(damages).to_numpy()
-            errors = grouped[metric].std(ddof=1).reindex(damages).fillna(0).to_numpy()
-            series[method] = (means, errors)
-            fell[method] = (~grouped["valid"].all()).reindex(damages).fillna(False).to_numpy(bool)
+            part = rows[rows["method"] == method]
+            series[method] = _mean_and_sd(part, metric, damages)
+            fell[method] = (
+                (~part.groupby("damage")["valid"].all()).reindex(damages).fillna(False).to_numpy(bool)
+            )
         _grouped_bars(ax, damages, series, METHOD_COLOURS, METHOD_LABELS, hatched=fell)
         ax.set_title(f"{VARIANT_LABELS[variant]} map")
         ax.set_xlabel("damage")
