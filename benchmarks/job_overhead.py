@@ -24,12 +24,12 @@ ROOT = Path(__file__).resolve().parents[1]
 PREAMBLE = "import pickle, snakemake.logging, snakemake.iocontainers"
 #: rule -> the imports its job script needs before it does any work.
 IMPORTS: dict[str, str] = {
-    "build_map": "import ite.map_elites, ite.settings, ite.simulation, ribs",
-    "adapt": "import ite.mboa, ite.map_elites, ite.settings, ite.simulation",
-    "baseline": "import ite.mboa, ite.map_elites, ite.settings, ite.simulation",
+    "build_map": "import ite.map_build, ite.settings, ite.simulation, ribs",
+    "adapt": "import ite.experiments, ite.maps, ite.settings, ite.simulation",
+    "baseline": "import ite.experiments, ite.maps, ite.settings, ite.simulation",
     "summarize": "import pandas, ite.analysis",
     "statistics": "import pandas, ite.analysis",
-    "figure": "import numpy, pandas, ite.plots, ite.map_elites, ite.robot",
+    "figure": "import numpy, pandas, ite.plots, ite.maps, ite.robot",
 }
 
 

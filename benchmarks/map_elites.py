@@ -2,7 +2,7 @@
 
 At the same timestep, threads and batch size, ``--repeats`` rounds of:
 
-1. :func:`ite.map_elites.build_map` with the budget, recording the batches
+1. :func:`ite.map_build.build_map` with the budget, recording the batches
    of controllers it hands to the evaluator; its per-batch log separates the
    evaluator's time from everything else (selection, mutation, archive
    insertion, statistics, log and checkpoint writes);
@@ -34,8 +34,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ite import map_elites as me
+from ite import maps
 from ite.controller import random_gaits
+from ite.map_build import build_map
+from ite.map_elites import MapElites
 from ite.settings import MapElitesSettings, Settings, SimulationSettings
 from ite.simulation import Evaluation, Evaluator, make_evaluator
 
@@ -69,9 +71,9 @@ def recorded_map(settings: Settings, fitness: str, evaluations: int, threads: in
         with tempfile.TemporaryDirectory() as tmp:
             out = Path(tmp) / "map"
             start = time.perf_counter()
-            frame = me.build_map(fitness, evaluations, 0, out, settings, threads=threads, progress=False)
+            frame = build_map(fitness, evaluations, 0, out, settings, threads=threads, progress=False)
             wall = time.perf_counter() - start
-            log = pd.read_csv(out / me.LOG_FILE)
+            log = pd.read_csv(out / maps.LOG_FILE)
     finally:
         Evaluator.evaluate = evaluate
     return frame, log, wall, batches
@@ -84,10 +86,10 @@ def bookkeeping_per_batch(settings: Settings, fill: int, repeats: int) -> dict[s
     probe = Settings(
         simulation=settings.simulation, map_elites=MapElitesSettings(batch_size=batch, random_init=0)
     )
-    m = me.MapElites("original", seed=0, settings=probe)
+    m = MapElites("original", seed=0, settings=probe)
     # Distinct cells at their centres: exactly `fill` elites before the probe.
-    cells = rng.choice(me.N_CELLS, size=fill, replace=False)
-    centres = me.cell_bins(cells) / (me.N_BINS - 1)
+    cells = rng.choice(maps.N_CELLS, size=fill, replace=False)
+    centres = maps.cell_bins(cells) / (maps.N_BINS - 1)
     m.insert(random_gaits(rng, fill), rng.normal(size=fill), centres, np.ones(fill, bool))
     samples = settings.simulation.n_samples
     results = []
@@ -141,7 +143,7 @@ def main() -> None:
 
     start = time.perf_counter()
     # The first archive imports ribs (scikit-learn, numba) and loads its compiled kernels.
-    me.MapElites(args.fitness, 0, settings).insert(np.full((1, 36), 0.5), [0.0], np.zeros((1, 6)), [True])
+    MapElites(args.fitness, 0, settings).insert(np.full((1, 36), 0.5), [0.0], np.zeros((1, 6)), [True])
     startup = time.perf_counter() - start
 
     rates: dict[str, list[float]] = {"map": [], "map steady": [], "replay": [], "random": []}
@@ -180,7 +182,8 @@ def main() -> None:
     total = sum(per_batch.values())
     print(f"  {'total':28s} {total * 1e3:7.2f} ms  = {total / batch_eval_s:.2%}")
     print(
-        f"map reached {len(frame)} elites ({len(frame) / me.N_CELLS:.1%}), best {frame['fitness'].max():.4g}"
+        f"map reached {len(frame)} elites ({len(frame) / maps.N_CELLS:.1%}), "
+        f"best {frame['fitness'].max():.4g}"
     )
     print(
         f"projected {PAPER_EVALUATIONS:,} evaluations: {PAPER_EVALUATIONS / mean['map steady'] / 60:.1f} min "

@@ -5,7 +5,7 @@ observation to the Gaussian process (incremental Cholesky update of eq 2-3
 at every elite) and take the UCB argmax (eq 6). The map is synthetic: one
 elite per cell of the 5^6 grid, its descriptor jittered around the cell
 centre, its performance random; neither changes the cost. The from-scratch
-posterior (:func:`ite.mboa.gp_posterior`) after 30 trials is timed too, and
+posterior (:func:`ite.gp.gp_posterior`) after 30 trials is timed too, and
 so is one trial's 5 s simulation on the damaged robot, for scale.
 
     python benchmarks/mboa.py --runs 20
@@ -20,6 +20,7 @@ import numpy as np
 
 from ite import mboa
 from ite.controller import tripod
+from ite.gp import GaussianProcess, MapPrior, Matern52, gp_posterior
 from ite.settings import Settings
 from ite.simulation import make_evaluator
 
@@ -34,8 +35,8 @@ def full_map(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
 
 def time_steps(descriptors: np.ndarray, performance: np.ndarray, trials: int, rng: np.random.Generator):
     settings = Settings().adaptation
-    gp = mboa.GaussianProcess(
-        mboa.Matern52(settings.length_scale), mboa.MapPrior(descriptors, performance), settings.noise, trials
+    gp = GaussianProcess(
+        Matern52(settings.length_scale), MapPrior(descriptors, performance), settings.noise, trials
     )
     ucb = mboa.UCB(settings.kappa)
     seconds = np.empty(trials)
@@ -68,7 +69,7 @@ def main() -> None:
     _, gp = time_steps(descriptors, performance, args.trials, rng)
     start = time.perf_counter()
     tried = gp.observed
-    mboa.gp_posterior(
+    gp_posterior(
         descriptors,
         performance,
         descriptors[tried],

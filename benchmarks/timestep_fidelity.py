@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from ite.controller import random_gaits
-from ite.map_elites import cell_index
+from ite.maps import cell_index
 from ite.settings import SimulationSettings
 from ite.simulation import make_evaluator
 

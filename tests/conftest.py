@@ -1,10 +1,14 @@
-"""Shared fixtures: the smoke workflow, run once per test session and inspected by many tests."""
+"""Shared fixtures: the smoke workflow and a small map, each made once per test session."""
 
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from helpers import quick
+
+from ite.map_build import build_map
+from ite.maps import LOG_FILE, MAP_FILE
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
@@ -31,3 +35,23 @@ def smoke_run(tmp_path_factory) -> Path:
     report = snakemake(workdir, "--configfile", str(SMOKE), "--report", "results/report.html", check=False)
     assert report.returncode == 0, report.stderr[-4000:]
     return workdir / "results"
+
+
+@pytest.fixture(scope="session")
+def short_map(tmp_path_factory):
+    """A 300-evaluation map of 1 s walks (original fitness, seed 4) and its frame."""
+    out = tmp_path_factory.mktemp("maps") / "original"
+    frame = build_map("original", 300, 4, out, quick(), threads=1, progress=False)
+    return out, frame
+
+
+@pytest.fixture()
+def finished(short_map, tmp_path):
+    """A copy of the short map in a fresh directory, the config it was built with, and its bytes."""
+    out = tmp_path / "map"
+    out.mkdir()
+    for name in (MAP_FILE, LOG_FILE):
+        (out / name).write_bytes((short_map[0] / name).read_bytes())
+    config = tmp_path / "quick.yaml"
+    config.write_text("simulation: {duration: 1.0}\nmap_elites: {batch_size: 32, random_init: 40}\n")
+    return out, config, (out / MAP_FILE).read_bytes()

@@ -12,8 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ite import map_elites as me
+from ite.checkpoint import checkpoint_dir
 from ite.cli import main
+from ite.map_build import build_map
+from ite.maps import LOG_FILE, MAP_FILE
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -22,12 +24,12 @@ ROOT = Path(__file__).resolve().parents[1]
 def maps(tmp_path_factory):
     """A small map with the default settings and one built with another duration."""
     base = tmp_path_factory.mktemp("maps")
-    me.build_map("original", 600, 0, base / "default", progress=False)
+    build_map("original", 600, 0, base / "default", progress=False)
     other = base / "other.yaml"
     other.write_text("simulation: {duration: 1.0}\n")
     from ite.settings import load_settings
 
-    me.build_map("original", 300, 0, base / "short", load_settings(other), progress=False)
+    build_map("original", 300, 0, base / "short", load_settings(other), progress=False)
     return base
 
 
@@ -42,7 +44,7 @@ def write(path: Path, content: str | bytes) -> Path:
 
 def copy_map(source: Path, target: Path) -> Path:
     target.mkdir(parents=True)
-    for name in (me.MAP_FILE, me.LOG_FILE):
+    for name in (MAP_FILE, LOG_FILE):
         (target / name).write_bytes((source / name).read_bytes())
     return target
 
@@ -62,21 +64,21 @@ def params(work: Path, array: np.ndarray, name: str = "gaits.csv") -> str:
 
 def truncated_map(work: Path, maps: Path) -> str:
     out = copy_map(maps / "default", work / "truncated")
-    data = (out / me.MAP_FILE).read_bytes()
-    (out / me.MAP_FILE).write_bytes(data[: len(data) // 2])
+    data = (out / MAP_FILE).read_bytes()
+    (out / MAP_FILE).write_bytes(data[: len(data) // 2])
     return str(out)
 
 
 def flipped_byte_map(work: Path, maps: Path) -> str:
     out = copy_map(maps / "default", work / "flipped")
-    data = bytearray((out / me.MAP_FILE).read_bytes())
+    data = bytearray((out / MAP_FILE).read_bytes())
     data[-10] = ord("7") if data[-10] != ord("7") else ord("3")
-    (out / me.MAP_FILE).write_bytes(bytes(data))
+    (out / MAP_FILE).write_bytes(bytes(data))
     return str(out)
 
 
 def foreign_map(work: Path, maps: Path) -> str:
-    write(work / "foreign" / me.MAP_FILE, "cell,fitness\n1,2\n")
+    write(work / "foreign" / MAP_FILE, "cell,fitness\n1,2\n")
     return str(work / "foreign")
 
 
@@ -323,7 +325,7 @@ def test_bad_input_is_refused_cleanly(case, maps, tmp_path, monkeypatch, capsys)
     assert captured.err.count("\n") == 1 and "Traceback" not in captured.err, captured.err
     assert captured.out == ""
     assert snapshot(tmp_path) == before, case
-    assert not any(me.checkpoint_dir(p).exists() for p in tmp_path.rglob("*") if p.is_dir())
+    assert not any(checkpoint_dir(p).exists() for p in tmp_path.rglob("*") if p.is_dir())
 
 
 def test_the_catalogue_is_documented_case_by_case():

@@ -7,7 +7,8 @@ import pandas as pd
 import pytest
 from matplotlib.figure import Figure
 
-from ite import map_elites as me
+from ite import maps
+from ite.map_build import build_map
 from ite.plots import plot_map, plot_maps
 from ite.settings import MapElitesSettings, Settings, SimulationSettings
 
@@ -15,7 +16,7 @@ from ite.settings import MapElitesSettings, Settings, SimulationSettings
 def synthetic_map(bins: list[tuple[int, ...]], fitness: list[float]) -> pd.DataFrame:
     descriptor = np.array(bins, float) / 4
     params = np.full((len(bins), 36), 0.5)
-    frame = me.map_frame(me.cell_index(descriptor), descriptor, fitness, params)
+    frame = maps.map_frame(maps.cell_index(descriptor), descriptor, fitness, params)
     frame.attrs.update({"fitness": "original", "length_unit": "m"})
     return frame
 
@@ -46,8 +47,8 @@ def test_figure_2_renders_from_a_small_built_map(tmp_path):
         simulation=SimulationSettings(duration=1.0),
         map_elites=MapElitesSettings(batch_size=32, random_init=40),
     )
-    me.build_map("modified", 96, 0, tmp_path / "m", settings, progress=False)
-    frame = me.load_map(tmp_path / "m")
+    build_map("modified", 96, 0, tmp_path / "m", settings, progress=False)
+    frame = maps.load_map(tmp_path / "m")
     fig = plot_map(frame)
     assert isinstance(fig, Figure)
     png = io.BytesIO()

@@ -13,7 +13,9 @@ import numpy as np
 import pytest
 from conftest import ROOT, SMOKE, snakemake
 
-from ite import map_elites as me
+from ite.checkpoint import CHECKPOINT_FILE, checkpoint_dir
+from ite.map_build import build_map
+from ite.maps import LOG_FILE, MAP_FILE
 from ite.settings import load_settings
 
 QUICK_MAP = "simulation: {duration: 1.0}\nmap_elites: {batch_size: 32, random_init: 40}\n"
@@ -33,14 +35,14 @@ def test_build_map_survives_sigkills_at_random_points(tmp_path):
     config.write_text(QUICK_MAP)
     evaluations, every, batch = 1500, 100, 32
     reference = tmp_path / "reference"
-    me.build_map("modified", evaluations, 5, reference, load_settings(config), progress=False)
+    build_map("modified", evaluations, 5, reference, load_settings(config), progress=False)
 
     out = tmp_path / "killed"
     argv = [sys.executable, "-m", "ite.cli", "build-map", "--fitness", "modified"]
     argv += ["--evaluations", str(evaluations), "--seed", "5", "--out", str(out)]
     argv += ["--checkpoint-every", str(every), "--config", str(config)]
-    checkpoint = me.checkpoint_dir(out) / me.CHECKPOINT_FILE
-    live_log = me.checkpoint_dir(out) / me.LOG_FILE
+    checkpoint = checkpoint_dir(out) / CHECKPOINT_FILE
+    live_log = checkpoint_dir(out) / LOG_FILE
     rng = np.random.default_rng(2024)
     redone = []
     for kill in range(3):
@@ -58,15 +60,15 @@ def test_build_map_survives_sigkills_at_random_points(tmp_path):
         with np.load(checkpoint) as saved:
             kept = int(saved["evaluations"])
         redone.append(done - kept)
-        assert not (out / me.MAP_FILE).exists()
+        assert not (out / MAP_FILE).exists()
     finish = subprocess.run(argv, capture_output=True, text=True, timeout=300)
     assert finish.returncode == 0, finish.stderr
     print(f"survived {len(redone)} SIGKILLs; evaluations redone after each: {redone}")
     # A checkpoint follows the first batch end past each multiple of `every`.
     assert all(0 <= r <= every + batch for r in redone), redone
-    assert (out / me.MAP_FILE).read_bytes() == (reference / me.MAP_FILE).read_bytes()
-    assert (out / me.LOG_FILE).read_text().splitlines()[0] == (
-        reference / me.LOG_FILE
+    assert (out / MAP_FILE).read_bytes() == (reference / MAP_FILE).read_bytes()
+    assert (out / LOG_FILE).read_text().splitlines()[0] == (
+        reference / LOG_FILE
     ).read_text().splitlines()[0]
     assert not checkpoint.parent.exists()
 
@@ -95,8 +97,8 @@ def test_killed_workflow_resumes_to_the_same_bytes_on_one_core(smoke_run, tmp_pa
 
     def one_map_done_and_the_other_checkpointed() -> Path | None:
         for done, running in (("original", "modified"), ("modified", "original")):
-            checkpoint = maps / f"{running}.checkpoint" / me.CHECKPOINT_FILE
-            if (maps / done / me.MAP_FILE).exists() and checkpoint.exists():
+            checkpoint = maps / f"{running}.checkpoint" / CHECKPOINT_FILE
+            if (maps / done / MAP_FILE).exists() and checkpoint.exists():
                 return checkpoint
         return None
 
@@ -118,7 +120,7 @@ def test_killed_workflow_resumes_to_the_same_bytes_on_one_core(smoke_run, tmp_pa
     log = (work / "results" / "logs" / "build_map" / f"{running}.log").read_text()
     assert f"resuming from {checkpoint.resolve()} at {resumed_at} evaluations" in log
     for variant in ("original", "modified"):
-        name = Path("maps") / variant / me.MAP_FILE
+        name = Path("maps") / variant / MAP_FILE
         assert (work / "results" / name).read_bytes() == (smoke_run / name).read_bytes(), variant
     for table in ("summary.csv", "baselines.csv", "statistics.csv"):
         assert (work / "results" / table).read_bytes() == (smoke_run / table).read_bytes(), table

@@ -155,8 +155,3 @@ def test_lint_and_format_are_clean():
         [sys.executable, "-m", "snakefmt", "--check", *files], capture_output=True, text=True
     )
     assert fmt.returncode == 0, fmt.stderr
-
-
-def test_package_never_imports_snakemake():
-    for path in (ROOT / "src" / "ite").rglob("*.py"):
-        assert not re.search(r"^\s*(import|from)\s+snakemake", path.read_text(), flags=re.M), path

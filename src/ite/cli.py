@@ -204,7 +204,7 @@ def _run_evaluate(args: argparse.Namespace) -> int:
 
 # --- adapt -------------------------------------------------------------------
 
-#: Methods of ``ite adapt``; kept in step with :data:`ite.mboa.METHODS` (a test checks).
+#: Methods of ``ite adapt``; kept in step with :data:`ite.experiments.METHODS` (a test checks).
 ADAPT_METHODS: tuple[str, ...] = ("mboa", "none", "map-best", "random-map")
 
 
@@ -225,15 +225,16 @@ def _add_adapt(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_adapt(args: argparse.Namespace) -> int:
-    from ite import mboa
+    from ite.experiments import experiment_document
+    from ite.maps import load_elites
 
     settings = _settings(args)
     damage = _check_damage(args.damage)
     try:
-        elites = mboa.load_elites(args.map, settings)
+        elites = load_elites(args.map, settings)
     except (ValueError, OSError, KeyError) as error:
         raise CliError(f"cannot use map {args.map}: {error}") from None
-    document = mboa.experiment_document(elites, damage, args.seed, settings, args.method)
+    document = experiment_document(elites, damage, args.seed, settings, args.method)
     write_output(args.out, json.dumps(document, indent=1, allow_nan=False) + "\n")
     return 0
 
@@ -272,7 +273,8 @@ def _add_build_map(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_build_map(args: argparse.Namespace) -> int:
-    from ite.map_elites import MapError, build_map
+    from ite.map_build import build_map
+    from ite.maps import MapError
 
     settings = _settings(args)
     try:

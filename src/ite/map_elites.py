@@ -2,21 +2,10 @@
 
 The algorithm
 -------------
-The map is a grid over the 6-D duty-factor descriptor (eq 10) with 5 bins
-per leg, centred at 0, 0.25, 0.5, 0.75 and 1: 5^6 = 15,625 cells. A
-descriptor ``d`` falls in the cell
-
-.. math::
-
-    b_i = \\lfloor 4 d_i + 1/2 \\rfloor, \\qquad
-    \\text{cell} = \\sum_{i=1}^{6} b_i \\, 5^{6-i}
-
-(``numpy.ravel_multi_index(b, (5,) * 6)``, leg 1 most significant), i.e. the
-nearest bin centre, ties rounded up. The archive is pyribs'
-:class:`ribs.archives.GridArchive` with ranges [-0.125, 1.125] per leg, which
-places every descriptor in the same cell.
-
-Evaluation ``k`` of the budget (counted from 0) is
+The archive is a grid of 5^6 cells over the duty-factor descriptor (eq 10;
+the cell of a descriptor is :func:`ite.maps.cell_index`), held by pyribs'
+:class:`ribs.archives.GridArchive`. Evaluation ``k`` of the budget (counted
+from 0) is
 
 * ``k = 0``: the tripod gait (:func:`ite.controller.tripod`);
 * ``1 <= k <= random_init``: a controller drawn uniformly on the grid;
@@ -41,127 +30,37 @@ elite exists yet where a mutant is due, a random controller takes its place.
 The batch size, not the thread count, fixes the sequence, so a map is the
 same whatever the threads.
 
-Map file (``DIR/map.csv``)
---------------------------
-UTF-8 text, ``\\n`` line ends::
-
-    # ite-map format 1
-    # sha256 <hex digest of every byte after this line>
-    # {"evaluations": ..., "fitness": ..., ...}     (JSON metadata, one line)
-    cell,d1,d2,d3,d4,d5,d6,fitness,p1,...,pK
-    ...                                            (one row per elite, by cell)
-
-``pandas.read_csv(path, comment="#")`` reads the table on its own;
-:func:`load_map` also checks the checksum and the settings and puts the
-metadata in ``DataFrame.attrs``. Floats are written in their shortest
-round-trip form, so a read gives back the exact values.
+The map's file format lives in :mod:`ite.maps`, checkpoints in
+:mod:`ite.checkpoint`, and the budget loop that builds a map file in
+:mod:`ite.map_build`.
 """
 
 from __future__ import annotations
 
-import fcntl
-import hashlib
-import io
+import importlib
 import json
-import shutil
-import sys
-import tempfile
-import time
-import zipfile
-from collections.abc import Iterable
-from dataclasses import asdict
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
-from ite import __version__
 from ite.controller import GRID, N_LEGS, n_params, random_gaits, tripod
-from ite.files import write_atomic
 from ite.fitness import NAMES
-from ite.robot import model_fingerprint
-from ite.settings import Settings, SimulationSettings
+from ite.maps import MEASURE_RANGES, N_BINS, N_CELLS, MapError, map_frame
+from ite.settings import Settings
 
 if TYPE_CHECKING:
     from ribs.archives import GridArchive
 
     from ite.simulation import Evaluation
 
-N_BINS = 5
-#: Bin centres of each leg's duty factor.
-CENTRES = np.linspace(0.0, 1.0, N_BINS)
-N_CELLS = N_BINS**N_LEGS
-#: GridArchive bounds: bins of width 0.25 centred on :data:`CENTRES`.
-MEASURE_RANGES: tuple[tuple[float, float], ...] = ((-0.125, 1.125),) * N_LEGS
-
 TRIPOD = 0
 RANDOM = 1
 MUTANT = 2
 
-MAP_FILE = "map.csv"
-LOG_FILE = "log.csv"
-CHECKPOINT_FILE = "checkpoint.npz"
-LOCK_FILE = "lock"
-FORMAT_VERSION = 1
-_MAGIC = "# ite-map format "
-
-#: Columns of the per-batch log, in order.
-LOG_COLUMNS: tuple[str, ...] = (
-    "batch",
-    "evaluations",
-    "elites",
-    "coverage",
-    "qd_score",
-    "best_fitness",
-    "evaluations_per_s",
-    "evaluate_s",
-    "batch_s",
-)
-_LOG_INTEGERS = frozenset({"batch", "evaluations", "elites"})
-
 # Its own stream, so that no other draw of the same seed (random gaits of
 # `ite evaluate`, the reality gap) coincides with the map's.
 _MAP_ELITES_STREAM = 0x3E11
-# Lifts exact ties (4 d + 1/2 an integer, possible when the sample count is a
-# multiple of 8) above float error, so they round up as GridArchive does.
-_TIE_EPS = 1e-9
-_SUMMARY_KEYS = ("elites", "coverage", "best_fitness", "qd_score")
-
-
-class MapError(ValueError):
-    """A map, checkpoint or output directory that cannot be used, with the reason."""
-
-
-def cell_index(descriptor: np.ndarray) -> np.ndarray:
-    """Cell of each descriptor.
-
-    ``b_i = floor(4 d_i + 1/2)`` (the nearest of 0, 0.25, ..., 1, ties up) and
-    ``cell = ravel_multi_index(b, (5,) * 6)``, leg 1 most significant.
-
-    Parameters
-    ----------
-    descriptor : array_like
-        Shape ``(..., 6)``, values in [0, 1].
-
-    Returns
-    -------
-    numpy.ndarray
-        Shape ``(...)``, integers in [0, 15625).
-    """
-    d = np.asarray(descriptor, dtype=float)
-    if d.ndim < 1 or d.shape[-1] != N_LEGS:
-        raise ValueError(f"a descriptor has {N_LEGS} values, got an array of shape {d.shape}")
-    if not np.all(np.isfinite(d)) or np.any((d < 0) | (d > 1)):
-        raise ValueError("descriptor values must be finite and within [0, 1]")
-    bins = np.clip(np.floor(d * (N_BINS - 1) + 0.5 + _TIE_EPS).astype(np.intp), 0, N_BINS - 1)
-    return np.ravel_multi_index(tuple(np.moveaxis(bins, -1, 0)), (N_BINS,) * N_LEGS)
-
-
-def cell_bins(cells: np.ndarray) -> np.ndarray:
-    """Per-leg bins (0..4) of each cell, shape ``cells.shape + (6,)``; inverse of :func:`cell_index`."""
-    cells = np.asarray(cells)
-    return np.stack(np.unravel_index(cells, (N_BINS,) * N_LEGS), axis=-1)
 
 
 def batch_origins(start: int, n: int, random_init: int) -> np.ndarray:
@@ -201,6 +100,38 @@ def mutate(rng: np.random.Generator, parents: np.ndarray) -> np.ndarray:
     children = parents.copy()
     children[rows, gene] = GRID[(grid_index + shift) % len(GRID)]
     return children
+
+
+def eligible_for_archive(fitness: np.ndarray, valid: np.ndarray, null_performance: str) -> np.ndarray:
+    """Which controllers may enter the archive.
+
+    Valid ones of finite fitness; with ``null_performance = "zero"`` only
+    those above 0 too, since every cell then starts at performance 0.
+    """
+    eligible = valid & np.isfinite(fitness)
+    if null_performance == "zero":
+        eligible &= fitness > 0.0
+    return eligible
+
+
+def _as_batch(
+    params: np.ndarray, fitness: np.ndarray, descriptor: np.ndarray, valid: np.ndarray, n_params: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    params = np.asarray(params, dtype=float)
+    fitness = np.asarray(fitness, dtype=float)
+    descriptor = np.asarray(descriptor, dtype=float)
+    valid = np.asarray(valid, dtype=bool)
+    n = len(params)
+    if params.shape != (n, n_params) or descriptor.shape != (n, N_LEGS):
+        raise ValueError(
+            f"expected params (n, {n_params}) and descriptors (n, {N_LEGS}), "
+            f"got {params.shape} and {descriptor.shape}"
+        )
+    if fitness.shape != (n,) or valid.shape != (n,):
+        raise ValueError(
+            f"expected {n} fitness values and validity flags, got {fitness.shape} and {valid.shape}"
+        )
+    return params, fitness, descriptor, valid
 
 
 def _make_archive(solution_dim: int, qd_offset: float) -> GridArchive:
@@ -311,10 +242,20 @@ class MapElites:
         if n < 1:
             raise ValueError(f"ask() needs n >= 1, got {n}")
         origins = batch_origins(self._evaluations, n, self._options.random_init)
-        parents = self.elites()["params"]
+        params = self._draw(origins, self.elites()["params"])
+        self._asked = params
+        self._last_origins = origins
+        return params.copy()
+
+    def _draw(self, origins: np.ndarray, parents: np.ndarray) -> np.ndarray:
+        """The controllers of a batch by origin: the tripod, random ones, mutants of ``parents``.
+
+        Mutants wait for an elite: with an empty archive they become random
+        controllers (``origins`` is updated in place).
+        """
         if len(parents) == 0:
             origins[origins == MUTANT] = RANDOM
-        params = np.empty((n, self.n_params))
+        params = np.empty((len(origins), self.n_params))
         params[origins == TRIPOD] = tripod(self.layout)
         random_rows = origins == RANDOM
         params[random_rows] = random_gaits(self._rng, int(random_rows.sum()), self.layout)
@@ -323,9 +264,7 @@ class MapElites:
         if n_mutants:
             chosen = self._rng.integers(0, len(parents), size=n_mutants)
             params[mutant_rows] = mutate(self._rng, parents[chosen])
-        self._asked = params
-        self._last_origins = origins
-        return params.copy()
+        return params
 
     def tell(self, evaluation: Evaluation) -> np.ndarray:
         """Insert the evaluated controllers of the last :meth:`ask`; returns :meth:`insert`'s status."""
@@ -353,23 +292,8 @@ class MapElites:
             to the archive before the call: two newcomers to one empty cell
             both read 2, and only the better (the first of equals) stays.
         """
-        params = np.asarray(params, dtype=float)
-        fitness = np.asarray(fitness, dtype=float)
-        descriptor = np.asarray(descriptor, dtype=float)
-        valid = np.asarray(valid, dtype=bool)
-        n = len(params)
-        if params.shape != (n, self.n_params) or descriptor.shape != (n, N_LEGS):
-            raise ValueError(
-                f"expected params (n, {self.n_params}) and descriptors (n, {N_LEGS}), "
-                f"got {params.shape} and {descriptor.shape}"
-            )
-        if fitness.shape != (n,) or valid.shape != (n,):
-            raise ValueError(
-                f"expected {n} fitness values and validity flags, got {fitness.shape} and {valid.shape}"
-            )
-        eligible = valid & np.isfinite(fitness)
-        if self._options.null_performance == "zero":
-            eligible &= fitness > 0.0
+        params, fitness, descriptor, valid = _as_batch(params, fitness, descriptor, valid, self.n_params)
+        eligible = eligible_for_archive(fitness, valid, self._options.null_performance)
         status = np.full(len(params), -1, np.int32)
         if eligible.any():
             info = self._archive.add(params[eligible], fitness[eligible], descriptor[eligible])
@@ -414,540 +338,35 @@ class MapElites:
         return map_frame(elites["cell"], elites["descriptor"], elites["fitness"], elites["params"])
 
 
-def map_frame(
-    cell: np.ndarray, descriptor: np.ndarray, fitness: np.ndarray, params: np.ndarray
-) -> pd.DataFrame:
-    """A map table from its columns (rows in the given order)."""
-    columns: dict[str, np.ndarray] = {"cell": np.asarray(cell, np.int64)}
-    descriptor = np.asarray(descriptor, float)
-    params = np.asarray(params, float)
-    n = len(columns["cell"])
-    if descriptor.shape != (n, N_LEGS) or params.ndim != 2 or len(params) != n:
-        raise ValueError(
-            f"expected {n} cells, descriptors (n, {N_LEGS}) and params (n, P); "
-            f"got {descriptor.shape} and {params.shape}"
-        )
-    for i in range(N_LEGS):
-        columns[f"d{i + 1}"] = descriptor[:, i]
-    columns["fitness"] = np.asarray(fitness, float)
-    for j in range(params.shape[1]):
-        columns[f"p{j + 1}"] = params[:, j]
-    return pd.DataFrame(columns)
+# Names that lived here before the map format, checkpoints and the build loop
+# got modules of their own; they still import from here, for users and docs.
+_MOVED: dict[str, str] = {
+    **dict.fromkeys(
+        (
+            "CENTRES",
+            "FORMAT_VERSION",
+            "LOG_COLUMNS",
+            "LOG_FILE",
+            "MAP_FILE",
+            "check_compatible",
+            "cell_bins",
+            "cell_index",
+            "is_map_file",
+            "load_map",
+            "map_metadata",
+            "save_map",
+        ),
+        "ite.maps",
+    ),
+    **dict.fromkeys(
+        ("CHECKPOINT_FILE", "LOCK_FILE", "checkpoint_dir", "read_checkpoint", "write_checkpoint"),
+        "ite.checkpoint",
+    ),
+    "build_map": "ite.map_build",
+}
 
 
-def map_metadata(fitness: str, evaluations: int, seed: int, settings: Settings) -> dict[str, Any]:
-    """What a map records of how it was built (its summary is added when it is written).
-
-    Everything that changes the map is here, nothing that does not (threads,
-    checkpoint interval, paths, times), so that equal arguments give equal
-    files.
-    """
-    options = settings.map_elites
-    return {
-        "fitness": fitness,
-        "fitness_weights": {
-            "w_distance": settings.fitness.w_distance,
-            "w_variance": settings.fitness.w_variance,
-        },
-        "length_unit": settings.fitness.length_unit,
-        "evaluations": int(evaluations),
-        "seed": int(seed),
-        "simulation": asdict(settings.simulation),
-        "model_fingerprint": model_fingerprint(),
-        "map_elites": {
-            "batch_size": options.batch_size,
-            "random_init": options.random_init,
-            "null_performance": options.null_performance,
-            "qd_offset": options.qd_offset,
-        },
-        "descriptor": {"bins_per_leg": N_BINS, "centres": CENTRES.tolist(), "cells": N_CELLS},
-        "package_version": __version__,
-    }
-
-
-# --- map files ----------------------------------------------------------------
-
-
-def _map_bytes(frame: pd.DataFrame, metadata: dict[str, Any]) -> tuple[bytes, str]:
-    body = (
-        "# " + json.dumps(metadata, sort_keys=True) + "\n" + frame.to_csv(index=False, lineterminator="\n")
-    ).encode()
-    digest = hashlib.sha256(body).hexdigest()
-    return f"{_MAGIC}{FORMAT_VERSION}\n# sha256 {digest}\n".encode() + body, digest
-
-
-def save_map(frame: pd.DataFrame, path: str | Path) -> str:
-    """Write a map table with its metadata (``frame.attrs``) atomically; returns the checksum.
-
-    The attrs need the keys of :func:`map_metadata`; a ``checksum`` key is
-    ignored and written anew.
-    """
-    metadata = {k: v for k, v in frame.attrs.items() if k != "checksum"}
-    missing = sorted({"fitness", "evaluations", "seed", "simulation", "model_fingerprint"} - set(metadata))
-    if missing:
-        raise MapError(f"map metadata lacks {', '.join(missing)}")
-    data, digest = _map_bytes(frame, metadata)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, data)
-    return digest
-
-
-def _map_path(path: str | Path) -> Path:
-    path = Path(path)
-    return path / MAP_FILE if path.is_dir() else path
-
-
-def is_map_file(path: str | Path) -> bool:
-    """Whether ``path`` starts like a map file (its content is not checked)."""
-    try:
-        with open(path, "rb") as handle:
-            return handle.read(len(_MAGIC)) == _MAGIC.encode()
-    except OSError:
-        return False
-
-
-def load_map(path: str | Path, settings: Settings | SimulationSettings | None = None) -> pd.DataFrame:
-    """Read a map file written by :func:`build_map` or :func:`save_map`.
-
-    Parameters
-    ----------
-    path : str or Path
-        The map file, or the directory holding ``map.csv``.
-    settings : Settings or SimulationSettings, optional
-        When given, a map built with other simulation settings (timestep,
-        duration, controller layout) or another robot model or solver options
-        (the model fingerprint) is refused. Damage and the reality gap are
-        not part of a map.
-
-    Returns
-    -------
-    pandas.DataFrame
-        Columns ``cell`` (int), ``d1``..``d6``, ``fitness``, ``p1``..``pK``,
-        one row per elite in cell order; ``attrs`` holds the metadata (see
-        :func:`map_metadata`) plus ``checksum``, ``elites``, ``coverage``,
-        ``best_fitness`` and ``qd_score``.
-
-    Raises
-    ------
-    MapError
-        The file is missing, not a map, damaged (checksum mismatch or bad
-        content) or built with other simulation settings.
-    """
-    path = _map_path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as error:
-        raise MapError(f"cannot read map file {path}: {error.strerror or error}") from None
-    header, _, rest = raw.partition(b"\n")
-    if not header.startswith(_MAGIC.encode()):
-        raise MapError(
-            f"{path} is not an ite map file (its first line should read '{_MAGIC}{FORMAT_VERSION}')"
-        )
-    version = header[len(_MAGIC) :].decode(errors="replace")
-    if version != str(FORMAT_VERSION):
-        raise MapError(f"map file {path} has format {version!r}; this version reads format {FORMAT_VERSION}")
-    checksum_line, _, body = rest.partition(b"\n")
-    stated = checksum_line.decode(errors="replace").removeprefix("# sha256 ")
-    digest = hashlib.sha256(body).hexdigest()
-    if stated != digest:
-        raise MapError(f"map file {path} is damaged: its checksum does not match its content")
-    try:
-        meta_line, _, table = body.decode().partition("\n")
-        metadata = json.loads(meta_line.removeprefix("# "))
-        frame = pd.read_csv(io.StringIO(table))
-    except (UnicodeDecodeError, json.JSONDecodeError, pd.errors.ParserError, ValueError) as error:
-        raise MapError(f"map file {path} is damaged: {error}") from None
-    _check_frame(frame, metadata, path)
-    if frame.empty:
-        # An empty table reads as text columns; give it the dtypes of a full one.
-        frame = frame.astype({c: (np.int64 if c == "cell" else float) for c in frame.columns})
-    frame.attrs.update(metadata)
-    frame.attrs["checksum"] = digest
-    if settings is not None:
-        check_compatible(frame.attrs, settings, path)
-    return frame
-
-
-def _check_frame(frame: pd.DataFrame, metadata: Any, path: Path) -> None:
-    if not isinstance(metadata, dict) or not isinstance(metadata.get("simulation"), dict):
-        raise MapError(f"map file {path} is damaged: its metadata is not a mapping with simulation settings")
-    try:
-        k = n_params(metadata["simulation"].get("layout"))
-    except ValueError as error:
-        raise MapError(f"map file {path} is damaged: {error}") from None
-    expected = ["cell", *(f"d{i + 1}" for i in range(N_LEGS)), "fitness", *(f"p{j + 1}" for j in range(k))]
-    columns = list(frame.columns)
-    if columns != expected:
-        wrong = next((i for i, (a, b) in enumerate(zip(columns, expected, strict=False)) if a != b), None)
-        detail = (
-            f"column {wrong + 1} is {columns[wrong]!r}, expected {expected[wrong]!r}"
-            if wrong is not None
-            else f"{len(columns)} columns, expected {len(expected)}"
-        )
-        raise MapError(f"map file {path} is damaged: {detail}")
-    if len(frame) and not (
-        np.issubdtype(frame["cell"].dtype, np.integer)
-        and all(np.issubdtype(t, np.number) for t in frame.dtypes)
-    ):
-        raise MapError(f"map file {path} is damaged: non-numeric values or non-integer cells")
-    values = frame.to_numpy(float)
-    if not np.all(np.isfinite(values)):
-        raise MapError(f"map file {path} is damaged: missing or non-finite values")
-    cells = frame["cell"].to_numpy()
-    descriptor = values[:, 1 : 1 + N_LEGS]
-    params = values[:, 2 + N_LEGS :]
-    if np.any((descriptor < 0) | (descriptor > 1)) or np.any((params < 0) | (params > 1)):
-        raise MapError(f"map file {path} is damaged: descriptor or parameters outside [0, 1]")
-    if len(frame) and (not np.all(np.diff(cells) > 0) or not np.array_equal(cells, cell_index(descriptor))):
-        raise MapError(
-            f"map file {path} is damaged: cells are not unique, sorted and those of the descriptors"
-        )
-
-
-def check_compatible(
-    metadata: dict[str, Any], settings: Settings | SimulationSettings, path: str | Path = "map"
-) -> None:
-    """Refuse a map whose simulation settings or robot model differ from ``settings``.
-
-    Raises
-    ------
-    MapError
-        Naming the first setting that differs.
-    """
-    simulation = settings.simulation if isinstance(settings, Settings) else settings
-    built = metadata.get("simulation", {})
-    for name, value in asdict(simulation).items():
-        if built.get(name) != value:
-            raise MapError(
-                f"map {path} was built with simulation.{name} = {built.get(name)!r}, not {value!r}: "
-                "rebuild it, or use the settings it was built with"
-            )
-    if metadata.get("model_fingerprint") != model_fingerprint():
-        raise MapError(
-            f"map {path} was built for another robot model or solver options (model fingerprint differs): "
-            "rebuild it"
-        )
-
-
-# --- checkpoints -----------------------------------------------------------------
-
-
-def checkpoint_dir(out: str | Path) -> Path:
-    """The checkpoint directory of output ``out``: its sibling ``<out>.checkpoint``.
-
-    It lies outside ``out`` so that a workflow deleting a failed job's outputs
-    before the rerun keeps the progress made.
-    """
-    resolved = Path(out).resolve()
-    if not resolved.name:
-        raise MapError(f"output directory {out} has no name to derive a checkpoint directory from")
-    return resolved.with_name(f"{resolved.name}.checkpoint")
-
-
-def _array_digest(arrays: dict[str, np.ndarray]) -> str:
-    digest = hashlib.sha256()
-    for name in sorted(arrays):
-        array = np.ascontiguousarray(arrays[name])
-        digest.update(f"{name}:{array.dtype.str}:{array.shape};".encode())
-        digest.update(array.tobytes())
-    return digest.hexdigest()
-
-
-def write_checkpoint(path: Path, identity: dict[str, Any], state: dict[str, Any], log: np.ndarray) -> None:
-    """Write a checkpoint atomically: the run's identity, its state and log rows, with a checksum."""
-    arrays = {
-        "identity": np.array(json.dumps(identity, sort_keys=True)),
-        "evaluations": np.array(state["evaluations"], np.int64),
-        "cell": state["cell"],
-        "descriptor": state["descriptor"],
-        "fitness": state["fitness"],
-        "params": state["params"],
-        "rng": np.array(state["rng"]),
-        "log": np.asarray(log, float).reshape(-1, len(LOG_COLUMNS)),
-    }
-    buffer = io.BytesIO()
-    np.savez(buffer, checksum=np.array(_array_digest(arrays)), **arrays)
-    write_atomic(path, buffer.getvalue())
-
-
-def read_checkpoint(path: Path, identity: dict[str, Any]) -> tuple[dict[str, Any], np.ndarray]:
-    """State and log rows of a checkpoint made by the run ``identity``.
-
-    Raises
-    ------
-    MapError
-        The file is damaged, or was made by a run with other arguments.
-    """
-    advice = f"delete {path.parent} to start over"
-    try:
-        with np.load(path, allow_pickle=False) as archive:
-            arrays = {name: archive[name] for name in archive.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as error:
-        raise MapError(f"checkpoint {path} is damaged ({error}); {advice}") from None
-    checksum = arrays.pop("checksum", None)
-    expected = {"identity", "evaluations", "cell", "descriptor", "fitness", "params", "rng", "log"}
-    if checksum is None or set(arrays) != expected or str(checksum) != _array_digest(arrays):
-        raise MapError(f"checkpoint {path} is damaged (checksum mismatch); {advice}")
-    stored = json.loads(str(arrays["identity"]))
-    for key in sorted(set(stored) | set(identity)):
-        if stored.get(key) != identity.get(key):
-            raise MapError(
-                f"checkpoint {path} belongs to another run ({key} = {stored.get(key)!r}, not "
-                f"{identity.get(key)!r}); rerun with that run's arguments, or {advice}"
-            )
-    state = {name: arrays[name] for name in ("evaluations", "cell", "descriptor", "fitness", "params", "rng")}
-    return state, arrays["log"]
-
-
-# --- building a map ---------------------------------------------------------------
-
-
-def _format_log_row(row: Iterable[float]) -> str:
-    cells = []
-    for name, value in zip(LOG_COLUMNS, row, strict=True):
-        cells.append(str(int(value)) if name in _LOG_INTEGERS else repr(float(value)))
-    return ",".join(cells) + "\n"
-
-
-def _log_text(rows: np.ndarray) -> str:
-    return ",".join(LOG_COLUMNS) + "\n" + "".join(_format_log_row(row) for row in rows)
-
-
-def _check_entries(directory: Path, allowed: set[str], what: str) -> None:
-    if not directory.exists():
-        return
-    if not directory.is_dir():
-        raise MapError(f"{what} {directory} exists and is not a directory")
-    try:
-        names = sorted(p.name for p in directory.iterdir())
-    except OSError as error:
-        raise MapError(f"cannot list {what} {directory}: {error.strerror or error}") from None
-    temporary = {f".{name}.tmp" for name in allowed}
-    # A directory or link under a map file's name is as foreign as any other file.
-    foreign = [
-        name
-        for name in names
-        if name not in allowed | temporary
-        or (directory / name).is_symlink()
-        or not (directory / name).is_file()
-    ]
-    if foreign:
-        raise MapError(
-            f"{what} {directory} holds files that are not a map's ({', '.join(foreign[:3])}); "
-            "choose a new or empty directory"
-        )
-
-
-def _check_output(out: Path, overwrite: bool) -> None:
-    _check_entries(out, {MAP_FILE, LOG_FILE}, "output directory")
-    existing = out / MAP_FILE
-    if existing.exists():
-        if not is_map_file(existing):
-            raise MapError(f"{existing} is not an ite map; choose a new or empty output directory")
-        if not overwrite:
-            raise MapError(f"{existing} already holds a finished map; pass --overwrite to replace it")
-
-
-def _make_directory(path: Path, created: list[Path]) -> None:
-    missing = []
-    for parent in [path, *path.parents]:
-        if parent.exists():
-            break
-        missing.append(parent)
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=path):
-            pass
-    except OSError as error:
-        raise MapError(f"cannot write to {path}: {error.strerror or error}") from None
-    finally:
-        created.extend(p for p in reversed(missing) if p.exists())
-
-
-def _remove_created(created: list[Path]) -> None:
-    for path in reversed(created):
-        try:
-            path.rmdir()
-        except OSError:
-            pass
-
-
-def build_map(
-    fitness: str,
-    evaluations: int | None,
-    seed: int,
-    out: str | Path,
-    settings: Settings | None = None,
-    threads: int = 1,
-    checkpoint_every: int | None = None,
-    overwrite: bool = False,
-    progress: bool = True,
-) -> pd.DataFrame:
-    """Build a map with MAP-Elites, resuming from a checkpoint when one exists.
-
-    Writes ``out/log.csv`` (one row per batch, :data:`LOG_COLUMNS`) and then
-    ``out/map.csv`` (see the module docstring), both atomically; checkpoints go
-    to :func:`checkpoint_dir` every ``checkpoint_every`` evaluations (at the
-    first batch end at or past each multiple) and are removed once the map is
-    written. Rerunning after a kill resumes from the last checkpoint and gives
-    the same map as an uninterrupted run.
-
-    Parameters
-    ----------
-    fitness : str
-        ``"original"`` or ``"modified"``.
-    evaluations : int or None
-        Budget, the tripod included; None takes ``settings.map_elites.evaluations``.
-    seed : int
-        Seed of the run (>= 0).
-    out : str or Path
-        Output directory: new, empty, or holding only a map's files.
-    settings : Settings, optional
-        Simulation, fitness and MAP-Elites settings.
-    threads : int
-        Simulation threads; the map does not depend on them.
-    checkpoint_every : int, optional
-        Default ``settings.map_elites.checkpoint_every``.
-    overwrite : bool
-        Replace a finished map in ``out``; without it a finished map is refused.
-    progress : bool
-        Show a tqdm bar on stderr.
-
-    Returns
-    -------
-    pandas.DataFrame
-        The map as :func:`load_map` returns it.
-
-    Raises
-    ------
-    MapError
-        Bad arguments, an unusable output or checkpoint directory, a damaged
-        checkpoint or one of another run. Nothing in ``out`` is touched then.
-    """
-    from tqdm import tqdm
-
-    from ite.simulation import make_evaluator
-
-    settings = settings or Settings()
-    options = settings.map_elites
-    evaluations = options.evaluations if evaluations is None else evaluations
-    checkpoint_every = options.checkpoint_every if checkpoint_every is None else checkpoint_every
-    for name, value in (
-        ("evaluations", evaluations),
-        ("threads", threads),
-        ("checkpoint_every", checkpoint_every),
-    ):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-            raise MapError(f"{name} must be a positive integer, got {value!r}")
-    map_elites = MapElites(fitness, seed, settings)
-    identity = map_metadata(fitness, evaluations, seed, settings)
-
-    out = Path(out)
-    ckpt_dir = checkpoint_dir(out)
-    _check_output(out, overwrite)
-    _check_entries(ckpt_dir, {CHECKPOINT_FILE, LOG_FILE, LOCK_FILE}, "checkpoint directory")
-    created: list[Path] = []
-    lock = None
-    try:
-        _make_directory(ckpt_dir, created)
-        # Two runs on one output would overwrite each other's checkpoints; the
-        # kernel drops the lock with the process, even on SIGKILL.
-        lock = open(ckpt_dir / LOCK_FILE, "a")
-        try:
-            fcntl.flock(lock.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            raise MapError(f"another build-map is writing {ckpt_dir}; wait for it to end") from None
-        log = np.zeros((0, len(LOG_COLUMNS)))
-        if (ckpt_dir / CHECKPOINT_FILE).exists():
-            state, log = read_checkpoint(ckpt_dir / CHECKPOINT_FILE, identity)
-            map_elites.restore(state)
-        _make_directory(out, created)
-    except BaseException:
-        if lock is not None:
-            lock.close()
-            if ckpt_dir in created:
-                (ckpt_dir / LOCK_FILE).unlink(missing_ok=True)
-        _remove_created(created)
-        raise
-
-    try:
-        rows = [np.asarray(row, float) for row in log]
-        live_log = ckpt_dir / LOG_FILE
-        write_atomic(live_log, _log_text(np.asarray(rows).reshape(-1, len(LOG_COLUMNS))).encode())
-        resumed = map_elites.evaluations
-        if resumed and progress:
-            tqdm.write(
-                f"resuming from {ckpt_dir / CHECKPOINT_FILE} at {resumed} evaluations", file=sys.stderr
-            )
-        with (
-            make_evaluator(
-                "none", settings.simulation, threads=threads, batch_size=options.batch_size
-            ) as evaluator,
-            tqdm(
-                total=evaluations,
-                initial=resumed,
-                unit="eval",
-                desc=f"map {fitness}",
-                disable=not progress,
-                mininterval=0.5,
-                file=sys.stderr,
-            ) as bar,
-            open(live_log, "a") as log_handle,
-        ):
-            last = time.perf_counter()
-            while map_elites.evaluations < evaluations:
-                before = map_elites.evaluations
-                params = map_elites.ask(min(options.batch_size, evaluations - before))
-                started = time.perf_counter()
-                result = evaluator.evaluate(params)
-                evaluate_s = time.perf_counter() - started
-                map_elites.tell(result)
-                done = map_elites.evaluations
-                summary = map_elites.summary()
-                now = time.perf_counter()
-                # Time spent after this point (checkpoint, log line) counts
-                # towards the next batch, so the batch times add up to the
-                # run's wall time.
-                batch_s, last = now - last, now
-                rows.append(
-                    np.array(
-                        [
-                            len(rows) + 1,
-                            done,
-                            summary["elites"],
-                            summary["coverage"],
-                            summary["qd_score"],
-                            summary["best_fitness"],
-                            (done - before) / batch_s,
-                            evaluate_s,
-                            batch_s,
-                        ]
-                    )
-                )
-                if done < evaluations and done // checkpoint_every > before // checkpoint_every:
-                    write_checkpoint(
-                        ckpt_dir / CHECKPOINT_FILE, identity, map_elites.state(), np.asarray(rows)
-                    )
-                log_handle.write(_format_log_row(rows[-1]))
-                log_handle.flush()
-                bar.set_postfix(
-                    coverage=f"{summary['coverage']:.1%}",
-                    best=f"{summary['best_fitness']:.4g}",
-                    refresh=False,
-                )
-                bar.update(done - before)
-        frame = map_elites.to_frame()
-        frame.attrs.update(identity)
-        frame.attrs.update(map_elites.summary())
-        write_atomic(out / LOG_FILE, _log_text(np.asarray(rows)).encode())
-        frame.attrs["checksum"] = save_map(frame, out / MAP_FILE)
-    except BaseException:
-        # Leaves the checkpoints (and whatever is not empty) for the rerun.
-        _remove_created(created)
-        raise
-    finally:
-        lock.close()
-    # The map is safe on disk: the checkpoint has served its purpose.
-    shutil.rmtree(ckpt_dir, ignore_errors=True)
-    return frame
+def __getattr__(name: str) -> Any:
+    if name in _MOVED:
+        return getattr(importlib.import_module(_MOVED[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,310 +1,40 @@
-"""Adaptation to damage with M-BOA, the map-based Bayesian optimisation (paper eq 1-6 and 11).
+"""Adaptation to damage with M-BOA, the map-based Bayesian optimisation (paper eq 6 and 11).
 
-On the damaged robot, a Gaussian process whose prior mean is the map's
-performance predicts how well each stored elite would walk now; an upper
-confidence bound picks the elite to try next; each trial's measured
+On the damaged robot, the Gaussian process of :mod:`ite.gp` (the map as
+prior mean, eq 1-5) predicts how well each stored elite would walk now; an
+upper confidence bound picks the elite to try next; each trial's measured
 performance updates the process; the loop stops as soon as the best trial is
 close enough to the best prediction (eq 11), or after a trial cap.
 
 The parts are small and separate, in the manner of limbo, and the adaptation
-loop :func:`adapt` composes them:
+loop :func:`adapt` composes them with the kernel, mean function and model of
+:mod:`ite.gp`:
 
-- kernel: :class:`Matern52` (length scale rho, signal variance 1);
-- mean function: :class:`MapPrior`, the map's performance ``P(x)``;
-- model: :class:`GaussianProcess` (eq 1-5), updated one trial at a time
-  through an incremental Cholesky factor; :func:`gp_posterior` is the same
-  posterior computed from scratch;
 - acquisition: :class:`UCB` (eq 6), or :class:`RandomElites` for the
   ``random-map`` baseline;
-- stopping criteria: :class:`RatioStop` (eq 11) and :class:`MaxTrials`.
+- stopping criteria: :class:`RatioStop` (eq 11) and :class:`MaxTrials`;
+- a trial: :class:`Measurement` (what the robot did), :class:`Trial` (which
+  elite, what was predicted), :class:`Adaptation` (the run and its answer).
 
-Methods (:data:`METHODS`): ``mboa``; ``none`` (the tripod gait, no
-adaptation); ``map-best`` (the map's best elite, no learning);
-``random-map`` (uniformly random elites, stopped by the same criteria on a
-Gaussian process that only serves the stop rule).
+The damaged robot, the baselines and the experiment documents live in
+:mod:`ite.experiments`.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import asdict, dataclass, field
-from pathlib import Path
-from typing import TYPE_CHECKING, Any, Protocol
+import importlib
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
-from scipy.linalg import cho_factor, solve_triangular
-from scipy.spatial.distance import cdist
 
-from ite.settings import AdaptationSettings, FitnessSettings
+from ite.gp import GaussianProcess, MapPrior, Matern52
+from ite.maps import ElitesMap
+from ite.settings import AdaptationSettings
 
-if TYPE_CHECKING:
-    import pandas as pd
-
-    from ite.settings import Settings
-    from ite.simulation import Evaluator
-
-METHODS: tuple[str, ...] = ("mboa", "none", "map-best", "random-map")
 #: ``stopped_by`` values: the two criteria, and the single-trial baselines.
 STOP_REASONS: tuple[str, ...] = ("ratio", "max_trials", "single")
-#: Number of behaviour descriptor dimensions (one duty factor per leg).
-N_DESCRIPTOR = 6
-
-# The random-map baseline draws from its own stream of the seed, so that its
-# choice of elites never coincides with the reality-gap draw of that seed.
-RANDOM_MAP_STREAM = 0x4D42
-
-_SQRT5 = math.sqrt(5.0)
-
-
-# --- kernel -------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class Matern52:
-    """Matern 5/2 covariance with signal variance 1.
-
-    ``k(x, x') = (1 + sqrt(5) r / rho + 5 r^2 / (3 rho^2)) exp(-sqrt(5) r / rho)``
-    with ``r = ||x - x'||`` the Euclidean distance between descriptors and
-    ``rho`` the length scale (paper: 0.1). ``k(x, x) = 1``.
-
-    Parameters
-    ----------
-    length_scale : float
-        rho, > 0.
-    """
-
-    length_scale: float = 0.1
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.length_scale) and self.length_scale > 0):
-            raise ValueError(f"kernel length scale must be a finite number > 0, got {self.length_scale!r}")
-
-    def of_distance(self, distance: np.ndarray) -> np.ndarray:
-        """``k`` as a function of the distance ``r`` (any shape)."""
-        scaled = _SQRT5 * np.asarray(distance, dtype=float) / self.length_scale
-        return (1.0 + scaled + scaled * scaled / 3.0) * np.exp(-scaled)
-
-    def __call__(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Covariance matrix ``k(a_i, b_j)``, shape ``(len(a), len(b))``."""
-        a = np.atleast_2d(np.asarray(a, dtype=float))
-        b = np.atleast_2d(np.asarray(b, dtype=float))
-        if a.shape[0] == 0 or b.shape[0] == 0:
-            return np.zeros((a.shape[0], b.shape[0]))
-        # cdist takes the differences before squaring, which keeps small
-        # distances exact where the |a|^2 + |b|^2 - 2ab expansion would not.
-        return self.of_distance(cdist(a, b))
-
-
-# --- mean function --------------------------------------------------------------
-
-
-class MapPrior:
-    """The map as the Gaussian process's prior mean: ``P(x)`` at each elite.
-
-    Parameters
-    ----------
-    descriptors : numpy.ndarray
-        ``(n, d)`` the elites' behaviour descriptors (the points ``x``).
-    performance : numpy.ndarray
-        ``(n,)`` the performance the map stores for each elite.
-    """
-
-    def __init__(self, descriptors: np.ndarray, performance: np.ndarray) -> None:
-        descriptors = np.asarray(descriptors, dtype=float)
-        performance = np.asarray(performance, dtype=float)
-        if descriptors.ndim != 2 or descriptors.shape[0] == 0:
-            raise ValueError(f"the map needs at least one elite as an (n, d) array, got {descriptors.shape}")
-        if performance.shape != (descriptors.shape[0],):
-            raise ValueError(
-                f"the map has {descriptors.shape[0]} descriptors but performance of shape {performance.shape}"
-            )
-        if not (np.all(np.isfinite(descriptors)) and np.all(np.isfinite(performance))):
-            raise ValueError("the map holds NaN or infinite descriptors or performance")
-        self.descriptors = descriptors
-        self.performance = performance
-
-    def __len__(self) -> int:
-        return len(self.performance)
-
-    def __call__(self, index: int | np.ndarray) -> np.ndarray:
-        """Prior mean ``P(x)`` at the elites ``index``."""
-        return self.performance[index]
-
-
-# --- the Gaussian process -----------------------------------------------------
-
-
-def _as_matrix(name: str, array: np.ndarray, columns: int | None = None) -> np.ndarray:
-    array = np.asarray(array, dtype=float)
-    if array.ndim != 2 or (columns is not None and array.shape[1] != columns):
-        wanted = f"(n, {columns})" if columns is not None else "(n, d)"
-        raise ValueError(f"{name} must have shape {wanted}, got {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} holds NaN or infinite values")
-    return array
-
-
-def _as_vector(name: str, array: np.ndarray, length: int) -> np.ndarray:
-    array = np.asarray(array, dtype=float)
-    if array.shape != (length,):
-        raise ValueError(f"{name} must have shape ({length},), got {array.shape}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError(f"{name} holds NaN or infinite values")
-    return array
-
-
-def gp_posterior(
-    X: np.ndarray,
-    prior_mean: np.ndarray,
-    X_obs: np.ndarray,
-    y_obs: np.ndarray,
-    prior_obs: np.ndarray,
-    length_scale: float = 0.1,
-    noise: float = 0.01,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Posterior of the Gaussian process with the map as prior mean (eq 1-5).
-
-    With the Matern 5/2 kernel ``k`` (signal variance 1) and
-    ``K = [k(x_i, x_j)] + sigma_noise^2 I`` (eq 4) over the ``t`` tried points,
-    and ``k(x) = [k(x, x_1) ... k(x, x_t)]^T`` (eq 5):
-
-    - eq 2: ``mu_t(x) = P(x) + k(x)^T K^-1 (P_1:t - P(x_1:t))``
-    - eq 3: ``sigma_t^2(x) = k(x, x) - k(x)^T K^-1 k(x)``
-
-    computed through the Cholesky factor ``K = L L^T``: with
-    ``V = L^-1 [k(x_1) ... k(x_t)]`` and ``a = L^-1 (y - P(x_1:t))``,
-    ``mu = P + V^T a`` and ``sigma^2 = 1 - sum_i V_i^2``.
-
-    Parameters
-    ----------
-    X : numpy.ndarray
-        ``(n, d)`` query points (the map's elites).
-    prior_mean : numpy.ndarray
-        ``(n,)`` the map's performance at ``X``.
-    X_obs : numpy.ndarray
-        ``(t, d)`` tried points; ``t`` may be 0.
-    y_obs : numpy.ndarray
-        ``(t,)`` observed performance.
-    prior_obs : numpy.ndarray
-        ``(t,)`` the map's performance at ``X_obs``.
-    length_scale : float
-        Kernel length scale rho.
-    noise : float
-        Observation noise variance sigma_noise^2, > 0.
-
-    Returns
-    -------
-    mu, sigma : numpy.ndarray
-        ``(n,)`` posterior mean and standard deviation. With ``t = 0``,
-        ``mu = prior_mean`` and ``sigma = 1``.
-    """
-    X = _as_matrix("X", X)
-    d = X.shape[1]
-    prior_mean = _as_vector("prior_mean", prior_mean, len(X))
-    X_obs = _as_matrix("X_obs", np.reshape(X_obs, (-1, d)) if np.size(X_obs) == 0 else X_obs, d)
-    t = len(X_obs)
-    y_obs = _as_vector("y_obs", y_obs, t)
-    prior_obs = _as_vector("prior_obs", prior_obs, t)
-    if not (math.isfinite(noise) and noise > 0):
-        raise ValueError(f"noise must be a finite number > 0, got {noise!r}")
-    kernel = Matern52(length_scale)
-    if t == 0:
-        return prior_mean.copy(), np.ones(len(X))
-    gram = kernel(X_obs, X_obs) + noise * np.eye(t)
-    lower, _ = cho_factor(gram, lower=True)
-    v = solve_triangular(lower, kernel(X_obs, X), lower=True, check_finite=False)
-    a = solve_triangular(lower, y_obs - prior_obs, lower=True, check_finite=False)
-    mu = prior_mean + v.T @ a
-    # Rounding can push 1 - sum V^2 a hair below zero at tried points.
-    sigma = np.sqrt(np.maximum(1.0 - np.einsum("ij,ij->j", v, v), 0.0))
-    return mu, sigma
-
-
-class GaussianProcess:
-    """The Gaussian process of eq 1-5 over the map's elites, updated one trial at a time.
-
-    Holds the posterior mean ``mu`` and variance at every elite, and the rows
-    of ``V = L^-1 [k(x_1) ... k(x_t)]`` where ``L`` is the Cholesky factor of
-    ``K`` (eq 4). A new trial at elite ``j`` with performance ``y`` adds one
-    row to ``L``: ``l = V[:, j]`` (``L^-1`` times the new column of ``K``),
-    pivot ``p = sqrt(k(x_j, x_j) + sigma_noise^2 - l^T l)``; then
-
-    - ``v = (k(x_j, X) - l^T V) / p`` (new row of ``V``),
-    - ``a = (y - P(x_j) - l^T a_1:t) / p`` (new entry of ``L^-1 (y - P)``),
-    - ``mu += a v`` and ``sigma^2 -= v^2``,
-
-    which is exactly eq 2-3 recomputed from scratch (:func:`gp_posterior`),
-    at a cost of O(n t) per trial instead of O(n t^2 + t^3).
-
-    Parameters
-    ----------
-    kernel : Matern52
-    prior : MapPrior
-    noise : float
-        Observation noise variance sigma_noise^2, > 0.
-    capacity : int
-        Trials to allocate room for; more are accepted (the storage grows).
-    """
-
-    def __init__(self, kernel: Matern52, prior: MapPrior, noise: float, capacity: int = 30) -> None:
-        if not (math.isfinite(noise) and noise > 0):
-            raise ValueError(f"noise must be a finite number > 0, got {noise!r}")
-        self.kernel = kernel
-        self.prior = prior
-        self.noise = float(noise)
-        n = len(prior)
-        self._rows = np.empty((max(int(capacity), 1), n))
-        self._residual = np.empty(len(self._rows))
-        self._observed: list[int] = []
-        self._performance: list[float] = []
-        self.mean = prior.performance.copy()
-        self._variance = np.ones(n)
-
-    def __len__(self) -> int:
-        """Number of observations ``t``."""
-        return len(self._observed)
-
-    @property
-    def sigma(self) -> np.ndarray:
-        """Posterior standard deviation at every elite (square root of eq 3)."""
-        return np.sqrt(np.maximum(self._variance, 0.0))
-
-    @property
-    def observed(self) -> np.ndarray:
-        """Indices of the tried elites, in trial order."""
-        return np.array(self._observed, dtype=np.intp)
-
-    @property
-    def observations(self) -> np.ndarray:
-        """Performance observed on each trial, in trial order."""
-        return np.array(self._performance, dtype=float)
-
-    def add(self, index: int, performance: float) -> None:
-        """Update the posterior with the performance observed at elite ``index``."""
-        if not math.isfinite(performance):
-            raise ValueError(f"observed performance must be finite, got {performance!r}")
-        t = len(self)
-        if t == len(self._rows):
-            self._rows = np.concatenate([self._rows, np.empty_like(self._rows)])
-            self._residual = np.concatenate([self._residual, np.empty_like(self._residual)])
-        rows = self._rows[:t]
-        link = rows[:, index]
-        pivot_sq = 1.0 + self.noise - float(link @ link)
-        if not pivot_sq > 0:
-            raise np.linalg.LinAlgError("kernel matrix is not positive definite; raise the noise")
-        pivot = math.sqrt(pivot_sq)
-        descriptors = self.prior.descriptors
-        delta = descriptors - descriptors[index]
-        column = self.kernel.of_distance(np.sqrt(np.einsum("ij,ij->i", delta, delta)))
-        row = (column - link @ rows) / pivot
-        residual = (performance - float(self.prior(index)) - float(link @ self._residual[:t])) / pivot
-        self._rows[t] = row
-        self._residual[t] = residual
-        self.mean += residual * row
-        self._variance -= row * row
-        self._observed.append(int(index))
-        self._performance.append(float(performance))
 
 
 # --- acquisition ------------------------------------------------------------------
@@ -390,7 +120,7 @@ class MaxTrials:
         return len(trials) >= self.max_trials
 
 
-# --- trials on the damaged robot --------------------------------------------------
+# --- trials -------------------------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -421,37 +151,6 @@ class Measurement:
 
 
 Measure = Callable[[np.ndarray], Measurement]
-
-
-class DamagedRobot:
-    """Runs trials on one (damaged, perturbed) robot, scored by the map's fitness.
-
-    Parameters
-    ----------
-    evaluator : ite.simulation.Evaluator
-        The damaged robot's evaluator.
-    fitness : str
-        The map's fitness name (``original`` or ``modified``).
-    fitness_settings : FitnessSettings
-        The map's fitness weights and length unit.
-    """
-
-    def __init__(self, evaluator: Evaluator, fitness: str, fitness_settings: FitnessSettings) -> None:
-        self.evaluator = evaluator
-        self.fitness = fitness
-        self.fitness_settings = fitness_settings
-
-    def __call__(self, params: np.ndarray) -> Measurement:
-        result = self.evaluator.evaluate(np.asarray(params, dtype=float)[None, :])
-        return Measurement(
-            performance=float(result.fitness(self.fitness, self.fitness_settings)[0]),
-            valid=bool(result.valid[0]),
-            descriptor=result.descriptor[0],
-            path=result.path[0],
-            forward_distance=float(result.forward_distance[0]),
-            max_forward=float(result.max_forward[0]),
-            lateral_variance=float(result.lateral_variance[0]),
-        )
 
 
 @dataclass(frozen=True)
@@ -546,131 +245,6 @@ class Adaptation:
         }
 
 
-# --- the map ----------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class ElitesMap:
-    """A behaviour-performance map as plain arrays.
-
-    Attributes
-    ----------
-    cells : numpy.ndarray
-        ``(n,)`` int cell index of each elite.
-    descriptors : numpy.ndarray
-        ``(n, 6)`` each elite's descriptor.
-    performance : numpy.ndarray
-        ``(n,)`` each elite's performance (the prior mean).
-    params : numpy.ndarray
-        ``(n, P)`` each elite's gait parameters.
-    fitness : str
-        Name of the fitness the performance is measured with.
-    fitness_settings : FitnessSettings
-        Its weights and length unit.
-    """
-
-    cells: np.ndarray
-    descriptors: np.ndarray
-    performance: np.ndarray
-    params: np.ndarray
-    fitness: str = "original"
-    fitness_settings: FitnessSettings = field(default_factory=FitnessSettings)
-
-    def __post_init__(self) -> None:
-        from ite.fitness import NAMES
-
-        descriptors = _as_matrix("map descriptors", self.descriptors, N_DESCRIPTOR)
-        n = len(descriptors)
-        if n == 0:
-            raise ValueError("the map holds no elites")
-        performance = _as_vector("map performance", self.performance, n)
-        params = _as_matrix("map parameters", self.params)
-        if len(params) != n:
-            raise ValueError(f"the map has {n} descriptors but {len(params)} parameter rows")
-        if np.any((params < 0) | (params > 1)):
-            raise ValueError("the map holds gait parameters outside [0, 1]")
-        cells = np.asarray(self.cells)
-        if cells.shape != (n,) or not np.issubdtype(cells.dtype, np.integer):
-            raise ValueError(f"map cells must be {n} integers, got {cells.dtype} of shape {cells.shape}")
-        if self.fitness not in NAMES:
-            raise ValueError(f"unknown map fitness {self.fitness!r}; expected one of {', '.join(NAMES)}")
-        object.__setattr__(self, "descriptors", descriptors)
-        object.__setattr__(self, "performance", performance)
-        object.__setattr__(self, "params", params)
-        object.__setattr__(self, "cells", cells.astype(np.int64))
-
-    def __len__(self) -> int:
-        return len(self.performance)
-
-    @classmethod
-    def from_frame(cls, frame: pd.DataFrame, n_params: int | None = None) -> ElitesMap:
-        """The map of :func:`ite.map_elites.load_map`'s DataFrame.
-
-        Reads columns ``cell``, ``d1``..``d6``, ``fitness``, ``p1``..``pK``
-        and the fitness name, weights and length unit from ``frame.attrs``.
-
-        Raises
-        ------
-        ValueError
-            Naming a missing column or metadata item, or a parameter count
-            other than ``n_params``.
-        """
-        descriptor_columns = [f"d{i}" for i in range(1, N_DESCRIPTOR + 1)]
-        missing = [c for c in ("cell", *descriptor_columns, "fitness") if c not in frame.columns]
-        if missing:
-            raise ValueError(f"the map lacks column {missing[0]}")
-        param_columns = []
-        while f"p{len(param_columns) + 1}" in frame.columns:
-            param_columns.append(f"p{len(param_columns) + 1}")
-        if not param_columns:
-            raise ValueError("the map lacks parameter columns p1..pK")
-        if n_params is not None and len(param_columns) != n_params:
-            raise ValueError(f"the map's gaits have {len(param_columns)} parameters, expected {n_params}")
-        name, fitness_settings = map_fitness(frame.attrs)
-        return cls(
-            cells=frame["cell"].to_numpy(),
-            descriptors=frame[descriptor_columns].to_numpy(dtype=float),
-            performance=frame["fitness"].to_numpy(dtype=float),
-            params=frame[param_columns].to_numpy(dtype=float),
-            fitness=name,
-            fitness_settings=fitness_settings,
-        )
-
-
-def map_fitness(attrs: Mapping[str, Any]) -> tuple[str, FitnessSettings]:
-    """The fitness name, weights and length unit a map's metadata records.
-
-    The keys are those :func:`ite.map_elites.map_metadata` writes:
-    ``fitness`` (the name), ``fitness_weights`` (``w_distance``,
-    ``w_variance``) and ``length_unit``.
-
-    Raises
-    ------
-    ValueError
-        When an item is missing or unusable.
-    """
-    name = attrs.get("fitness")
-    if not isinstance(name, str):
-        raise ValueError("the map's metadata does not name its fitness")
-    weights = attrs.get("fitness_weights")
-    if not isinstance(weights, Mapping):
-        raise ValueError("the map's metadata lacks the fitness weights")
-    absent = [key for key in ("w_distance", "w_variance") if key not in weights]
-    if "length_unit" not in attrs:
-        absent.append("length_unit")
-    if absent:
-        raise ValueError(f"the map's metadata lacks the fitness setting {absent[0]}")
-    try:
-        settings = FitnessSettings(
-            w_distance=float(weights["w_distance"]),
-            w_variance=float(weights["w_variance"]),
-            length_unit=str(attrs["length_unit"]),
-        )
-    except (TypeError, ValueError) as error:
-        raise ValueError(f"the map's fitness settings are unusable: {error}") from None
-    return name, settings
-
-
 # --- the adaptation loop --------------------------------------------------------------
 
 
@@ -742,140 +316,28 @@ def adapt(
                 return Adaptation(method=method, trials=tuple(trials), stopped_by=stop.name)
 
 
-def single_trial(
-    params: np.ndarray,
-    measure: Measure,
-    method: str,
-    elites: ElitesMap | None = None,
-    elite: int | None = None,
-) -> Adaptation:
-    """One trial of ``params`` and no learning (the ``none`` and ``map-best`` baselines).
-
-    With an ``elite`` of ``elites``, the trial records its cell, descriptor
-    and the prior's prediction there (``mu = P(x)``, ``sigma = 1``, eq 2-3
-    with t = 0).
-    """
-    measurement = measure(params)
-    if elites is None or elite is None:
-        trial = Trial(1, None, None, None, None, None, measurement)
-    else:
-        trial = Trial(
-            1,
-            elite,
-            int(elites.cells[elite]),
-            elites.descriptors[elite],
-            float(elites.performance[elite]),
-            1.0,
-            measurement,
-        )
-    return Adaptation(method=method, trials=(trial,), stopped_by="single")
+# Names that lived here before the Gaussian process, the map arrays and the
+# experiments got modules of their own; they still import from here.
+_MOVED: dict[str, str] = {
+    "gp_posterior": "ite.gp",
+    **dict.fromkeys(("load_elites", "map_fitness"), "ite.maps"),
+    **dict.fromkeys(
+        (
+            "METHODS",
+            "RANDOM_MAP_STREAM",
+            "DamagedRobot",
+            "experiment_document",
+            "result_document",
+            "run_experiment",
+            "run_method",
+            "single_trial",
+        ),
+        "ite.experiments",
+    ),
+}
 
 
-def run_method(
-    method: str,
-    elites: ElitesMap,
-    measure: Measure,
-    settings: AdaptationSettings | None = None,
-    seed: int = 0,
-    layout: str = "36",
-) -> Adaptation:
-    """Run one of :data:`METHODS` on ``elites`` with trials from ``measure``.
-
-    ``seed`` drives the ``random-map`` draw (its own stream of the seed);
-    ``layout`` is the controller layout of the tripod that ``none`` plays.
-    """
-    settings = settings or AdaptationSettings()
-    if method == "mboa":
-        return adapt(elites, measure, settings, UCB(settings.kappa), method)
-    if method == "random-map":
-        rng = np.random.default_rng([int(seed), RANDOM_MAP_STREAM])
-        return adapt(elites, measure, settings, RandomElites(rng, len(elites)), method)
-    if method == "map-best":
-        # Ties go to the first elite, as UCB's argmax over the prior does.
-        best = int(np.argmax(elites.performance))
-        return single_trial(elites.params[best], measure, method, elites, best)
-    if method == "none":
-        from ite.controller import tripod
-
-        return single_trial(tripod(layout), measure, method)
-    raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
-
-
-def run_experiment(
-    elites: ElitesMap,
-    damage: str,
-    seed: int,
-    settings: Settings,
-    method: str = "mboa",
-) -> Adaptation:
-    """One adaptation experiment on the damaged robot with the seed's reality gap.
-
-    The robot is ``damage`` perturbed by the draw of ``settings.reality_gap``
-    for ``seed``; every trial is scored by the map's own fitness.
-    """
-    from ite.simulation import make_evaluator
-
-    if method not in METHODS:
-        raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
-    with make_evaluator(damage, settings.simulation, settings.reality_gap, seed) as evaluator:
-        robot = DamagedRobot(evaluator, elites.fitness, elites.fitness_settings)
-        return run_method(method, elites, robot, settings.adaptation, seed, settings.simulation.layout)
-
-
-def load_elites(map_path: str | Path, settings: Settings) -> ElitesMap:
-    """The map in ``map_path`` as an :class:`ElitesMap`.
-
-    Raises
-    ------
-    ValueError, OSError, KeyError
-        A missing, damaged or foreign map (built with other simulation
-        settings), or one without fitness metadata.
-    """
-    from ite.controller import n_params
-    from ite.map_elites import load_map
-
-    frame = load_map(map_path, settings)
-    return ElitesMap.from_frame(frame, n_params(settings.simulation.layout))
-
-
-def experiment_document(
-    elites: ElitesMap, damage: str, seed: int, settings: Settings, method: str = "mboa"
-) -> dict[str, Any]:
-    """Run one experiment (:func:`run_experiment`) and return its JSON document."""
-    result = run_experiment(elites, damage, seed, settings, method)
-    return result_document(result, elites, damage, seed, settings)
-
-
-def result_document(
-    result: Adaptation,
-    elites: ElitesMap,
-    damage: str,
-    seed: int,
-    settings: Settings,
-) -> dict[str, Any]:
-    """The JSON document ``ite adapt`` writes.
-
-    Keys: ``method``, ``damage``, ``seed``, ``fitness`` (the map's: ``name``,
-    ``w_distance``, ``w_variance``, ``length_unit``), ``adaptation`` (the
-    hyperparameters used), ``map_size`` (elites in the map),
-    ``map_best_performance``; ``trials``, a list of ``{index, cell,
-    descriptor, measured_descriptor, mu, sigma, performance,
-    forward_distance, lateral_variance, valid}`` (``index`` from 1;
-    ``cell``, ``descriptor``, ``mu`` and ``sigma`` are null for the tripod of
-    ``none``); ``iterations``; ``stopped_by`` (``ratio``, ``max_trials`` or
-    ``single``); ``best_trial``, ``best_cell``, ``best_performance``,
-    ``best_valid``; ``forward_distance``, ``max_forward`` (m) and
-    ``lateral_variance`` (m^2) of the best controller; ``path``, its
-    ``[[x, y], ...]`` in metres every 10 ms. Performance is in the map's
-    fitness and length unit.
-    """
-    return {
-        "method": result.method,
-        "damage": damage,
-        "seed": int(seed),
-        "fitness": {"name": elites.fitness, **asdict(elites.fitness_settings)},
-        "adaptation": asdict(settings.adaptation),
-        "map_size": len(elites),
-        "map_best_performance": float(np.max(elites.performance)),
-        **result.as_dict(),
-    }
+def __getattr__(name: str) -> Any:
+    if name in _MOVED:
+        return getattr(importlib.import_module(_MOVED[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from ite.map_elites import N_BINS, N_CELLS, cell_bins
+from ite.maps import N_BINS, N_CELLS, cell_bins
 
 # --- Figure 2: the behaviour-performance map ----------------------------------------
 
@@ -35,7 +35,7 @@ def _map_image(cells: np.ndarray, values: np.ndarray) -> np.ndarray:
     Parameters
     ----------
     cells : array_like
-        Cell indices (see :func:`ite.map_elites.cell_index`), shape ``(n,)``.
+        Cell indices (see :func:`ite.maps.cell_index`), shape ``(n,)``.
     values : array_like
         Value drawn for each cell, shape ``(n,)``.
 
@@ -126,7 +126,7 @@ def plot_map(
     Parameters
     ----------
     frame : pandas.DataFrame
-        A map as :func:`ite.map_elites.load_map` returns it (columns ``cell``
+        A map as :func:`ite.maps.load_map` returns it (columns ``cell``
         and ``fitness``; ``attrs`` used for labels when present).
     title : str, optional
         Default: the fitness name, elite count and coverage.

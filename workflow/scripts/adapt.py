@@ -4,14 +4,15 @@ import json
 
 from _job import logged
 
-from ite import mboa
+from ite.experiments import experiment_document
+from ite.maps import load_elites
 from ite.settings import Settings
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     settings = Settings.from_mapping(snakemake.params.settings)  # noqa: F821
     wildcards = snakemake.wildcards  # noqa: F821
-    elites = mboa.load_elites(snakemake.input.map, settings)  # noqa: F821
-    document = mboa.experiment_document(
+    elites = load_elites(snakemake.input.map, settings)  # noqa: F821
+    document = experiment_document(
         elites,
         wildcards.damage,
         int(wildcards.seed),

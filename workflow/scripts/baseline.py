@@ -4,16 +4,17 @@ import json
 
 from _job import logged, result_entry
 
-from ite import mboa
+from ite.experiments import experiment_document
+from ite.maps import load_elites
 from ite.settings import Settings
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     settings = Settings.from_mapping(snakemake.params.settings)  # noqa: F821
     method = snakemake.wildcards.method  # noqa: F821
-    elites = mboa.load_elites(snakemake.input.map, settings)  # noqa: F821
+    elites = load_elites(snakemake.input.map, settings)  # noqa: F821
     for path in snakemake.output:  # noqa: F821
         entry = result_entry(path)
-        document = mboa.experiment_document(elites, entry["damage"], entry["seed"], settings, method)
+        document = experiment_document(elites, entry["damage"], entry["seed"], settings, method)
         with open(path, "w") as out:
             json.dump(document, out, indent=1, allow_nan=False)
             out.write("\n")

@@ -27,7 +27,7 @@ def make_figure(name, inputs, params):
         print("MuJoCo rendering" if image is not None else "no GL backend: drawing the geoms")
         return plots.plot_robot(model, image)
     if name == "fig2_map":
-        from ite.map_elites import load_map
+        from ite.maps import load_map
 
         return plots.plot_maps({v: load_map(p) for v, p in zip(params.variants, inputs.maps, strict=True)})
     if name.startswith(("fig3_paths", "fig4_paths")):

@@ -1,0 +1,329 @@
+"""Building a map end to end: the budget loop, its log, checkpoints and output directory.
+
+:func:`build_map` runs :class:`ite.map_elites.MapElites` batch after batch
+on the intact robot until the budget is spent, appends a line to the build
+log after every batch, checkpoints every ``checkpoint_every`` evaluations
+(:mod:`ite.checkpoint`) and resumes from the last checkpoint when rerun
+after a kill, ending with the same map. The output directory holds only a
+map's files (:data:`ite.maps.MAP_FILE`, :data:`ite.maps.LOG_FILE`); the map
+is written last, so a ``map.csv`` is always a finished map.
+"""
+
+from __future__ import annotations
+
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import IO, TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+
+from ite.checkpoint import (
+    CHECKPOINT_ENTRIES,
+    CHECKPOINT_FILE,
+    LOCK_FILE,
+    checkpoint_dir,
+    lock_checkpoints,
+    read_checkpoint,
+    write_checkpoint,
+)
+from ite.files import write_atomic
+from ite.map_elites import MapElites
+from ite.maps import (
+    LOG_COLUMNS,
+    LOG_FILE,
+    MAP_FILE,
+    MapError,
+    format_log_row,
+    is_map_file,
+    log_text,
+    map_metadata,
+    save_map,
+)
+from ite.settings import Settings
+
+if TYPE_CHECKING:
+    from ite.simulation import Evaluator
+
+
+# --- the output and checkpoint directories -------------------------------------------------
+
+
+def check_entries(directory: Path, allowed: set[str] | frozenset[str], what: str) -> None:
+    """Refuse a ``directory`` holding anything but regular files named in ``allowed``.
+
+    Their temporary siblings (``.NAME.tmp``, left by a kill during a write)
+    are allowed too. A missing directory passes.
+    """
+    if not directory.exists():
+        return
+    if not directory.is_dir():
+        raise MapError(f"{what} {directory} exists and is not a directory")
+    try:
+        names = sorted(p.name for p in directory.iterdir())
+    except OSError as error:
+        raise MapError(f"cannot list {what} {directory}: {error.strerror or error}") from None
+    temporary = {f".{name}.tmp" for name in allowed}
+    # A directory or link under a map file's name is as foreign as any other file.
+    foreign = [
+        name
+        for name in names
+        if name not in allowed | temporary
+        or (directory / name).is_symlink()
+        or not (directory / name).is_file()
+    ]
+    if foreign:
+        raise MapError(
+            f"{what} {directory} holds files that are not a map's ({', '.join(foreign[:3])}); "
+            "choose a new or empty directory"
+        )
+
+
+def _check_output(out: Path, overwrite: bool) -> None:
+    check_entries(out, {MAP_FILE, LOG_FILE}, "output directory")
+    existing = out / MAP_FILE
+    if existing.exists():
+        if not is_map_file(existing):
+            raise MapError(f"{existing} is not an ite map; choose a new or empty output directory")
+        if not overwrite:
+            raise MapError(f"{existing} already holds a finished map; pass --overwrite to replace it")
+
+
+def _make_directory(path: Path, created: list[Path]) -> None:
+    missing = []
+    for parent in [path, *path.parents]:
+        if parent.exists():
+            break
+        missing.append(parent)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path):
+            pass
+    except OSError as error:
+        raise MapError(f"cannot write to {path}: {error.strerror or error}") from None
+    finally:
+        created.extend(p for p in reversed(missing) if p.exists())
+
+
+def _remove_created(created: list[Path]) -> None:
+    for path in reversed(created):
+        try:
+            path.rmdir()
+        except OSError:
+            pass
+
+
+def _check_counts(**counts: Any) -> None:
+    for name, value in counts.items():
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise MapError(f"{name} must be a positive integer, got {value!r}")
+
+
+# --- the steps of a build --------------------------------------------------------------------
+
+
+def _open(
+    out: Path, ckpt_dir: Path, identity: dict[str, Any], map_elites: MapElites, created: list[Path]
+) -> tuple[IO[str], np.ndarray]:
+    """Lock the checkpoint directory, resume from its checkpoint if any, make the output directory.
+
+    Returns the held lock and the log rows of the resumed run. On failure
+    nothing is left behind but what existed before.
+    """
+    lock = None
+    try:
+        _make_directory(ckpt_dir, created)
+        lock = lock_checkpoints(ckpt_dir)
+        log = np.zeros((0, len(LOG_COLUMNS)))
+        if (ckpt_dir / CHECKPOINT_FILE).exists():
+            state, log = read_checkpoint(ckpt_dir / CHECKPOINT_FILE, identity)
+            map_elites.restore(state)
+        _make_directory(out, created)
+    except BaseException:
+        if lock is not None:
+            lock.close()
+        if ckpt_dir in created:
+            (ckpt_dir / LOCK_FILE).unlink(missing_ok=True)
+        _remove_created(created)
+        raise
+    return lock, log
+
+
+def _log_row(
+    batch: int, before: int, done: int, summary: dict[str, float], times: tuple[float, float]
+) -> np.ndarray:
+    evaluate_s, batch_s = times
+    return np.array(
+        [
+            batch,
+            done,
+            summary["elites"],
+            summary["coverage"],
+            summary["qd_score"],
+            summary["best_fitness"],
+            (done - before) / batch_s,
+            evaluate_s,
+            batch_s,
+        ]
+    )
+
+
+def _run_batches(
+    map_elites: MapElites,
+    evaluator: Evaluator,
+    evaluations: int,
+    checkpoint_every: int,
+    ckpt_dir: Path,
+    identity: dict[str, Any],
+    rows: list[np.ndarray],
+    progress: bool,
+) -> None:
+    """Ask, evaluate and tell until the budget is spent, logging and checkpointing as it goes."""
+    from tqdm import tqdm
+
+    live_log = ckpt_dir / LOG_FILE
+    write_atomic(live_log, log_text(np.asarray(rows).reshape(-1, len(LOG_COLUMNS))).encode())
+    resumed = map_elites.evaluations
+    if resumed and progress:
+        tqdm.write(f"resuming from {ckpt_dir / CHECKPOINT_FILE} at {resumed} evaluations", file=sys.stderr)
+    batch_size = map_elites.settings.map_elites.batch_size
+    with (
+        tqdm(
+            total=evaluations,
+            initial=resumed,
+            unit="eval",
+            desc=f"map {map_elites.fitness_name}",
+            disable=not progress,
+            mininterval=0.5,
+            file=sys.stderr,
+        ) as bar,
+        open(live_log, "a") as log_handle,
+    ):
+        last = time.perf_counter()
+        while map_elites.evaluations < evaluations:
+            before = map_elites.evaluations
+            params = map_elites.ask(min(batch_size, evaluations - before))
+            started = time.perf_counter()
+            result = evaluator.evaluate(params)
+            evaluate_s = time.perf_counter() - started
+            map_elites.tell(result)
+            done = map_elites.evaluations
+            summary = map_elites.summary()
+            now = time.perf_counter()
+            # Time spent after this point (checkpoint, log line) counts
+            # towards the next batch, so the batch times add up to the run's
+            # wall time.
+            batch_s, last = now - last, now
+            rows.append(_log_row(len(rows) + 1, before, done, summary, (evaluate_s, batch_s)))
+            if done < evaluations and done // checkpoint_every > before // checkpoint_every:
+                write_checkpoint(ckpt_dir / CHECKPOINT_FILE, identity, map_elites.state(), np.asarray(rows))
+            log_handle.write(format_log_row(rows[-1]))
+            log_handle.flush()
+            bar.set_postfix(
+                coverage=f"{summary['coverage']:.1%}", best=f"{summary['best_fitness']:.4g}", refresh=False
+            )
+            bar.update(done - before)
+
+
+def _write_outputs(
+    out: Path, map_elites: MapElites, identity: dict[str, Any], rows: list[np.ndarray]
+) -> pd.DataFrame:
+    """Write the log, then the map (last, so that a ``map.csv`` is always finished)."""
+    frame = map_elites.to_frame()
+    frame.attrs.update(identity)
+    frame.attrs.update(map_elites.summary())
+    write_atomic(out / LOG_FILE, log_text(np.asarray(rows)).encode())
+    frame.attrs["checksum"] = save_map(frame, out / MAP_FILE)
+    return frame
+
+
+def build_map(
+    fitness: str,
+    evaluations: int | None,
+    seed: int,
+    out: str | Path,
+    settings: Settings | None = None,
+    threads: int = 1,
+    checkpoint_every: int | None = None,
+    overwrite: bool = False,
+    progress: bool = True,
+) -> pd.DataFrame:
+    """Build a map with MAP-Elites, resuming from a checkpoint when one exists.
+
+    Writes ``out/log.csv`` (one row per batch, :data:`ite.maps.LOG_COLUMNS`)
+    and then ``out/map.csv`` (see :mod:`ite.maps`), both atomically;
+    checkpoints go to :func:`ite.checkpoint.checkpoint_dir` every
+    ``checkpoint_every`` evaluations (at the first batch end at or past each
+    multiple) and are removed once the map is written. Rerunning after a
+    kill resumes from the last checkpoint and gives the same map as an
+    uninterrupted run.
+
+    Parameters
+    ----------
+    fitness : str
+        ``"original"`` or ``"modified"``.
+    evaluations : int or None
+        Budget, the tripod included; None takes ``settings.map_elites.evaluations``.
+    seed : int
+        Seed of the run (>= 0).
+    out : str or Path
+        Output directory: new, empty, or holding only a map's files.
+    settings : Settings, optional
+        Simulation, fitness and MAP-Elites settings.
+    threads : int
+        Simulation threads; the map does not depend on them.
+    checkpoint_every : int, optional
+        Default ``settings.map_elites.checkpoint_every``.
+    overwrite : bool
+        Replace a finished map in ``out``; without it a finished map is refused.
+    progress : bool
+        Show a tqdm bar on stderr.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The map as :func:`ite.maps.load_map` returns it.
+
+    Raises
+    ------
+    MapError
+        Bad arguments, an unusable output or checkpoint directory, a damaged
+        checkpoint or one of another run. Nothing in ``out`` is touched then.
+    """
+    from ite.simulation import make_evaluator
+
+    settings = settings or Settings()
+    options = settings.map_elites
+    evaluations = options.evaluations if evaluations is None else evaluations
+    checkpoint_every = options.checkpoint_every if checkpoint_every is None else checkpoint_every
+    _check_counts(evaluations=evaluations, threads=threads, checkpoint_every=checkpoint_every)
+    map_elites = MapElites(fitness, seed, settings)
+    identity = map_metadata(fitness, evaluations, seed, settings)
+
+    out = Path(out)
+    ckpt_dir = checkpoint_dir(out)
+    _check_output(out, overwrite)
+    check_entries(ckpt_dir, CHECKPOINT_ENTRIES, "checkpoint directory")
+    created: list[Path] = []
+    lock, log = _open(out, ckpt_dir, identity, map_elites, created)
+    try:
+        rows = [np.asarray(row, float) for row in log]
+        with make_evaluator(
+            "none", settings.simulation, threads=threads, batch_size=options.batch_size
+        ) as evaluator:
+            _run_batches(
+                map_elites, evaluator, evaluations, checkpoint_every, ckpt_dir, identity, rows, progress
+            )
+        frame = _write_outputs(out, map_elites, identity, rows)
+    except BaseException:
+        # Leaves the checkpoints (and whatever is not empty) for the rerun.
+        _remove_created(created)
+        raise
+    finally:
+        lock.close()
+    # The map is safe on disk: the checkpoint has served its purpose.
+    shutil.rmtree(ckpt_dir, ignore_errors=True)
+    return frame

@@ -1,0 +1,498 @@
+"""Behaviour-performance maps as data: cells, the map directory's files, compatibility.
+
+Cells
+-----
+The map is a grid over the 6-D duty-factor descriptor (eq 10) with 5 bins
+per leg, centred at 0, 0.25, 0.5, 0.75 and 1: 5^6 = 15,625 cells. A
+descriptor ``d`` falls in the cell
+
+.. math::
+
+    b_i = \\lfloor 4 d_i + 1/2 \\rfloor, \\qquad
+    \\text{cell} = \\sum_{i=1}^{6} b_i \\, 5^{6-i}
+
+(``numpy.ravel_multi_index(b, (5,) * 6)``, leg 1 most significant), i.e. the
+nearest bin centre, ties rounded up. pyribs' GridArchive with the ranges
+:data:`MEASURE_RANGES` places every descriptor in the same cell.
+
+Map file (``DIR/map.csv``)
+--------------------------
+UTF-8 text, ``\\n`` line ends::
+
+    # ite-map format 1
+    # sha256 <hex digest of every byte after this line>
+    # {"evaluations": ..., "fitness": ..., ...}     (JSON metadata, one line)
+    cell,d1,d2,d3,d4,d5,d6,fitness,p1,...,pK
+    ...                                            (one row per elite, by cell)
+
+``pandas.read_csv(path, comment="#")`` reads the table on its own;
+:func:`load_map` also checks the checksum and the settings and puts the
+metadata in ``DataFrame.attrs``. Floats are written in their shortest
+round-trip form, so a read gives back the exact values.
+
+Build log (``DIR/log.csv``)
+---------------------------
+One row per batch of the build, columns :data:`LOG_COLUMNS`.
+
+For adaptation, :class:`ElitesMap` holds a map as plain arrays with the
+fitness it was built with (:func:`load_elites` reads one from a directory).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+from collections.abc import Iterable, Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ite import __version__
+from ite.arrays import as_matrix, as_vector
+from ite.controller import N_LEGS, n_params
+from ite.files import write_atomic
+from ite.fitness import NAMES
+from ite.robot import model_fingerprint
+from ite.settings import FitnessSettings, Settings, SimulationSettings
+
+N_BINS = 5
+#: Bin centres of each leg's duty factor.
+CENTRES = np.linspace(0.0, 1.0, N_BINS)
+N_CELLS = N_BINS**N_LEGS
+#: GridArchive bounds: bins of width 0.25 centred on :data:`CENTRES`.
+MEASURE_RANGES: tuple[tuple[float, float], ...] = ((-0.125, 1.125),) * N_LEGS
+
+MAP_FILE = "map.csv"
+LOG_FILE = "log.csv"
+FORMAT_VERSION = 1
+_MAGIC = "# ite-map format "
+
+#: Columns of the per-batch log, in order.
+LOG_COLUMNS: tuple[str, ...] = (
+    "batch",
+    "evaluations",
+    "elites",
+    "coverage",
+    "qd_score",
+    "best_fitness",
+    "evaluations_per_s",
+    "evaluate_s",
+    "batch_s",
+)
+_LOG_INTEGERS = frozenset({"batch", "evaluations", "elites"})
+
+# Lifts exact ties (4 d + 1/2 an integer, possible when the sample count is a
+# multiple of 8) above float error, so they round up as GridArchive does.
+_TIE_EPS = 1e-9
+
+
+class MapError(ValueError):
+    """A map, checkpoint or output directory that cannot be used, with the reason."""
+
+
+# --- cells ----------------------------------------------------------------------------
+
+
+def cell_index(descriptor: np.ndarray) -> np.ndarray:
+    """Cell of each descriptor.
+
+    ``b_i = floor(4 d_i + 1/2)`` (the nearest of 0, 0.25, ..., 1, ties up) and
+    ``cell = ravel_multi_index(b, (5,) * 6)``, leg 1 most significant.
+
+    Parameters
+    ----------
+    descriptor : array_like
+        Shape ``(..., 6)``, values in [0, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(...)``, integers in [0, 15625).
+    """
+    d = np.asarray(descriptor, dtype=float)
+    if d.ndim < 1 or d.shape[-1] != N_LEGS:
+        raise ValueError(f"a descriptor has {N_LEGS} values, got an array of shape {d.shape}")
+    if not np.all(np.isfinite(d)) or np.any((d < 0) | (d > 1)):
+        raise ValueError("descriptor values must be finite and within [0, 1]")
+    bins = np.clip(np.floor(d * (N_BINS - 1) + 0.5 + _TIE_EPS).astype(np.intp), 0, N_BINS - 1)
+    return np.ravel_multi_index(tuple(np.moveaxis(bins, -1, 0)), (N_BINS,) * N_LEGS)
+
+
+def cell_bins(cells: np.ndarray) -> np.ndarray:
+    """Per-leg bins (0..4) of each cell, shape ``cells.shape + (6,)``; inverse of :func:`cell_index`."""
+    cells = np.asarray(cells)
+    return np.stack(np.unravel_index(cells, (N_BINS,) * N_LEGS), axis=-1)
+
+
+# --- the table and its metadata ------------------------------------------------------------
+
+
+def map_frame(
+    cell: np.ndarray, descriptor: np.ndarray, fitness: np.ndarray, params: np.ndarray
+) -> pd.DataFrame:
+    """A map table from its columns (rows in the given order)."""
+    columns: dict[str, np.ndarray] = {"cell": np.asarray(cell, np.int64)}
+    descriptor = np.asarray(descriptor, float)
+    params = np.asarray(params, float)
+    n = len(columns["cell"])
+    if descriptor.shape != (n, N_LEGS) or params.ndim != 2 or len(params) != n:
+        raise ValueError(
+            f"expected {n} cells, descriptors (n, {N_LEGS}) and params (n, P); "
+            f"got {descriptor.shape} and {params.shape}"
+        )
+    for i in range(N_LEGS):
+        columns[f"d{i + 1}"] = descriptor[:, i]
+    columns["fitness"] = np.asarray(fitness, float)
+    for j in range(params.shape[1]):
+        columns[f"p{j + 1}"] = params[:, j]
+    return pd.DataFrame(columns)
+
+
+def map_metadata(fitness: str, evaluations: int, seed: int, settings: Settings) -> dict[str, Any]:
+    """What a map records of how it was built (its summary is added when it is written).
+
+    Everything that changes the map is here, nothing that does not (threads,
+    checkpoint interval, paths, times), so that equal arguments give equal
+    files.
+    """
+    options = settings.map_elites
+    return {
+        "fitness": fitness,
+        "fitness_weights": {
+            "w_distance": settings.fitness.w_distance,
+            "w_variance": settings.fitness.w_variance,
+        },
+        "length_unit": settings.fitness.length_unit,
+        "evaluations": int(evaluations),
+        "seed": int(seed),
+        "simulation": asdict(settings.simulation),
+        "model_fingerprint": model_fingerprint(),
+        "map_elites": {
+            "batch_size": options.batch_size,
+            "random_init": options.random_init,
+            "null_performance": options.null_performance,
+            "qd_offset": options.qd_offset,
+        },
+        "descriptor": {"bins_per_leg": N_BINS, "centres": CENTRES.tolist(), "cells": N_CELLS},
+        "package_version": __version__,
+    }
+
+
+# --- the map file -------------------------------------------------------------------------
+
+
+def _map_bytes(frame: pd.DataFrame, metadata: dict[str, Any]) -> tuple[bytes, str]:
+    body = (
+        "# " + json.dumps(metadata, sort_keys=True) + "\n" + frame.to_csv(index=False, lineterminator="\n")
+    ).encode()
+    digest = hashlib.sha256(body).hexdigest()
+    return f"{_MAGIC}{FORMAT_VERSION}\n# sha256 {digest}\n".encode() + body, digest
+
+
+def save_map(frame: pd.DataFrame, path: str | Path) -> str:
+    """Write a map table with its metadata (``frame.attrs``) atomically; returns the checksum.
+
+    The attrs need the keys of :func:`map_metadata`; a ``checksum`` key is
+    ignored and written anew.
+    """
+    metadata = {k: v for k, v in frame.attrs.items() if k != "checksum"}
+    missing = sorted({"fitness", "evaluations", "seed", "simulation", "model_fingerprint"} - set(metadata))
+    if missing:
+        raise MapError(f"map metadata lacks {', '.join(missing)}")
+    data, digest = _map_bytes(frame, metadata)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(path, data)
+    return digest
+
+
+def _map_path(path: str | Path) -> Path:
+    path = Path(path)
+    return path / MAP_FILE if path.is_dir() else path
+
+
+def is_map_file(path: str | Path) -> bool:
+    """Whether ``path`` starts like a map file (its content is not checked)."""
+    try:
+        with open(path, "rb") as handle:
+            return handle.read(len(_MAGIC)) == _MAGIC.encode()
+    except OSError:
+        return False
+
+
+def load_map(path: str | Path, settings: Settings | SimulationSettings | None = None) -> pd.DataFrame:
+    """Read a map file written by :func:`ite.map_build.build_map` or :func:`save_map`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The map file, or the directory holding ``map.csv``.
+    settings : Settings or SimulationSettings, optional
+        When given, a map built with other simulation settings (timestep,
+        duration, controller layout) or another robot model or solver options
+        (the model fingerprint) is refused. Damage and the reality gap are
+        not part of a map.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``cell`` (int), ``d1``..``d6``, ``fitness``, ``p1``..``pK``,
+        one row per elite in cell order; ``attrs`` holds the metadata (see
+        :func:`map_metadata`) plus ``checksum``, ``elites``, ``coverage``,
+        ``best_fitness`` and ``qd_score``.
+
+    Raises
+    ------
+    MapError
+        The file is missing, not a map, damaged (checksum mismatch or bad
+        content) or built with other simulation settings.
+    """
+    path = _map_path(path)
+    try:
+        raw = path.read_bytes()
+    except OSError as error:
+        raise MapError(f"cannot read map file {path}: {error.strerror or error}") from None
+    header, _, rest = raw.partition(b"\n")
+    if not header.startswith(_MAGIC.encode()):
+        raise MapError(
+            f"{path} is not an ite map file (its first line should read '{_MAGIC}{FORMAT_VERSION}')"
+        )
+    version = header[len(_MAGIC) :].decode(errors="replace")
+    if version != str(FORMAT_VERSION):
+        raise MapError(f"map file {path} has format {version!r}; this version reads format {FORMAT_VERSION}")
+    checksum_line, _, body = rest.partition(b"\n")
+    stated = checksum_line.decode(errors="replace").removeprefix("# sha256 ")
+    digest = hashlib.sha256(body).hexdigest()
+    if stated != digest:
+        raise MapError(f"map file {path} is damaged: its checksum does not match its content")
+    try:
+        meta_line, _, table = body.decode().partition("\n")
+        metadata = json.loads(meta_line.removeprefix("# "))
+        frame = pd.read_csv(io.StringIO(table))
+    except (UnicodeDecodeError, json.JSONDecodeError, pd.errors.ParserError, ValueError) as error:
+        raise MapError(f"map file {path} is damaged: {error}") from None
+    _check_frame(frame, metadata, path)
+    if frame.empty:
+        # An empty table reads as text columns; give it the dtypes of a full one.
+        frame = frame.astype({c: (np.int64 if c == "cell" else float) for c in frame.columns})
+    frame.attrs.update(metadata)
+    frame.attrs["checksum"] = digest
+    if settings is not None:
+        check_compatible(frame.attrs, settings, path)
+    return frame
+
+
+def _check_frame(frame: pd.DataFrame, metadata: Any, path: Path) -> None:
+    if not isinstance(metadata, dict) or not isinstance(metadata.get("simulation"), dict):
+        raise MapError(f"map file {path} is damaged: its metadata is not a mapping with simulation settings")
+    try:
+        k = n_params(metadata["simulation"].get("layout"))
+    except ValueError as error:
+        raise MapError(f"map file {path} is damaged: {error}") from None
+    expected = ["cell", *(f"d{i + 1}" for i in range(N_LEGS)), "fitness", *(f"p{j + 1}" for j in range(k))]
+    columns = list(frame.columns)
+    if columns != expected:
+        wrong = next((i for i, (a, b) in enumerate(zip(columns, expected, strict=False)) if a != b), None)
+        detail = (
+            f"column {wrong + 1} is {columns[wrong]!r}, expected {expected[wrong]!r}"
+            if wrong is not None
+            else f"{len(columns)} columns, expected {len(expected)}"
+        )
+        raise MapError(f"map file {path} is damaged: {detail}")
+    if len(frame) and not (
+        np.issubdtype(frame["cell"].dtype, np.integer)
+        and all(np.issubdtype(t, np.number) for t in frame.dtypes)
+    ):
+        raise MapError(f"map file {path} is damaged: non-numeric values or non-integer cells")
+    values = frame.to_numpy(float)
+    if not np.all(np.isfinite(values)):
+        raise MapError(f"map file {path} is damaged: missing or non-finite values")
+    cells = frame["cell"].to_numpy()
+    descriptor = values[:, 1 : 1 + N_LEGS]
+    params = values[:, 2 + N_LEGS :]
+    if np.any((descriptor < 0) | (descriptor > 1)) or np.any((params < 0) | (params > 1)):
+        raise MapError(f"map file {path} is damaged: descriptor or parameters outside [0, 1]")
+    if len(frame) and (not np.all(np.diff(cells) > 0) or not np.array_equal(cells, cell_index(descriptor))):
+        raise MapError(
+            f"map file {path} is damaged: cells are not unique, sorted and those of the descriptors"
+        )
+
+
+def check_compatible(
+    metadata: dict[str, Any], settings: Settings | SimulationSettings, path: str | Path = "map"
+) -> None:
+    """Refuse a map whose simulation settings or robot model differ from ``settings``.
+
+    Raises
+    ------
+    MapError
+        Naming the first setting that differs.
+    """
+    simulation = settings.simulation if isinstance(settings, Settings) else settings
+    built = metadata.get("simulation", {})
+    for name, value in asdict(simulation).items():
+        if built.get(name) != value:
+            raise MapError(
+                f"map {path} was built with simulation.{name} = {built.get(name)!r}, not {value!r}: "
+                "rebuild it, or use the settings it was built with"
+            )
+    if metadata.get("model_fingerprint") != model_fingerprint():
+        raise MapError(
+            f"map {path} was built for another robot model or solver options (model fingerprint differs): "
+            "rebuild it"
+        )
+
+
+# --- the build log ----------------------------------------------------------------------------
+
+
+def format_log_row(row: Iterable[float]) -> str:
+    """One line of ``log.csv`` (counts as integers, the rest in shortest round-trip form)."""
+    cells = []
+    for name, value in zip(LOG_COLUMNS, row, strict=True):
+        cells.append(str(int(value)) if name in _LOG_INTEGERS else repr(float(value)))
+    return ",".join(cells) + "\n"
+
+
+def log_text(rows: np.ndarray) -> str:
+    """The whole ``log.csv``: the header and one line per row of ``rows``."""
+    return ",".join(LOG_COLUMNS) + "\n" + "".join(format_log_row(row) for row in rows)
+
+
+# --- the map as arrays, for adaptation ----------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ElitesMap:
+    """A behaviour-performance map as plain arrays.
+
+    Attributes
+    ----------
+    cells : numpy.ndarray
+        ``(n,)`` int cell index of each elite.
+    descriptors : numpy.ndarray
+        ``(n, 6)`` each elite's descriptor.
+    performance : numpy.ndarray
+        ``(n,)`` each elite's performance (the prior mean).
+    params : numpy.ndarray
+        ``(n, P)`` each elite's gait parameters.
+    fitness : str
+        Name of the fitness the performance is measured with.
+    fitness_settings : FitnessSettings
+        Its weights and length unit.
+    """
+
+    cells: np.ndarray
+    descriptors: np.ndarray
+    performance: np.ndarray
+    params: np.ndarray
+    fitness: str = "original"
+    fitness_settings: FitnessSettings = field(default_factory=FitnessSettings)
+
+    def __post_init__(self) -> None:
+        descriptors = as_matrix("map descriptors", self.descriptors, N_LEGS)
+        n = len(descriptors)
+        if n == 0:
+            raise ValueError("the map holds no elites")
+        performance = as_vector("map performance", self.performance, n)
+        params = as_matrix("map parameters", self.params)
+        if len(params) != n:
+            raise ValueError(f"the map has {n} descriptors but {len(params)} parameter rows")
+        if np.any((params < 0) | (params > 1)):
+            raise ValueError("the map holds gait parameters outside [0, 1]")
+        cells = np.asarray(self.cells)
+        if cells.shape != (n,) or not np.issubdtype(cells.dtype, np.integer):
+            raise ValueError(f"map cells must be {n} integers, got {cells.dtype} of shape {cells.shape}")
+        if self.fitness not in NAMES:
+            raise ValueError(f"unknown map fitness {self.fitness!r}; expected one of {', '.join(NAMES)}")
+        object.__setattr__(self, "descriptors", descriptors)
+        object.__setattr__(self, "performance", performance)
+        object.__setattr__(self, "params", params)
+        object.__setattr__(self, "cells", cells.astype(np.int64))
+
+    def __len__(self) -> int:
+        return len(self.performance)
+
+    @classmethod
+    def from_frame(cls, frame: pd.DataFrame, n_params: int | None = None) -> ElitesMap:
+        """The map of :func:`load_map`'s DataFrame.
+
+        Reads columns ``cell``, ``d1``..``d6``, ``fitness``, ``p1``..``pK``
+        and the fitness name, weights and length unit from ``frame.attrs``.
+
+        Raises
+        ------
+        ValueError
+            Naming a missing column or metadata item, or a parameter count
+            other than ``n_params``.
+        """
+        descriptor_columns = [f"d{i}" for i in range(1, N_LEGS + 1)]
+        missing = [c for c in ("cell", *descriptor_columns, "fitness") if c not in frame.columns]
+        if missing:
+            raise ValueError(f"the map lacks column {missing[0]}")
+        param_columns = []
+        while f"p{len(param_columns) + 1}" in frame.columns:
+            param_columns.append(f"p{len(param_columns) + 1}")
+        if not param_columns:
+            raise ValueError("the map lacks parameter columns p1..pK")
+        if n_params is not None and len(param_columns) != n_params:
+            raise ValueError(f"the map's gaits have {len(param_columns)} parameters, expected {n_params}")
+        name, fitness_settings = map_fitness(frame.attrs)
+        return cls(
+            cells=frame["cell"].to_numpy(),
+            descriptors=frame[descriptor_columns].to_numpy(dtype=float),
+            performance=frame["fitness"].to_numpy(dtype=float),
+            params=frame[param_columns].to_numpy(dtype=float),
+            fitness=name,
+            fitness_settings=fitness_settings,
+        )
+
+
+def map_fitness(attrs: Mapping[str, Any]) -> tuple[str, FitnessSettings]:
+    """The fitness name, weights and length unit a map's metadata records.
+
+    The keys are those :func:`map_metadata` writes: ``fitness`` (the name),
+    ``fitness_weights`` (``w_distance``, ``w_variance``) and ``length_unit``.
+
+    Raises
+    ------
+    ValueError
+        When an item is missing or unusable.
+    """
+    name = attrs.get("fitness")
+    if not isinstance(name, str):
+        raise ValueError("the map's metadata does not name its fitness")
+    weights = attrs.get("fitness_weights")
+    if not isinstance(weights, Mapping):
+        raise ValueError("the map's metadata lacks the fitness weights")
+    absent = [key for key in ("w_distance", "w_variance") if key not in weights]
+    if "length_unit" not in attrs:
+        absent.append("length_unit")
+    if absent:
+        raise ValueError(f"the map's metadata lacks the fitness setting {absent[0]}")
+    try:
+        settings = FitnessSettings(
+            w_distance=float(weights["w_distance"]),
+            w_variance=float(weights["w_variance"]),
+            length_unit=str(attrs["length_unit"]),
+        )
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"the map's fitness settings are unusable: {error}") from None
+    return name, settings
+
+
+def load_elites(map_path: str | Path, settings: Settings) -> ElitesMap:
+    """The map in ``map_path`` as an :class:`ElitesMap`.
+
+    Raises
+    ------
+    ValueError, OSError, KeyError
+        A missing, damaged or foreign map (built with other simulation
+        settings), or one without fitness metadata.
+    """
+    frame = load_map(map_path, settings)
+    return ElitesMap.from_frame(frame, n_params(settings.simulation.layout))

@@ -1,0 +1,138 @@
+"""Helpers shared by the tests of maps, MAP-Elites, checkpoints and adaptation."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ite import mboa
+from ite.cli import main
+from ite.controller import GRID, tripod
+from ite.map_elites import MapElites
+from ite.maps import ElitesMap
+from ite.settings import MapElitesSettings, Settings, SimulationSettings
+from ite.simulation import VALID, Evaluation, make_evaluator
+
+# 1 s walks (100 samples: never a rounding tie) keep every build here short;
+# the rules under test do not depend on the duration.
+SHORT = SimulationSettings(duration=1.0)
+
+
+def quick(**map_elites) -> Settings:
+    options = {"batch_size": 32, "random_init": 40, **map_elites}
+    return Settings(simulation=SHORT, map_elites=MapElitesSettings(**options))
+
+
+def fake_evaluation(descriptor, fitness, valid=None, samples: int = 100) -> Evaluation:
+    """An Evaluation whose descriptor and original fitness (y at the end) are the given ones."""
+    descriptor = np.atleast_2d(descriptor)
+    n = len(descriptor)
+    touching = np.rint(descriptor * samples).astype(int)
+    contacts = np.arange(samples)[None, :, None] < touching[:, None, :]
+    path = np.zeros((n, samples, 2))
+    path[:, -1, 1] = fitness
+    status = np.full(n, VALID, np.int8) if valid is None else np.where(valid, VALID, 1).astype(np.int8)
+    return Evaluation(path=path, contacts=contacts, status=status)
+
+
+def cli(*argv: str) -> int:
+    """`ite build-map` with these arguments; returns its exit status."""
+    return main(["build-map", *argv])
+
+
+def build_args(out, *extra: str, seed: str = "4") -> list[str]:
+    """Arguments of `ite build-map` for a 300-evaluation original map in `out`."""
+    return ["--fitness", "original", "--evaluations", "300", "--seed", seed, "--out", str(out), *extra]
+
+
+def run_fake(m: MapElites, batches: list[int], seed: int = 5):
+    """Ask and tell with made-up results; returns each batch's params, origins and elites before it."""
+    rng = np.random.default_rng(seed)
+    record = []
+    for n in batches:
+        before = m.elites()["params"].copy()
+        params = m.ask(n)
+        record.append((params, m.last_origins, before))
+        m.tell(fake_evaluation(rng.integers(0, 101, (n, 6)) / 100, rng.normal(size=n)))
+    return record
+
+
+def nearest_cell(descriptor: np.ndarray) -> np.ndarray:
+    return np.ravel_multi_index(np.rint(descriptor * 4).astype(int).T, (5,) * 6)
+
+
+def grown_map(fitness: str = "original", evaluations: int = 1500, seed: int = 0) -> ElitesMap:
+    """A small map grown on the intact robot from the tripod by one-parameter mutations.
+
+    Random gaits alone give maps whose elites are far worse than the tripod;
+    mutations of stored elites fill the tripod's neighbourhood, which is what
+    the paper's MAP-Elites does after its random phase.
+    """
+    rng = np.random.default_rng(seed)
+    elites: dict[int, tuple[float, np.ndarray, np.ndarray]] = {}
+    batch = 250
+    with make_evaluator(threads=2) as evaluator:
+        gaits = tripod()[None, :]
+        done = 0
+        while True:
+            result = evaluator.evaluate(gaits)
+            done += len(gaits)
+            score = result.fitness(fitness)
+            cells = nearest_cell(result.descriptor)
+            for i in np.flatnonzero(result.valid):
+                cell = int(cells[i])
+                if cell not in elites or score[i] > elites[cell][0]:
+                    elites[cell] = (float(score[i]), result.descriptor[i], gaits[i])
+            size = min(batch, evaluations - done)
+            if size == 0:
+                break
+            keys = sorted(elites)
+            gaits = np.array([elites[keys[k]][2] for k in rng.integers(len(keys), size=size)])
+            columns = rng.integers(gaits.shape[1], size=size)
+            gaits[np.arange(size), columns] = GRID[rng.integers(len(GRID), size=size)]
+    cells = np.array(sorted(elites))
+    return ElitesMap(
+        cells=cells,
+        descriptors=np.array([elites[c][1] for c in cells]),
+        performance=np.array([elites[c][0] for c in cells]),
+        params=np.array([elites[c][2] for c in cells]),
+        fitness=fitness,
+    )
+
+
+def corner_map(performance: np.ndarray) -> ElitesMap:
+    """Elites on corners of the unit 6-cube: >= 1 apart, so with rho 0.1 their covariance is < 1e-7."""
+    n = len(performance)
+    corners = (np.arange(n)[:, None] >> np.arange(6)[None, :]) & 1
+    return ElitesMap(
+        cells=np.arange(n),
+        descriptors=corners.astype(float),
+        performance=np.asarray(performance, float),
+        params=np.full((n, 36), 0.5),
+    )
+
+
+class Scripted:
+    """A fake robot that returns a scripted performance for each successive trial."""
+
+    def __init__(self, performance: list[float], valid: list[bool] | None = None) -> None:
+        self.performance = list(performance)
+        self.valid = list(valid) if valid is not None else [True] * len(performance)
+        self.calls = 0
+
+    def __call__(self, params: np.ndarray) -> mboa.Measurement:
+        i = self.calls
+        self.calls += 1
+        return mboa.Measurement(
+            performance=float(self.performance[i]),
+            valid=bool(self.valid[i]),
+            descriptor=np.zeros(6),
+            path=np.zeros((500, 2)),
+            forward_distance=0.0,
+            max_forward=0.0,
+            lateral_variance=0.0,
+        )
+
+
+def made_trial(index: int, performance: float, valid: bool = True) -> mboa.Trial:
+    measurement = mboa.Measurement(performance, valid, np.zeros(6), np.zeros((1, 2)), 0.0, 0.0, 0.0)
+    return mboa.Trial(index, 0, 0, np.zeros(6), 0.0, 1.0, measurement)

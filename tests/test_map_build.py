@@ -1,0 +1,101 @@
+"""Building a map (ite.map_build): determinism, the log, and `ite build-map`'s refusals."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from helpers import build_args, cli, quick
+
+from ite import maps
+from ite.checkpoint import checkpoint_dir
+from ite.map_build import build_map
+
+
+def test_same_arguments_give_the_same_bytes_whatever_the_threads(short_map, tmp_path):
+    out, _ = short_map
+    again = tmp_path / "again"
+    build_map("original", 300, 4, again, quick(), threads=2, checkpoint_every=64, progress=False)
+    assert (again / maps.MAP_FILE).read_bytes() == (out / maps.MAP_FILE).read_bytes()
+    other = tmp_path / "other"
+    build_map("original", 300, 5, other, quick(), threads=2, progress=False)
+    assert (other / maps.MAP_FILE).read_bytes() != (out / maps.MAP_FILE).read_bytes()
+
+
+def test_log_has_one_row_per_batch_and_matches_the_map(short_map):
+    out, frame = short_map
+    log = pd.read_csv(out / maps.LOG_FILE)
+    assert tuple(log.columns) == maps.LOG_COLUMNS
+    assert log["evaluations"].tolist() == [*range(32, 300, 32), 300]
+    last = log.iloc[-1]
+    assert last["elites"] == len(frame) and last["coverage"] == len(frame) / 15625
+    assert last["qd_score"] == pytest.approx(np.sum(frame["fitness"] + 1.0))  # qd_offset -1
+    assert last["best_fitness"] == frame["fitness"].max()
+    assert np.all(np.diff(log["elites"]) >= 0) and np.all(log["evaluations_per_s"] > 0)
+    assert np.all(log["evaluate_s"] <= log["batch_s"])
+    assert not checkpoint_dir(out).exists()
+
+
+# --- refusals that leave everything in place ----------------------------------------------
+
+
+def test_a_finished_map_is_kept_unless_overwrite_is_given(finished, capsys):
+    out, config, before = finished
+    assert cli(*build_args(out, "--config", str(config), seed="6")) == 1
+    assert "--overwrite" in capsys.readouterr().err
+    assert (out / maps.MAP_FILE).read_bytes() == before
+    assert cli(*build_args(out, "--config", str(config), "--overwrite", seed="6")) == 0
+    assert "map written" in capsys.readouterr().out
+    assert maps.load_map(out).attrs["seed"] == 6
+
+
+def test_foreign_and_unwritable_outputs_are_refused(tmp_path, capsys):
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("mine")
+    assert cli(*build_args(foreign)) == 1
+    assert "not a map's (notes.txt)" in capsys.readouterr().err
+    assert sorted(p.name for p in foreign.iterdir()) == ["notes.txt"]
+
+    (foreign / "map.csv").write_text("someone else's table\n")
+    (foreign / "notes.txt").unlink()
+    assert cli(*build_args(foreign, "--overwrite")) == 1
+    assert "not an ite map" in capsys.readouterr().err
+    assert (foreign / "map.csv").read_text() == "someone else's table\n"
+
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    assert cli(*build_args(blocker / "sub")) == 1
+    assert "cannot write" in capsys.readouterr().err
+    assert cli(*build_args(blocker)) == 1
+    assert "not a directory" in capsys.readouterr().err
+    assert not checkpoint_dir(blocker).exists()
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        ["--fitness", "fastest"],
+        ["--evaluations", "0"],
+        ["--evaluations", "-5"],
+        ["--threads", "0"],
+        ["--checkpoint-every", "0"],
+        ["--seed", "-1"],
+    ],
+)
+def test_bad_arguments_exit_with_a_one_line_usage_error(tmp_path, capsys, bad):
+    base = dict(zip(build_args(tmp_path / "m")[::2], build_args(tmp_path / "m")[1::2], strict=True))
+    base.update({bad[0]: bad[1]})
+    with pytest.raises(SystemExit) as exit_info:
+        cli(*[x for pair in base.items() for x in pair])
+    assert exit_info.value.code == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    assert not (tmp_path / "m").exists()
+
+
+def test_library_arguments_are_checked_before_anything_is_written(tmp_path):
+    with pytest.raises(maps.MapError, match="unknown fitness"):
+        build_map("fastest", 10, 0, tmp_path / "m", progress=False)
+    with pytest.raises(maps.MapError, match="evaluations"):
+        build_map("original", 0, 0, tmp_path / "m", progress=False)
+    with pytest.raises(maps.MapError, match="seed"):
+        build_map("original", 10, -1, tmp_path / "m", progress=False)
+    assert list(tmp_path.iterdir()) == []
