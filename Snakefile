@@ -11,6 +11,7 @@ include: "workflow/rules/maps.smk"
 include: "workflow/rules/adaptation.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/robustness.smk"
 
 
 rule all:

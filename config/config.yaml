@@ -6,6 +6,10 @@ damages: [leg-1, leg-2, leg-3, leg-4, leg-5, leg-6]
 seeds: 10
 baselines: [none, map-best, random-map]
 map_seed: 0
+map_seeds: 1
+# name -> partial config; when set, the study is the scenarios (see
+# config/robustness.yaml and config/README.md).
+scenarios: {}
 
 simulation:
   timestep: 0.01
@@ -38,6 +42,7 @@ adaptation:
   kappa: 0.05
   noise: 0.01
   fall_performance: 0.0
+  gp_units: metres
 
 statistics:
   alpha: 0.05

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +13,7 @@ from helpers import Scripted, corner_map, grown_map
 
 from ite import cli, experiments, maps
 from ite.maps import ElitesMap
-from ite.settings import AdaptationSettings, Settings
+from ite.settings import AdaptationSettings, FitnessSettings, Settings
 
 TRIAL_KEYS = {
     "index",
@@ -267,3 +268,47 @@ def test_cli_adapt_bad_input(
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1, err
     assert not out.exists() and not (blocker / "out.json").exists()
+
+
+# --- the GP's units ----------------------------------------------------------------------------------
+
+
+def _in_unit(elites: ElitesMap, unit: str) -> ElitesMap:
+    factor = FitnessSettings(length_unit=unit).unit_scale
+    return replace(
+        elites, performance=elites.performance * factor, fitness_settings=FitnessSettings(length_unit=unit)
+    )
+
+
+def test_gp_units_metres_sees_metres_whatever_the_unit() -> None:
+    # Metres: after trials 1 and 2, untried elite 1 (mu 0.9, sigma 1) beats tried
+    # elite 3 (mu 0.9203, sigma 0.0995) by its exploration bonus, 0.05 against 0.005.
+    metres = corner_map(np.array([1.0, 0.9, 0.5, 0.95]))
+    centimetres = _in_unit(metres, "cm")
+    settings = AdaptationSettings(stop_ratio=1.0, max_trials=3)
+    in_m = experiments.run_method("mboa", metres, Scripted([0.2, 0.92, 0.5]), settings)
+    in_cm = experiments.run_method("mboa", centimetres, Scripted([20.0, 92.0, 50.0]), settings)
+    assert [t.elite for t in in_m.trials] == [t.elite for t in in_cm.trials] == [0, 3, 1]
+    for a, b in zip(in_m.trials, in_cm.trials, strict=True):
+        assert b.mu == pytest.approx(100 * a.mu, rel=1e-12) and b.sigma == pytest.approx(
+            100 * a.sigma, rel=1e-12
+        )
+    # In metres both readings are one and the same run.
+    raw_m = experiments.run_method("mboa", metres, Scripted([0.2, 0.92, 0.5]), replace_gp_units(settings))
+    assert raw_m.as_dict() == in_m.as_dict()
+
+
+def test_gp_units_fitness_sees_the_raw_values() -> None:
+    # In centimetres on the raw scale the bonus (0.05) is nothing beside elite 3's
+    # 2 cm lead: UCB tries elite 3 again, as the metre run does not.
+    centimetres = _in_unit(corner_map(np.array([1.0, 0.9, 0.5, 0.95])), "cm")
+    settings = replace_gp_units(AdaptationSettings(stop_ratio=1.0, max_trials=3))
+    raw = experiments.run_method("mboa", centimetres, Scripted([20.0, 92.0, 92.0]), settings)
+    assert [t.elite for t in raw.trials] == [0, 3, 3]
+    assert raw.trials[1].sigma == 1.0  # no scaling: sigma as the process has it
+    assert experiments.gp_scale(settings, centimetres.fitness_settings) == 1.0
+    assert experiments.gp_scale(AdaptationSettings(), centimetres.fitness_settings) == 100.0
+
+
+def replace_gp_units(settings: AdaptationSettings) -> AdaptationSettings:
+    return replace(settings, gp_units="fitness")

@@ -7,6 +7,7 @@ from helpers import build_args, cli, quick
 
 from ite import maps
 from ite.checkpoint import checkpoint_dir
+from ite.cli import main
 from ite.map_build import build_map
 
 
@@ -99,3 +100,55 @@ def test_library_arguments_are_checked_before_anything_is_written(tmp_path):
     with pytest.raises(maps.MapError, match="seed"):
         build_map("original", 10, -1, tmp_path / "m", progress=False)
     assert list(tmp_path.iterdir()) == []
+
+
+# --- maps of the older format --------------------------------------------------------------------
+
+
+def format_1_copy(short_map, directory, edit=None):
+    """The short map rewritten as format 1 (no path measures) in ``directory``; returns its bytes."""
+    out, frame = short_map
+    directory.mkdir()
+    old = frame.drop(columns=list(maps.MEASURE_COLUMNS))
+    if edit is not None:
+        edit(old)
+    metadata = {k: v for k, v in frame.attrs.items() if k != "checksum"}
+    data, _ = maps.map_bytes(old, metadata, version=1)
+    (directory / maps.MAP_FILE).write_bytes(data)
+    (directory / maps.LOG_FILE).write_bytes((out / maps.LOG_FILE).read_bytes())
+    return data
+
+
+def test_an_old_format_map_is_refused_with_the_upgrade_command(short_map, tmp_path):
+    old = tmp_path / "old"
+    format_1_copy(short_map, old)
+    assert maps.map_format(old / maps.MAP_FILE) == 1 and maps.map_format(short_map[0]) == 2
+    with pytest.raises(maps.MapError, match=rf"format 1, older than .* run `ite upgrade-map {old}`"):
+        maps.load_map(old)
+
+
+def test_upgrade_map_re_evaluates_to_the_bytes_of_a_fresh_build(short_map, tmp_path, capsys):
+    old = tmp_path / "old"
+    format_1_copy(short_map, old)
+    log_before = (old / maps.LOG_FILE).stat().st_mtime_ns
+    assert main(["upgrade-map", str(old), "--threads", "2"]) == 0
+    assert "format 1 -> 2" in capsys.readouterr().out
+    assert (old / maps.MAP_FILE).read_bytes() == (short_map[0] / maps.MAP_FILE).read_bytes()
+    assert (old / maps.LOG_FILE).read_bytes() == (short_map[0] / maps.LOG_FILE).read_bytes()
+    assert (old / maps.LOG_FILE).stat().st_mtime_ns >= log_before
+    assert main(["upgrade-map", str(old)]) == 0
+    assert "already has format 2" in capsys.readouterr().out
+
+
+def test_upgrade_map_refuses_a_map_it_cannot_reproduce(short_map, tmp_path, capsys):
+    def nudge(frame):
+        frame.loc[0, "fitness"] += 1e-3
+
+    old = tmp_path / "old"
+    data = format_1_copy(short_map, old, nudge)
+    assert main(["upgrade-map", str(old)]) == 1
+    err = capsys.readouterr().err
+    assert "does not reproduce 1 of" in err and "rebuild the map" in err and err.count("\n") == 1
+    assert (old / maps.MAP_FILE).read_bytes() == data
+    assert main(["upgrade-map", str(tmp_path / "nowhere")]) == 1
+    assert "cannot read map file" in capsys.readouterr().err

@@ -14,6 +14,12 @@ from ite.simulation import make_evaluator
 # --- insertion rules ----------------------------------------------------------------------
 
 
+def offer(m: me.MapElites, params, fitness, descriptor, valid, measures=None) -> np.ndarray:
+    """Insert with all-zero path measures unless given: the rules under test ignore them."""
+    measures = np.zeros((len(params), 3)) if measures is None else measures
+    return m.insert(params, fitness, descriptor, valid, measures)
+
+
 def gaits(n: int, seed: int = 0) -> np.ndarray:
     return random_gaits(np.random.default_rng(seed), n)
 
@@ -28,15 +34,15 @@ def test_insertion_empty_cell_better_worse_equal_and_invalid():
     m = me.MapElites("original", seed=0, settings=quick())
     d = np.full(6, 0.5)
     a, b, c, e, bad = gaits(5)
-    assert m.insert(a[None], [0.2], d[None], [True]).tolist() == [2]  # empty cell: taken
-    assert m.insert(b[None], [0.3], d[None], [True]).tolist() == [1]  # better: replaces
+    assert offer(m, a[None], [0.2], d[None], [True]).tolist() == [2]  # empty cell: taken
+    assert offer(m, b[None], [0.3], d[None], [True]).tolist() == [1]  # better: replaces
     np.testing.assert_array_equal(only_elite(m)[0], b)
-    assert m.insert(c[None], [0.1], d[None], [True]).tolist() == [0]  # worse: rejected
-    assert m.insert(e[None], [0.3], d[None], [True]).tolist() == [0]  # equal: the occupant stays
+    assert offer(m, c[None], [0.1], d[None], [True]).tolist() == [0]  # worse: rejected
+    assert offer(m, e[None], [0.3], d[None], [True]).tolist() == [0]  # equal: the occupant stays
     np.testing.assert_array_equal(only_elite(m)[0], b)
-    assert m.insert(bad[None], [9.0], d[None], [False]).tolist() == [-1]  # invalid: never enters
-    assert m.insert(bad[None], [9.0], np.zeros((1, 6)), [False]).tolist() == [-1]  # not even an empty cell
-    assert m.insert(bad[None], [np.nan], np.zeros((1, 6)), [True]).tolist() == [-1]
+    assert offer(m, bad[None], [9.0], d[None], [False]).tolist() == [-1]  # invalid: never enters
+    assert offer(m, bad[None], [9.0], np.zeros((1, 6)), [False]).tolist() == [-1]  # not even an empty cell
+    assert offer(m, bad[None], [np.nan], np.zeros((1, 6)), [True]).tolist() == [-1]
     assert only_elite(m) == (pytest.approx(b), 0.3)
     assert m.summary()["elites"] == 1
 
@@ -45,17 +51,42 @@ def test_a_batch_inserts_as_if_one_at_a_time_in_order():
     m = me.MapElites("original", seed=0, settings=quick())
     params = gaits(4)
     d = np.tile(np.full(6, 0.25), (4, 1))
-    m.insert(params, [0.1, 0.4, 0.4, 0.2], d, np.ones(4, bool))
+    offer(m, params, [0.1, 0.4, 0.4, 0.2], d, np.ones(4, bool))
     best, fitness = only_elite(m)
     np.testing.assert_array_equal(best, params[1])  # the best; the first of two equals
     assert fitness == 0.4
+
+
+def test_the_path_measures_ride_with_their_elite():
+    m = me.MapElites("original", seed=0, settings=quick())
+    d = np.tile(np.full(6, 0.5), (3, 1))
+    measures = np.array([[0.1, 0.2, 0.003], [0.4, 0.5, 0.006], [0.7, 0.8, 0.009]])
+    offer(m, gaits(3), [0.1, 0.4, 0.2], d, np.ones(3, bool), measures)
+    np.testing.assert_array_equal(m.elites()["measures"], measures[[1]])
+    frame = m.to_frame()
+    assert frame[["forward_distance", "max_forward", "lateral_variance"]].values.tolist() == [
+        [0.4, 0.5, 0.006]
+    ]
+    with pytest.raises(ValueError, match="3 measures"):
+        m.insert(gaits(1), [0.1], d[:1], [True], np.zeros((1, 2)))
+
+
+def test_tell_records_the_measures_of_each_path():
+    m = me.MapElites("original", seed=0, settings=quick(random_init=2))
+    m.ask(2)
+    result = fake_evaluation(np.array([[0.0] * 6, [1.0] * 6]), [0.3, 0.5])
+    result.path[:, 10, 0] = [0.2, -0.1]  # some sideways drift in one sample of 100
+    m.tell(result)
+    np.testing.assert_array_equal(m.elites()["measures"][:, 0], [0.3, 0.5])
+    np.testing.assert_allclose(m.elites()["measures"][:, 2], [0.04 / 100, 0.01 / 100])
+    np.testing.assert_array_equal(me.path_measures(result), m.elites()["measures"])
 
 
 def test_null_performance_zero_keeps_non_positive_fitness_out():
     d = np.vstack([np.zeros(6), np.ones(6), np.full(6, 0.5)])
     for reading, expected in (("empty", [2, 2, 2]), ("zero", [-1, -1, 2])):
         m = me.MapElites("original", seed=0, settings=quick(null_performance=reading))
-        assert m.insert(gaits(3), [-0.1, 0.0, 0.1], d, np.ones(3, bool)).tolist() == expected
+        assert offer(m, gaits(3), [-0.1, 0.0, 0.1], d, np.ones(3, bool)).tolist() == expected
 
 
 def test_tell_uses_validity_descriptor_and_the_named_fitness():

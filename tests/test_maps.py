@@ -52,8 +52,15 @@ def test_map_file_reads_back_exactly_with_its_metadata(short_map):
     out, built = short_map
     frame = maps.load_map(out, quick())
     assert list(frame.columns) == ["cell", *(f"d{i}" for i in range(1, 7)), "fitness"] + [
-        f"p{j}" for j in range(1, 37)
-    ]
+        "forward_distance",
+        "max_forward",
+        "lateral_variance",
+    ] + [f"p{j}" for j in range(1, 37)]
+    # The original fitness is the forward distance: the measures are the map's own.
+    assert frame["fitness"].tolist() == frame["forward_distance"].tolist()
+    assert (frame["max_forward"] >= frame["forward_distance"]).all() and (
+        frame["lateral_variance"] >= 0
+    ).all()
     assert frame["cell"].dtype == np.int64 and frame["cell"].is_monotonic_increasing
     pd.testing.assert_frame_equal(frame, built)
     attrs = frame.attrs
@@ -95,7 +102,7 @@ def test_an_empty_map_keeps_its_columns_and_dtypes(tmp_path):
     frame.attrs.update({**maps.map_metadata("original", 1, 0, quick()), **m.summary()})
     maps.save_map(frame, tmp_path / "map.csv")
     back = maps.load_map(tmp_path, quick())
-    assert back.shape == (0, 44) and back["cell"].dtype == np.int64 and back["fitness"].dtype == float
+    assert back.shape == (0, 47) and back["cell"].dtype == np.int64 and back["fitness"].dtype == float
 
 
 def test_a_file_that_is_no_map_is_refused(tmp_path):

@@ -16,7 +16,9 @@ from ite.settings import MapElitesSettings, Settings, SimulationSettings
 def synthetic_map(bins: list[tuple[int, ...]], fitness: list[float]) -> pd.DataFrame:
     descriptor = np.array(bins, float) / 4
     params = np.full((len(bins), 36), 0.5)
-    frame = maps.map_frame(maps.cell_index(descriptor), descriptor, fitness, params)
+    frame = maps.map_frame(
+        maps.cell_index(descriptor), descriptor, fitness, np.zeros((len(fitness), 3)), params
+    )
     frame.attrs.update({"fitness": "original", "length_unit": "m"})
     return frame
 

@@ -67,9 +67,7 @@ def test_build_map_survives_sigkills_at_random_points(tmp_path):
     # A checkpoint follows the first batch end past each multiple of `every`.
     assert all(0 <= r <= every + batch for r in redone), redone
     assert (out / MAP_FILE).read_bytes() == (reference / MAP_FILE).read_bytes()
-    assert (out / LOG_FILE).read_text().splitlines()[0] == (
-        reference / LOG_FILE
-    ).read_text().splitlines()[0]
+    assert (out / LOG_FILE).read_text().splitlines()[0] == (reference / LOG_FILE).read_text().splitlines()[0]
     assert not checkpoint.parent.exists()
 
 

@@ -108,12 +108,13 @@ def job_counts(output: str) -> dict[str, int]:
     return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, flags=re.M)}
 
 
-def test_paper_config_dry_run_has_2_maps_and_120_adaptations(tmp_path):
+def test_paper_config_dry_run_has_2_maps_and_a_job_per_variant_and_method(tmp_path):
     result = snakemake(tmp_path, "-n", "--cores", "2")
     counts = job_counts(result.stdout)
     assert counts["build_map"] == 2
-    assert counts["adapt"] == 120
+    assert counts["adapt"] == 2  # each runs 6 damages x 10 seeds
     assert counts["baseline"] == 6
+    assert "robustness" not in counts
 
 
 def test_workflow_profile_sets_the_cores(tmp_path):
@@ -125,7 +126,20 @@ def test_workflow_profile_sets_the_cores(tmp_path):
 
 def test_quick_config_layers_on_the_main_one(tmp_path):
     result = snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(ROOT / "config" / "quick.yaml"))
-    assert job_counts(result.stdout)["adapt"] == 2 * 6 * 5
+    counts = job_counts(result.stdout)
+    assert (counts["build_map"], counts["adapt"], counts["baseline"]) == (2, 2, 6)
+
+
+def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
+    config = ROOT / "config" / "robustness.yaml"
+    counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(config)).stdout)
+    # 5 replicates of: 2 paper maps, 2 in cm, 2 in mm, 1 modified with other weights.
+    assert counts["build_map"] == 35
+    assert counts["adapt"] == 9 * 2 * 5 and counts["baseline"] == 9 * 2 * 5 * 3
+    assert counts["statistics"] == 9 and counts["robustness"] == 1
+    quick = ROOT / "config" / "robustness-quick.yaml"
+    counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(quick)).stdout)
+    assert counts["build_map"] == 7 * 3 and counts["adapt"] == 9 * 2 * 3
 
 
 @pytest.mark.parametrize(
@@ -136,6 +150,15 @@ def test_quick_config_layers_on_the_main_one(tmp_path):
         ("seeds: three\n", "seeds"),
         ("damages: [leg-9]\n", "leg-9"),
         ("figures:\n  paths: [leg-2, leg-5]\ndamages: [leg-1, leg-2]\n", "figures.paths"),
+        ("map_seeds: 0\n", "map_seeds"),
+        ("adaptation:\n  gp_units: furlongs\n", "gp_units"),
+        ("scenarios:\n  Paper: {}\n", "Paper"),
+        ("scenarios:\n  a: {}\n  a: {seeds: 2}\n", "key 'a' appears twice"),
+        ("scenarios:\n  a:\n    variants: [original]\n", "scenario 'a'"),
+        ("scenarios:\n  a:\n    adaptation: {kapa: 1}\n", "kapa"),
+        ("scenarios:\n  a:\n    statistics: {alpha: 0.1}\n", "statistics"),
+        ("scenarios:\n  a:\n    simulation: {timestep: 0.003}\n", "scenario 'a': simulation.timestep"),
+        ("scenarios:\n  a:\n    damages: [wing-2]\n", "wing-2"),
     ],
 )
 def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, text, message):
@@ -145,6 +168,16 @@ def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, text, message)
     assert result.returncode != 0
     assert message in result.stdout + result.stderr
     assert not (tmp_path / "results").exists()
+
+
+def test_an_old_format_map_stops_the_workflow_with_the_upgrade_command(tmp_path):
+    old = tmp_path / "results" / "maps" / "original"
+    old.mkdir(parents=True)
+    (old / "map.csv").write_text("# ite-map format 1\n# sha256 0\n")
+    result = snakemake(tmp_path, "-n", "--cores", "1", check=False)
+    assert result.returncode != 0
+    assert "ite upgrade-map results/maps/original" in result.stdout + result.stderr
+    assert sorted(p.name for p in old.iterdir()) == ["map.csv"]
 
 
 def test_lint_and_format_are_clean():

@@ -1,12 +1,15 @@
 """Tables and the verdict: from adaptation results to the paper's claims.
 
-``summary``  one row per variant x damage x seed (from the adaptation JSON files);
+``summary``  one row per variant x map seed x damage x seed (from the
+adaptation JSON files);
 ``statistics``  per damage (and ``all``) x metric, original against modified:
-means, standard deviations, the ratio original / modified with a paired
-bootstrap 95 % interval, and two tests (Mann-Whitney U, unpaired; Wilcoxon
-signed-rank, paired by seed, since a seed is the same perturbed robot for
-both variants);
-``verdict``  each claim of the paper in its own words beside what was measured.
+means, standard deviations, the ratio original / modified with a two-level
+bootstrap 95 % interval (map seeds, then experiments within each), and two
+tests (Mann-Whitney U, unpaired; Wilcoxon signed-rank, paired by map seed,
+damage and seed, since a seed is the same perturbed robot for both variants
+and a map seed the same MAP-Elites run);
+``verdict``  each claim of the paper in its own words beside what was measured,
+judged by :func:`agrees`, the one rule this study and the robustness study use.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ from scipy import stats as scipy_stats
 
 SUMMARY_COLUMNS: tuple[str, ...] = (
     "variant",
+    "map_seed",
     "damage",
     "seed",
     "iterations",
@@ -47,6 +51,8 @@ STATISTICS_COLUMNS: tuple[str, ...] = (
     "p_wilcoxon",
 )
 ALL = "all"
+#: What pairs an original experiment with a modified one.
+PAIRING: tuple[str, ...] = ("map_seed", "damage", "seed")
 
 
 def read_result(path: str | Path) -> dict:
@@ -71,25 +77,42 @@ _RESULT_KEYS: dict[str, str] = {
 }
 
 
-def summary_row(result: dict, variant: str, damage: str, seed: int) -> dict:
-    """The summary columns of one result."""
-    missing = [key for key in _RESULT_KEYS.values() if key not in result]
+def summary_row(result: dict) -> dict:
+    """The summary columns of one result; variant, map seed, damage and seed come from the result itself."""
+    missing = [
+        key for key in ("fitness", "map_seed", "damage", "seed", *_RESULT_KEYS.values()) if key not in result
+    ]
     if missing:
-        raise ValueError(f"adaptation result for {variant}/{damage}/seed {seed} lacks {', '.join(missing)}")
-    row = {"variant": variant, "damage": damage, "seed": int(seed)}
+        raise ValueError(f"adaptation result lacks {', '.join(missing)}")
+    row = {
+        "variant": result["fitness"]["name"],
+        "map_seed": result["map_seed"],
+        "damage": result["damage"],
+        "seed": int(result["seed"]),
+    }
     row.update({column: result[key] for column, key in _RESULT_KEYS.items()})
     return row
 
 
-def summary_table(entries: Iterable[tuple[str, str, int, str | Path]]) -> pd.DataFrame:
-    """The summary table from ``(variant, damage, seed, json_path)`` entries.
+def summary_table(paths: Iterable[str | Path]) -> pd.DataFrame:
+    """The summary table of the adaptation results in ``paths`` (:func:`summary_frame`)."""
+    rows = []
+    for path in paths:
+        try:
+            rows.append(summary_row(read_result(path)))
+        except ValueError as error:
+            raise ValueError(f"{path}: {error}") from None
+    return summary_frame(rows)
 
-    Rows are sorted by variant, damage and seed so that the table's bytes do
-    not depend on the order the files were listed in.
+
+def summary_frame(rows: Iterable[dict]) -> pd.DataFrame:
+    """Summary rows as a table, sorted by variant, map seed, damage and seed.
+
+    The sort makes the table's bytes independent of the order the results
+    were listed in.
     """
-    rows = [summary_row(read_result(path), v, d, s) for v, d, s, path in entries]
-    table = pd.DataFrame(rows, columns=list(SUMMARY_COLUMNS))
-    return table.sort_values(["variant", "damage", "seed"], kind="stable").reset_index(drop=True)
+    table = pd.DataFrame(list(rows), columns=list(SUMMARY_COLUMNS))
+    return table.sort_values(["variant", *PAIRING], kind="stable").reset_index(drop=True)
 
 
 def _ratio(original: np.ndarray, modified: np.ndarray) -> float:
@@ -97,6 +120,16 @@ def _ratio(original: np.ndarray, modified: np.ndarray) -> float:
     if denominator == 0:
         return math.nan
     return float(np.mean(original)) / denominator
+
+
+def _percentile_interval(numerator: np.ndarray, denominator: np.ndarray) -> tuple[float, float]:
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = numerator / denominator
+    ratios = ratios[np.isfinite(ratios)]
+    if len(ratios) == 0:
+        return math.nan, math.nan
+    low, high = np.percentile(ratios, [2.5, 97.5])
+    return float(low), float(high)
 
 
 def paired_bootstrap_ratio(
@@ -111,15 +144,91 @@ def paired_bootstrap_ratio(
     if n == 0:
         return math.nan, math.nan
     index = rng.integers(0, n, size=(resamples, n))
-    numerator = original[index].mean(axis=1)
-    denominator = modified[index].mean(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratios = numerator / denominator
-    ratios = ratios[np.isfinite(ratios)]
-    if len(ratios) == 0:
+    return _percentile_interval(original[index].mean(axis=1), modified[index].mean(axis=1))
+
+
+def two_level_bootstrap_ratio(
+    original: np.ndarray,
+    modified: np.ndarray,
+    replicate: np.ndarray,
+    rng: np.random.Generator,
+    resamples: int = 10_000,
+) -> tuple[float, float]:
+    """95 % percentile interval of mean(original) / mean(modified), resampling maps, then pairs.
+
+    Each resample draws R replicates (map seeds) with replacement among the
+    R present, then, within each drawn replicate, as many of its pairs as it
+    holds, with replacement; the ratio is that of the pooled means of all
+    drawn pairs. Experiments that share a map are not independent, and this
+    interval carries the map-to-map variation the pair-level one ignores.
+    With one replicate there is nothing to draw at the first level and the
+    interval is :func:`paired_bootstrap_ratio`'s, draw for draw.
+
+    Parameters
+    ----------
+    original, modified : numpy.ndarray
+        ``(n,)`` paired measurements.
+    replicate : numpy.ndarray
+        ``(n,)`` the replicate (map seed) of each pair.
+    rng : numpy.random.Generator
+    resamples : int
+    """
+    original = np.asarray(original, float)
+    modified = np.asarray(modified, float)
+    if len(original) == 0:
         return math.nan, math.nan
-    low, high = np.percentile(ratios, [2.5, 97.5])
-    return float(low), float(high)
+    _, member = np.unique(np.asarray(replicate), return_inverse=True)
+    groups = [np.flatnonzero(member == g) for g in range(member.max() + 1)]
+    if len(groups) == 1:
+        return paired_bootstrap_ratio(original, modified, rng, resamples)
+    chosen = rng.integers(0, len(groups), size=(resamples, len(groups)))
+    numerator = np.zeros(resamples)
+    denominator = np.zeros(resamples)
+    count = np.zeros(resamples)
+    for position in range(len(groups)):
+        for g, rows in enumerate(groups):
+            drawn = np.flatnonzero(chosen[:, position] == g)
+            index = rows[rng.integers(0, len(rows), size=(len(drawn), len(rows)))]
+            numerator[drawn] += original[index].sum(axis=1)
+            denominator[drawn] += modified[index].sum(axis=1)
+            count[drawn] += len(rows)
+    return _percentile_interval(numerator / count, denominator / count)
+
+
+def replicate_ratios(
+    original: np.ndarray, modified: np.ndarray, replicate: np.ndarray
+) -> dict[int, tuple[float, float, float, int]]:
+    """Per replicate: mean original, mean modified, their ratio and the number of pairs."""
+    out = {}
+    replicate = np.asarray(replicate)
+    for label in np.unique(replicate):
+        rows = replicate == label
+        out[int(label)] = (
+            float(np.mean(original[rows])),
+            float(np.mean(modified[rows])),
+            _ratio(original[rows], modified[rows]),
+            int(rows.sum()),
+        )
+    return out
+
+
+def replicate_test(ratios: np.ndarray) -> float:
+    """Two-sided p of a one-sample t-test of log(ratio) = 0 over the replicates (maps).
+
+    The unit is the map: each replicate contributes one ratio of means. An
+    exact Wilcoxon signed-rank test over R replicates cannot give p below
+    2 / 2^R (0.0625 with 5), so no effect could be significant with 5 maps;
+    the t-test on log ratios can reach any p from R = 2 on, at the price of
+    assuming the log ratios roughly normal. NaN with fewer than two
+    replicates, a ratio that is not positive, or log ratios all equal.
+    """
+    ratios = np.asarray(ratios, float)
+    if len(ratios) < 2 or not np.all(np.isfinite(ratios) & (ratios > 0)):
+        return math.nan
+    logs = np.log(ratios)
+    if np.ptp(logs) == 0:
+        return math.nan
+    return float(scipy_stats.ttest_1samp(logs, 0.0).pvalue)
 
 
 def _mannwhitney(original: np.ndarray, modified: np.ndarray) -> float:
@@ -139,12 +248,21 @@ def _wilcoxon(original: np.ndarray, modified: np.ndarray) -> float:
     return float(scipy_stats.wilcoxon(original, modified, alternative="two-sided").pvalue)
 
 
+def paired(summary: pd.DataFrame, metric: str) -> pd.DataFrame:
+    """Original and modified ``metric`` side by side, one row per (map seed, damage, seed) with both."""
+    for variant in ("original", "modified"):
+        if variant not in summary["variant"].unique():
+            raise ValueError(f"the summary has no rows of the {variant!r} variant")
+    wide = summary.pivot_table(index=list(PAIRING), columns="variant", values=metric)
+    return wide[["original", "modified"]].dropna().reset_index()
+
+
 def statistics_table(summary: pd.DataFrame, seed: int = 0, resamples: int = 10_000) -> pd.DataFrame:
     """Original against modified, per damage and over all damages, for each metric.
 
-    Observations are paired on (damage, seed); a pair with either side
-    missing is left out of every column, so both variants are compared on
-    the same robots.
+    Observations are paired on (map seed, damage, seed); a pair with either
+    side missing is left out of every column, so both variants are compared
+    on the same robots and the same MAP-Elites runs.
 
     Parameters
     ----------
@@ -156,19 +274,19 @@ def statistics_table(summary: pd.DataFrame, seed: int = 0, resamples: int = 10_0
         Bootstrap resamples.
     """
     rng = np.random.default_rng(seed)
-    wide = summary.pivot_table(index=["damage", "seed"], columns="variant", values=list(METRICS))
-    for variant in ("original", "modified"):
-        if variant not in summary["variant"].unique():
-            raise ValueError(f"the summary has no rows of the {variant!r} variant")
+    pairs = {metric: paired(summary, metric) for metric in METRICS}
     damages = sorted(summary["damage"].unique())
     rows = []
     for damage in [*damages, ALL]:
-        part = wide if damage == ALL else wide.loc[[damage]]
         for metric in METRICS:
-            pair = part[metric][["original", "modified"]].dropna()
+            pair = pairs[metric]
+            if damage != ALL:
+                pair = pair[pair["damage"] == damage]
             original = pair["original"].to_numpy(float)
             modified = pair["modified"].to_numpy(float)
-            low, high = paired_bootstrap_ratio(original, modified, rng, resamples)
+            low, high = two_level_bootstrap_ratio(
+                original, modified, pair["map_seed"].to_numpy(), rng, resamples
+            )
             rows.append(
                 {
                     "damage": damage,
@@ -187,47 +305,53 @@ def statistics_table(summary: pd.DataFrame, seed: int = 0, resamples: int = 10_0
     return pd.DataFrame(rows, columns=list(STATISTICS_COLUMNS))
 
 
-#: The paper's claims, quoted, with the metric each one is about.
+#: The paper's claims, quoted, with the metric each one is about and the rule of :func:`agrees`.
 CLAIMS: tuple[dict[str, str], ...] = (
     {
+        "claim": "lateral-variance",
         "metric": "lateral_variance",
         "quote": (
             "if we compare the mean variance (for all cases) before and after the modification, "
             "we will notice that the algorithm was improved by four times"
         ),
         "rule": (
-            "agrees when the lateral variance is significantly lower with the modified fitness "
-            "(paired Wilcoxon p < alpha) and the ratio original / modified lies between 3 and 5 "
-            "(about four times)"
+            "agrees when the 95 % interval of the ratio original / modified lies above 1 (lower "
+            "lateral variance with the modification) and reaches the band 3 to 5 (about four times)"
         ),
     },
     {
+        "claim": "iterations",
         "metric": "iterations",
         "quote": (
             "the number of iterations was not significantly affected by the modification "
             "despite additional restrictions"
         ),
         "rule": (
-            "agrees when the paired Wilcoxon test finds no difference at level alpha; this is the "
-            "paper's own criterion, not a test of equivalence (the equivalence line says whether "
-            "the ratio's interval also lies within 0.8 to 1.25)"
+            "agrees when the 95 % interval of the ratio original / modified contains 1; this is "
+            "the absence of a detected effect, the paper's own criterion, not a test of "
+            "equivalence (the equivalence line says whether the interval also lies within "
+            "0.8 to 1.25)"
         ),
     },
     {
+        "claim": "max-forward",
         "metric": "max_forward",
         "quote": (
             "we can say that the adaptation algorithm after adding the modification gave better "
             "results than the previous one"
         ),
         "rule": (
-            "about the maximum distance travelled forward (the paper's Figure 6); agrees when it "
-            "is significantly larger with the modified fitness (paired Wilcoxon p < alpha)"
+            "about the maximum distance travelled forward (the paper's Figure 6); agrees when the "
+            "95 % interval of the ratio original / modified lies below 1 (farther with the "
+            "modification)"
         ),
     },
 )
 
 #: Ratios within this band count as equivalent (a common +-20 % margin).
 EQUIVALENCE_BAND = (0.8, 1.25)
+#: "About four times": the band the lateral-variance ratio's interval must reach.
+FOUR_TIMES_BAND = (3.0, 5.0)
 
 
 def smallest_wilcoxon_p(n_pairs: int) -> float:
@@ -238,18 +362,30 @@ def smallest_wilcoxon_p(n_pairs: int) -> float:
     return min(1.0, 2.0 / 2.0**n_pairs) if n_pairs > 0 else 1.0
 
 
-def judge(metric: str, row: pd.Series, alpha: float = 0.05) -> bool:
-    """Whether the measured statistics ``row`` (damage ``all``) agree with the claim on ``metric``."""
-    p = row["p_wilcoxon"]
-    significant = bool(np.isfinite(p) and p < alpha)
+def agrees(metric: str, ci_low: float, ci_high: float) -> bool:
+    """Whether the 95 % interval of the ratio original / modified agrees with the paper's claim on ``metric``.
+
+    - ``lateral_variance``: the interval lies above 1 and reaches the band 3-5;
+    - ``iterations``: the interval contains 1;
+    - ``max_forward``: the interval lies below 1 (higher with the modification).
+
+    An interval with a NaN end agrees with nothing.
+    """
+    if not (np.isfinite(ci_low) and np.isfinite(ci_high)):
+        return False
     if metric == "lateral_variance":
-        about_four = bool(np.isfinite(row["ratio"]) and 3.0 <= row["ratio"] <= 5.0)
-        return significant and row["mean_modified"] < row["mean_original"] and about_four
+        low, high = FOUR_TIMES_BAND
+        return bool(ci_low > 1.0 and ci_high >= low and ci_low <= high)
     if metric == "iterations":
-        return not significant
+        return bool(ci_low <= 1.0 <= ci_high)
     if metric == "max_forward":
-        return significant and row["mean_modified"] > row["mean_original"]
+        return bool(ci_high < 1.0)
     raise ValueError(f"no claim about {metric!r}")
+
+
+def judge(metric: str, row: pd.Series) -> bool:
+    """Whether a statistics row (damage ``all``) agrees with the claim on ``metric`` (:func:`agrees`)."""
+    return agrees(metric, row["ratio_ci_low"], row["ratio_ci_high"])
 
 
 def _format(value: float, digits: int = 3) -> str:
@@ -283,42 +419,49 @@ def verdict_markdown(
     statistics, summary : pandas.DataFrame
         :func:`statistics_table` and :func:`summary_table` outputs.
     alpha : float
-        Significance level.
+        Significance level of the tests reported beside the rule.
     map_evaluations : int, optional
         The maps' budget, stated in the header so that a small run's verdict
         is not read as the paper-scale one.
     """
     overall = statistics[statistics["damage"] == ALL].set_index("metric")
     per_damage = statistics[statistics["damage"] != ALL]
-    pairs = summary.pivot_table(index=["damage", "seed"], columns="variant", values="iterations").dropna()
-    n_pairs = len(pairs)
+    n_pairs = len(paired(summary, "iterations"))
     seeds = summary["seed"].nunique()
+    n_maps = summary["map_seed"].nunique()
     floor = smallest_wilcoxon_p(n_pairs)
     scale = f"maps of {map_evaluations:,} evaluations, " if map_evaluations is not None else ""
+    maps = "one map per variant" if n_maps == 1 else f"{n_maps} maps per variant (map seeds)"
+    interval = (
+        "a paired bootstrap 95 % interval (pairs resampled together)"
+        if n_maps == 1
+        else "a two-level bootstrap 95 % interval (map seeds resampled, then pairs within each)"
+    )
     lines = [
         "# Verdict: the paper's claims against this run",
         "",
-        f"Scale: {scale}{seeds} seeds per damage, {n_pairs} paired experiments (damage x seed, the "
-        f"same perturbed robot for both variants); damages: {', '.join(sorted(summary['damage'].unique()))}. "
+        f"Scale: {scale}{maps}, {seeds} seeds per damage, {n_pairs} paired experiments (map seed x "
+        f"damage x seed, the same perturbed robot and MAP-Elites run for both variants); damages: "
+        f"{', '.join(sorted(summary['damage'].unique()))}. "
         "The paper: maps of 300,000 evaluations, 10 experiments for each of 6 damages.",
         "",
-        "Ratios are original / modified with a paired bootstrap 95 % interval; p-values are "
-        "two-sided (Wilcoxon signed-rank, paired by seed; Mann-Whitney U, unpaired); "
-        f"alpha = {alpha}.",
+        f"Ratios are original / modified with {interval}; each claim is judged by its interval. "
+        "p-values are two-sided (Wilcoxon signed-rank, paired; Mann-Whitney U, unpaired), "
+        f"reported beside it at alpha = {alpha}; experiments that share a map are not "
+        "independent, so they overstate the evidence when there are few maps.",
         "",
     ]
     if floor >= alpha:
         lines += [
             f"**Too few pairs to decide:** with {n_pairs} pairs the paired test cannot give p below "
-            f"{floor:.3g} >= alpha, so no difference can be significant: claims 1 and 3 cannot "
-            "agree and claim 2 agrees by default. Run more seeds or damages.",
+            f"{floor:.3g} >= alpha, and a bootstrap interval over so few pairs says little. Run more "
+            "seeds or damages.",
             "",
         ]
     units = {"lateral_variance": "m^2", "max_forward": "m", "forward_distance": "m", "iterations": "trials"}
     for number, claim in enumerate(CLAIMS, start=1):
         metric = claim["metric"]
         row = overall.loc[metric]
-        agrees = judge(metric, row, alpha)
         significant = per_damage[(per_damage["metric"] == metric) & (per_damage["p_wilcoxon"] < alpha)]
         significant_legs = [
             f"{leg.damage} ({'higher' if leg.mean_modified > leg.mean_original else 'lower'})"
@@ -350,7 +493,7 @@ def verdict_markdown(
         lines += [
             f"- rule: {claim['rule']}",
             "",
-            f"**{'Agrees' if agrees else 'Does not agree'}.**",
+            f"**{'Agrees' if judge(metric, row) else 'Does not agree'}.**",
             "",
         ]
     return "\n".join(lines)

@@ -5,8 +5,9 @@ output directory and outside it, so that a workflow deleting a failed job's
 outputs before the rerun keeps the progress made. The directory holds:
 
 - ``checkpoint.npz``: the run's identity (the map's metadata without its
-  summary), the evaluations done, the elites, the generator state and the
-  log rows so far, with a SHA-256 over all of it; written atomically;
+  summary), the evaluations done, the elites (with their path measures),
+  the generator state and the log rows so far, with a SHA-256 over all of
+  it; written atomically;
 - ``log.csv``: the build log, one line appended per batch;
 - ``lock``: an advisory lock, so that two runs on one output cannot
   interleave their checkpoints; the kernel drops it with the process, even
@@ -33,7 +34,7 @@ LOCK_FILE = "lock"
 #: The files a checkpoint directory may hold.
 CHECKPOINT_ENTRIES = frozenset({CHECKPOINT_FILE, LOG_FILE, LOCK_FILE})
 
-_STATE_KEYS = ("evaluations", "cell", "descriptor", "fitness", "params", "rng")
+_STATE_KEYS = ("evaluations", "cell", "descriptor", "fitness", "measures", "params", "rng")
 
 
 def checkpoint_dir(out: str | Path) -> Path:
@@ -61,6 +62,7 @@ def write_checkpoint(path: Path, identity: dict[str, Any], state: dict[str, Any]
         "cell": state["cell"],
         "descriptor": state["descriptor"],
         "fitness": state["fitness"],
+        "measures": state["measures"],
         "params": state["params"],
         "rng": np.array(state["rng"]),
         "log": np.asarray(log, float).reshape(-1, len(LOG_COLUMNS)),
@@ -86,6 +88,11 @@ def read_checkpoint(path: Path, identity: dict[str, Any]) -> tuple[dict[str, Any
         raise MapError(f"checkpoint {path} is damaged ({error}); {advice}") from None
     checksum = arrays.pop("checksum", None)
     expected = {"identity", "log", *_STATE_KEYS}
+    if set(arrays) == expected - {"measures"}:
+        raise MapError(
+            f"checkpoint {path} was written by an older version (its elites lack their path measures); "
+            f"{advice}"
+        )
     if checksum is None or set(arrays) != expected or str(checksum) != _array_digest(arrays):
         raise MapError(f"checkpoint {path} is damaged (checksum mismatch); {advice}")
     stored = json.loads(str(arrays["identity"]))

@@ -300,6 +300,39 @@ def _run_build_map(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- upgrade-map -------------------------------------------------------------
+
+
+def _add_upgrade_map(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "upgrade-map",
+        help="rewrite a map of an older file format in the current one (re-evaluates its elites)",
+    )
+    p.add_argument("map", type=Path, metavar="DIR", help="map directory (or its map.csv)")
+    p.add_argument("--threads", type=_positive_int, default=1, metavar="T", help="simulation threads")
+    p.set_defaults(run=_run_upgrade_map)
+
+
+def _run_upgrade_map(args: argparse.Namespace) -> int:
+    from ite.map_build import upgrade_map
+    from ite.maps import FORMAT_VERSION, MapError
+
+    try:
+        found, elites = upgrade_map(args.map, threads=args.threads)
+    except MapError as error:
+        raise CliError(str(error)) from None
+    except OSError as error:
+        raise CliError(f"cannot rewrite the map in {args.map}: {error.strerror or error}") from None
+    if elites == 0 and found == FORMAT_VERSION:
+        print(f"{args.map} already has format {FORMAT_VERSION}: nothing to do")
+    else:
+        print(
+            f"{args.map}: format {found} -> {FORMAT_VERSION}, {elites} elites re-evaluated "
+            "(descriptors and fitness reproduced exactly)"
+        )
+    return 0
+
+
 # --- registry ----------------------------------------------------------------
 
 #: One function per command, each adding its subparser. Commands of other
@@ -309,6 +342,7 @@ COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_evaluate,
     _add_build_map,
     _add_adapt,
+    _add_upgrade_map,
 ]
 
 

@@ -67,22 +67,33 @@ class DamagedRobot:
 # --- the methods --------------------------------------------------------------------------
 
 
+def gp_scale(settings: AdaptationSettings, fitness_settings: FitnessSettings) -> float:
+    """Fitness units per unit of M-BOA's Gaussian process.
+
+    ``gp_units = "metres"``: the length unit's factor (100 in centimetres),
+    so the model sees performance in metres; ``"fitness"``: 1.
+    """
+    return fitness_settings.unit_scale if settings.gp_units == "metres" else 1.0
+
+
 def single_trial(
     params: np.ndarray,
     measure: Measure,
     method: str,
     elites: ElitesMap | None = None,
     elite: int | None = None,
+    performance_scale: float = 1.0,
 ) -> Adaptation:
     """One trial of ``params`` and no learning (the ``none`` and ``map-best`` baselines).
 
     With an ``elite`` of ``elites``, the trial records its cell, descriptor
     and the prior's prediction there (``mu = P(x)``, ``sigma = 1``, eq 2-3
-    with t = 0).
+    with t = 0, sigma in the Gaussian process's units times
+    ``performance_scale``, as :func:`ite.mboa.adapt` records it).
     """
     measurement = measure(params)
     if elites is None or elite is None:
-        trial = Trial(1, None, None, None, None, None, measurement)
+        trial = Trial(1, None, None, None, None, None, measurement, params)
     else:
         trial = Trial(
             1,
@@ -90,8 +101,9 @@ def single_trial(
             int(elites.cells[elite]),
             elites.descriptors[elite],
             float(elites.performance[elite]),
-            1.0,
+            1.0 * performance_scale,
             measurement,
+            params,
         )
     return Adaptation(method=method, trials=(trial,), stopped_by="single")
 
@@ -108,17 +120,20 @@ def run_method(
 
     ``seed`` drives the ``random-map`` draw (its own stream of the seed);
     ``layout`` is the controller layout of the tripod that ``none`` plays.
+    The Gaussian process sees performance on the scale ``settings.gp_units``
+    names (:func:`gp_scale`).
     """
     settings = settings or AdaptationSettings()
+    scale = gp_scale(settings, elites.fitness_settings)
     if method == "mboa":
-        return adapt(elites, measure, settings, UCB(settings.kappa), method)
+        return adapt(elites, measure, settings, UCB(settings.kappa), method, scale)
     if method == "random-map":
         rng = np.random.default_rng([int(seed), RANDOM_MAP_STREAM])
-        return adapt(elites, measure, settings, RandomElites(rng, len(elites)), method)
+        return adapt(elites, measure, settings, RandomElites(rng, len(elites)), method, scale)
     if method == "map-best":
         # Ties go to the first elite, as UCB's argmax over the prior does.
         best = int(np.argmax(elites.performance))
-        return single_trial(elites.params[best], measure, method, elites, best)
+        return single_trial(elites.params[best], measure, method, elites, best, scale)
     if method == "none":
         from ite.controller import tripod
 
@@ -166,17 +181,22 @@ def result_document(
 
     Keys: ``method``, ``damage``, ``seed``, ``fitness`` (the map's: ``name``,
     ``w_distance``, ``w_variance``, ``length_unit``), ``adaptation`` (the
-    hyperparameters used), ``map_size`` (elites in the map),
-    ``map_best_performance``; ``trials``, a list of ``{index, cell,
+    hyperparameters used), ``simulation`` and ``reality_gap`` (the settings
+    the robot was simulated with), ``map_seed`` and ``map_checksum`` (the
+    map's MAP-Elites seed and file checksum; null for a map not read from a
+    file), ``map_size`` (elites in the map), ``map_best_performance``;
+    ``trials``, a list of ``{index, cell,
     descriptor, measured_descriptor, mu, sigma, performance,
     forward_distance, lateral_variance, valid}`` (``index`` from 1;
     ``cell``, ``descriptor``, ``mu`` and ``sigma`` are null for the tripod of
     ``none``); ``iterations``; ``stopped_by`` (``ratio``, ``max_trials`` or
     ``single``); ``best_trial``, ``best_cell``, ``best_performance``,
-    ``best_valid``; ``forward_distance``, ``max_forward`` (m) and
+    ``best_valid``; ``best_params``, the best controller's gait
+    parameters; ``forward_distance``, ``max_forward`` (m) and
     ``lateral_variance`` (m^2) of the best controller; ``path``, its
-    ``[[x, y], ...]`` in metres every 10 ms. Performance is in the map's
-    fitness and length unit.
+    ``[[x, y], ...]`` in metres every 10 ms. Performance, ``mu`` and
+    ``sigma`` are in the map's fitness and length unit. With these, the
+    answer can be replayed on the same robot (``ite video --result``).
     """
     return {
         "method": result.method,
@@ -184,6 +204,10 @@ def result_document(
         "seed": int(seed),
         "fitness": {"name": elites.fitness, **asdict(elites.fitness_settings)},
         "adaptation": asdict(settings.adaptation),
+        "simulation": asdict(settings.simulation),
+        "reality_gap": asdict(settings.reality_gap),
+        "map_seed": elites.seed,
+        "map_checksum": elites.checksum,
         "map_size": len(elites),
         "map_best_performance": float(np.max(elites.performance)),
         **result.as_dict(),

@@ -31,19 +31,24 @@ from ite.checkpoint import (
     write_checkpoint,
 )
 from ite.files import write_atomic
-from ite.map_elites import MapElites
+from ite.map_elites import MapElites, path_measures
 from ite.maps import (
+    FORMAT_VERSION,
     LOG_COLUMNS,
     LOG_FILE,
     MAP_FILE,
     MapError,
+    check_compatible,
     format_log_row,
     is_map_file,
     log_text,
+    map_frame,
     map_metadata,
+    map_path,
+    read_map_file,
     save_map,
 )
-from ite.settings import Settings
+from ite.settings import FitnessSettings, Settings, SimulationSettings, section_from_mapping
 
 if TYPE_CHECKING:
     from ite.simulation import Evaluator
@@ -327,3 +332,65 @@ def build_map(
     # The map is safe on disk: the checkpoint has served its purpose.
     shutil.rmtree(ckpt_dir, ignore_errors=True)
     return frame
+
+
+# --- upgrading a map of an older format -----------------------------------------------------
+
+
+def upgrade_map(directory: str | Path, threads: int = 1) -> tuple[int, int]:
+    """Rewrite a format-1 map in the current format, re-evaluating its elites for their path measures.
+
+    Each elite is simulated again on the intact, nominal robot with the
+    simulation settings the map records. The evaluation is deterministic, so
+    the descriptors and fitness must come out exactly as stored; they are
+    checked, and the map is refused (left untouched) if any differs. The new
+    ``map.csv`` keeps the metadata, and so equals, byte for byte, the file the
+    current version builds with the same arguments. ``log.csv`` is written
+    again unchanged, so that a workflow finds both outputs newer than the
+    code that made them and does not rebuild the map.
+
+    Returns
+    -------
+    (int, int)
+        The format found and the number of elites re-evaluated (0 when the
+        map already has the current format).
+
+    Raises
+    ------
+    MapError
+        A missing, damaged or foreign map, one built for another robot model,
+        or one whose re-evaluation does not reproduce it.
+    """
+    from ite.simulation import make_evaluator
+
+    _check_counts(threads=threads)
+    path = map_path(directory)
+    version, frame, metadata, _ = read_map_file(path)
+    if version == FORMAT_VERSION:
+        return version, 0
+    simulation = section_from_mapping(SimulationSettings, "simulation", metadata["simulation"])
+    check_compatible(metadata, simulation, path)
+    name = metadata["fitness"]
+    fitness_settings = FitnessSettings(length_unit=metadata["length_unit"], **metadata["fitness_weights"])
+    params = frame.filter(regex=r"^p\d+$").to_numpy(float)
+    descriptor = frame[[f"d{i}" for i in range(1, 7)]].to_numpy(float)
+    with make_evaluator("none", simulation, threads=threads) as evaluator:
+        result = evaluator.evaluate(params)
+    same = (
+        result.valid
+        & np.all(result.descriptor == descriptor, axis=1)
+        & (result.fitness(name, fitness_settings) == frame["fitness"].to_numpy(float))
+    )
+    if not same.all():
+        raise MapError(
+            f"re-evaluating the elites of {path} does not reproduce {np.count_nonzero(~same)} of "
+            f"{len(same)} of them (another MuJoCo or robot build?): rebuild the map instead"
+        )
+    upgraded = map_frame(frame["cell"], descriptor, frame["fitness"], path_measures(result), params)
+    upgraded.attrs.update(metadata)
+    log = path.parent / LOG_FILE
+    log_bytes = log.read_bytes() if log.is_file() else None
+    save_map(upgraded, path)
+    if log_bytes is not None:
+        write_atomic(log, log_bytes)
+    return version, len(upgraded)

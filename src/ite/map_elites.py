@@ -46,7 +46,7 @@ import pandas as pd
 
 from ite.controller import GRID, N_LEGS, n_params, random_gaits, tripod
 from ite.fitness import NAMES
-from ite.maps import MEASURE_RANGES, N_BINS, N_CELLS, MapError, map_frame
+from ite.maps import MEASURE_COLUMNS, MEASURE_RANGES, N_BINS, N_CELLS, MapError, map_frame
 from ite.settings import Settings
 
 if TYPE_CHECKING:
@@ -115,23 +115,35 @@ def eligible_for_archive(fitness: np.ndarray, valid: np.ndarray, null_performanc
 
 
 def _as_batch(
-    params: np.ndarray, fitness: np.ndarray, descriptor: np.ndarray, valid: np.ndarray, n_params: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    params: np.ndarray,
+    fitness: np.ndarray,
+    descriptor: np.ndarray,
+    valid: np.ndarray,
+    measures: np.ndarray,
+    n_params: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     params = np.asarray(params, dtype=float)
     fitness = np.asarray(fitness, dtype=float)
     descriptor = np.asarray(descriptor, dtype=float)
     valid = np.asarray(valid, dtype=bool)
+    measures = np.asarray(measures, dtype=float)
     n = len(params)
     if params.shape != (n, n_params) or descriptor.shape != (n, N_LEGS):
         raise ValueError(
             f"expected params (n, {n_params}) and descriptors (n, {N_LEGS}), "
             f"got {params.shape} and {descriptor.shape}"
         )
-    if fitness.shape != (n,) or valid.shape != (n,):
+    if fitness.shape != (n,) or valid.shape != (n,) or measures.shape != (n, len(MEASURE_COLUMNS)):
         raise ValueError(
-            f"expected {n} fitness values and validity flags, got {fitness.shape} and {valid.shape}"
+            f"expected {n} fitness values, validity flags and rows of {len(MEASURE_COLUMNS)} measures, "
+            f"got {fitness.shape}, {valid.shape} and {measures.shape}"
         )
-    return params, fitness, descriptor, valid
+    return params, fitness, descriptor, valid, measures
+
+
+def path_measures(evaluation: Evaluation) -> np.ndarray:
+    """``(n, 3)``: each gait's :data:`ite.maps.MEASURE_COLUMNS`, in metres."""
+    return np.stack([getattr(evaluation, name) for name in MEASURE_COLUMNS], axis=1)
 
 
 def _make_archive(solution_dim: int, qd_offset: float) -> GridArchive:
@@ -145,6 +157,8 @@ def _make_archive(solution_dim: int, qd_offset: float) -> GridArchive:
         ranges=MEASURE_RANGES,
         qd_score_offset=qd_offset,
         seed=0,
+        # The path measures ride along with each elite, replaced with it.
+        extra_fields={name: ((), np.float64) for name in MEASURE_COLUMNS},
     )
 
 
@@ -203,18 +217,21 @@ class MapElites:
         return self._last_origins.copy()
 
     def elites(self) -> dict[str, np.ndarray]:
-        """The elites sorted by cell: ``cell``, ``descriptor``, ``fitness``, ``params``.
+        """The elites sorted by cell: ``cell``, ``descriptor``, ``fitness``, ``measures``, ``params``.
 
         The sort fixes the order selection indexes into, whatever order the
         archive stores its cells in (it differs after a resume).
         """
         if self._elites is None:
-            data = self._archive.data(["index", "measures", "objective", "solution"], return_type="dict")
+            fields = ["index", "measures", "objective", "solution", *MEASURE_COLUMNS]
+            data = self._archive.data(fields, return_type="dict")
             order = np.argsort(data["index"], kind="stable")
+            path = np.stack([np.asarray(data[name], float) for name in MEASURE_COLUMNS], axis=-1)
             self._elites = {
                 "cell": np.asarray(data["index"], np.int64)[order],
                 "descriptor": np.asarray(data["measures"], float)[order],
                 "fitness": np.asarray(data["objective"], float)[order],
+                "measures": path.reshape(-1, len(MEASURE_COLUMNS))[order],
                 "params": np.asarray(data["solution"], float)[order],
             }
         return self._elites
@@ -273,15 +290,25 @@ class MapElites:
         if len(evaluation) != len(self._asked):
             raise ValueError(f"asked for {len(self._asked)} controllers, told {len(evaluation)}")
         fitness = evaluation.fitness(self.fitness_name, self.settings.fitness)
-        status = self.insert(self._asked, fitness, evaluation.descriptor, evaluation.valid)
+        status = self.insert(
+            self._asked, fitness, evaluation.descriptor, evaluation.valid, path_measures(evaluation)
+        )
         self._evaluations += len(self._asked)
         self._asked = None
         return status
 
     def insert(
-        self, params: np.ndarray, fitness: np.ndarray, descriptor: np.ndarray, valid: np.ndarray
+        self,
+        params: np.ndarray,
+        fitness: np.ndarray,
+        descriptor: np.ndarray,
+        valid: np.ndarray,
+        measures: np.ndarray,
     ) -> np.ndarray:
         """Offer controllers to the archive.
+
+        ``measures`` ``(n, 3)`` are their path measures (:func:`path_measures`),
+        stored with those that become elites.
 
         Returns
         -------
@@ -292,11 +319,14 @@ class MapElites:
             to the archive before the call: two newcomers to one empty cell
             both read 2, and only the better (the first of equals) stays.
         """
-        params, fitness, descriptor, valid = _as_batch(params, fitness, descriptor, valid, self.n_params)
+        params, fitness, descriptor, valid, measures = _as_batch(
+            params, fitness, descriptor, valid, measures, self.n_params
+        )
         eligible = eligible_for_archive(fitness, valid, self._options.null_performance)
         status = np.full(len(params), -1, np.int32)
         if eligible.any():
-            info = self._archive.add(params[eligible], fitness[eligible], descriptor[eligible])
+            extra = {name: measures[eligible, k] for k, name in enumerate(MEASURE_COLUMNS)}
+            info = self._archive.add(params[eligible], fitness[eligible], descriptor[eligible], **extra)
             status[eligible] = info["status"]
             self._elites = None
         return status
@@ -313,6 +343,7 @@ class MapElites:
             "cell": elites["cell"],
             "descriptor": elites["descriptor"],
             "fitness": elites["fitness"],
+            "measures": elites["measures"],
             "params": elites["params"],
             "rng": json.dumps(self._rng.bit_generator.state),
         }
@@ -324,8 +355,12 @@ class MapElites:
         params = np.asarray(state["params"], float)
         if params.ndim != 2 or params.shape[1] != self.n_params:
             raise MapError(f"checkpoint elites have shape {params.shape}, expected (n, {self.n_params})")
+        measures = np.asarray(state["measures"], float).reshape(len(params), len(MEASURE_COLUMNS))
         if len(params):
-            self._archive.add(params, np.asarray(state["fitness"], float), np.asarray(state["descriptor"]))
+            extra = {name: measures[:, k] for k, name in enumerate(MEASURE_COLUMNS)}
+            self._archive.add(
+                params, np.asarray(state["fitness"], float), np.asarray(state["descriptor"]), **extra
+            )
         self._elites = None
         if len(self._archive) != len(params) or not np.array_equal(self.elites()["cell"], state["cell"]):
             raise MapError("checkpoint is damaged: its elites do not match their cells")
@@ -333,9 +368,11 @@ class MapElites:
         self._evaluations = int(state["evaluations"])
 
     def to_frame(self) -> pd.DataFrame:
-        """The elites as a map table: ``cell``, ``d1``..``d6``, ``fitness``, ``p1``..``pK``."""
+        """The elites as a map table: ``cell``, ``d1``..``d6``, ``fitness``, the measures, ``p1``..``pK``."""
         elites = self.elites()
-        return map_frame(elites["cell"], elites["descriptor"], elites["fitness"], elites["params"])
+        return map_frame(
+            elites["cell"], elites["descriptor"], elites["fitness"], elites["measures"], elites["params"]
+        )
 
 
 # Names that lived here before the map format, checkpoints and the build loop

@@ -19,11 +19,18 @@ Map file (``DIR/map.csv``)
 --------------------------
 UTF-8 text, ``\\n`` line ends::
 
-    # ite-map format 1
+    # ite-map format 2
     # sha256 <hex digest of every byte after this line>
     # {"evaluations": ..., "fitness": ..., ...}     (JSON metadata, one line)
-    cell,d1,d2,d3,d4,d5,d6,fitness,p1,...,pK
+    cell,d1,...,d6,fitness,forward_distance,max_forward,lateral_variance,p1,...,pK
     ...                                            (one row per elite, by cell)
+
+Besides its descriptor and fitness, each elite records the measures of its
+own path on the intact robot, in metres whatever the fitness's unit:
+``forward_distance`` (y at the end), ``max_forward`` (max_t y_t) and
+``lateral_variance`` (mean_t x_t^2, eq 8). Format 1 lacked them; such a map
+is refused with a pointer to ``ite upgrade-map``
+(:func:`ite.map_build.upgrade_map`), which re-evaluates its elites.
 
 ``pandas.read_csv(path, comment="#")`` reads the table on its own;
 :func:`load_map` also checks the checksum and the settings and puts the
@@ -68,8 +75,10 @@ MEASURE_RANGES: tuple[tuple[float, float], ...] = ((-0.125, 1.125),) * N_LEGS
 
 MAP_FILE = "map.csv"
 LOG_FILE = "log.csv"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 _MAGIC = "# ite-map format "
+#: Path measures each elite records, in metres, in this order (``map.csv`` columns).
+MEASURE_COLUMNS: tuple[str, ...] = ("forward_distance", "max_forward", "lateral_variance")
 
 #: Columns of the per-batch log, in order.
 LOG_COLUMNS: tuple[str, ...] = (
@@ -132,21 +141,32 @@ def cell_bins(cells: np.ndarray) -> np.ndarray:
 
 
 def map_frame(
-    cell: np.ndarray, descriptor: np.ndarray, fitness: np.ndarray, params: np.ndarray
+    cell: np.ndarray, descriptor: np.ndarray, fitness: np.ndarray, measures: np.ndarray, params: np.ndarray
 ) -> pd.DataFrame:
-    """A map table from its columns (rows in the given order)."""
+    """A map table from its columns (rows in the given order).
+
+    ``measures`` is ``(n, 3)``: the :data:`MEASURE_COLUMNS` of each elite.
+    """
     columns: dict[str, np.ndarray] = {"cell": np.asarray(cell, np.int64)}
     descriptor = np.asarray(descriptor, float)
+    measures = np.asarray(measures, float)
     params = np.asarray(params, float)
     n = len(columns["cell"])
-    if descriptor.shape != (n, N_LEGS) or params.ndim != 2 or len(params) != n:
+    if (
+        descriptor.shape != (n, N_LEGS)
+        or measures.shape != (n, len(MEASURE_COLUMNS))
+        or params.ndim != 2
+        or len(params) != n
+    ):
         raise ValueError(
-            f"expected {n} cells, descriptors (n, {N_LEGS}) and params (n, P); "
-            f"got {descriptor.shape} and {params.shape}"
+            f"expected {n} cells, descriptors (n, {N_LEGS}), measures (n, {len(MEASURE_COLUMNS)}) and "
+            f"params (n, P); got {descriptor.shape}, {measures.shape} and {params.shape}"
         )
     for i in range(N_LEGS):
         columns[f"d{i + 1}"] = descriptor[:, i]
     columns["fitness"] = np.asarray(fitness, float)
+    for k, name in enumerate(MEASURE_COLUMNS):
+        columns[name] = measures[:, k]
     for j in range(params.shape[1]):
         columns[f"p{j + 1}"] = params[:, j]
     return pd.DataFrame(columns)
@@ -185,12 +205,15 @@ def map_metadata(fitness: str, evaluations: int, seed: int, settings: Settings) 
 # --- the map file -------------------------------------------------------------------------
 
 
-def _map_bytes(frame: pd.DataFrame, metadata: dict[str, Any]) -> tuple[bytes, str]:
+def map_bytes(
+    frame: pd.DataFrame, metadata: dict[str, Any], version: int = FORMAT_VERSION
+) -> tuple[bytes, str]:
+    """The bytes of a map file holding ``frame`` and ``metadata``, and their checksum."""
     body = (
         "# " + json.dumps(metadata, sort_keys=True) + "\n" + frame.to_csv(index=False, lineterminator="\n")
     ).encode()
     digest = hashlib.sha256(body).hexdigest()
-    return f"{_MAGIC}{FORMAT_VERSION}\n# sha256 {digest}\n".encode() + body, digest
+    return f"{_MAGIC}{version}\n# sha256 {digest}\n".encode() + body, digest
 
 
 def save_map(frame: pd.DataFrame, path: str | Path) -> str:
@@ -203,14 +226,15 @@ def save_map(frame: pd.DataFrame, path: str | Path) -> str:
     missing = sorted({"fitness", "evaluations", "seed", "simulation", "model_fingerprint"} - set(metadata))
     if missing:
         raise MapError(f"map metadata lacks {', '.join(missing)}")
-    data, digest = _map_bytes(frame, metadata)
+    data, digest = map_bytes(frame, metadata)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     write_atomic(path, data)
     return digest
 
 
-def _map_path(path: str | Path) -> Path:
+def map_path(path: str | Path) -> Path:
+    """The map file of ``path``: ``path/map.csv`` for a directory, ``path`` itself otherwise."""
     path = Path(path)
     return path / MAP_FILE if path.is_dir() else path
 
@@ -222,6 +246,30 @@ def is_map_file(path: str | Path) -> bool:
             return handle.read(len(_MAGIC)) == _MAGIC.encode()
     except OSError:
         return False
+
+
+def map_format(path: str | Path) -> int | None:
+    """The format version a map file's first line states; None for a file that is no map."""
+    try:
+        with open(map_path(path), "rb") as handle:
+            header = handle.readline(64)
+    except OSError:
+        return None
+    if not header.startswith(_MAGIC.encode()):
+        return None
+    try:
+        return int(header[len(_MAGIC) :])
+    except ValueError:
+        return None
+
+
+def upgrade_advice(path: str | Path) -> str:
+    """The sentence that tells how to bring an old-format map at ``path`` to this version's format."""
+    directory = map_path(path).parent
+    return (
+        f"run `ite upgrade-map {directory}` to re-evaluate its elites and rewrite it in format "
+        f"{FORMAT_VERSION} (seconds; no rebuild needed)"
+    )
 
 
 def load_map(path: str | Path, settings: Settings | SimulationSettings | None = None) -> pd.DataFrame:
@@ -240,18 +288,43 @@ def load_map(path: str | Path, settings: Settings | SimulationSettings | None = 
     Returns
     -------
     pandas.DataFrame
-        Columns ``cell`` (int), ``d1``..``d6``, ``fitness``, ``p1``..``pK``,
-        one row per elite in cell order; ``attrs`` holds the metadata (see
+        Columns ``cell`` (int), ``d1``..``d6``, ``fitness``, the
+        :data:`MEASURE_COLUMNS` (metres), ``p1``..``pK``, one row per elite in
+        cell order; ``attrs`` holds the metadata (see
         :func:`map_metadata`) plus ``checksum``, ``elites``, ``coverage``,
         ``best_fitness`` and ``qd_score``.
 
     Raises
     ------
     MapError
-        The file is missing, not a map, damaged (checksum mismatch or bad
-        content) or built with other simulation settings.
+        The file is missing, not a map, of an older format (the message says
+        how to upgrade it), damaged (checksum mismatch or bad content) or
+        built with other simulation settings.
     """
-    path = _map_path(path)
+    path = map_path(path)
+    version, frame, metadata, digest = read_map_file(path)
+    if version != FORMAT_VERSION:
+        raise MapError(
+            f"map file {path} has format {version}, older than this version's {FORMAT_VERSION} "
+            f"(its elites lack {', '.join(MEASURE_COLUMNS)}): {upgrade_advice(path)}"
+        )
+    frame.attrs.update(metadata)
+    frame.attrs["checksum"] = digest
+    if settings is not None:
+        check_compatible(frame.attrs, settings, path)
+    return frame
+
+
+def read_map_file(path: Path) -> tuple[int, pd.DataFrame, dict[str, Any], str]:
+    """Format version, table, metadata and checksum of a map file of any known format (1 or 2).
+
+    The checksum and the table are checked; the format is not (see :func:`load_map`).
+
+    Raises
+    ------
+    MapError
+        The file is missing, not a map, of an unknown format or damaged.
+    """
     try:
         raw = path.read_bytes()
     except OSError as error:
@@ -261,9 +334,12 @@ def load_map(path: str | Path, settings: Settings | SimulationSettings | None = 
         raise MapError(
             f"{path} is not an ite map file (its first line should read '{_MAGIC}{FORMAT_VERSION}')"
         )
-    version = header[len(_MAGIC) :].decode(errors="replace")
-    if version != str(FORMAT_VERSION):
-        raise MapError(f"map file {path} has format {version!r}; this version reads format {FORMAT_VERSION}")
+    stated_version = header[len(_MAGIC) :].decode(errors="replace")
+    if stated_version not in {str(v) for v in range(1, FORMAT_VERSION + 1)}:
+        raise MapError(
+            f"map file {path} has format {stated_version!r}; this version reads format {FORMAT_VERSION}"
+        )
+    version = int(stated_version)
     checksum_line, _, body = rest.partition(b"\n")
     stated = checksum_line.decode(errors="replace").removeprefix("# sha256 ")
     digest = hashlib.sha256(body).hexdigest()
@@ -275,25 +351,23 @@ def load_map(path: str | Path, settings: Settings | SimulationSettings | None = 
         frame = pd.read_csv(io.StringIO(table))
     except (UnicodeDecodeError, json.JSONDecodeError, pd.errors.ParserError, ValueError) as error:
         raise MapError(f"map file {path} is damaged: {error}") from None
-    _check_frame(frame, metadata, path)
+    _check_frame(frame, metadata, path, measures=version >= 2)
     if frame.empty:
         # An empty table reads as text columns; give it the dtypes of a full one.
         frame = frame.astype({c: (np.int64 if c == "cell" else float) for c in frame.columns})
-    frame.attrs.update(metadata)
-    frame.attrs["checksum"] = digest
-    if settings is not None:
-        check_compatible(frame.attrs, settings, path)
-    return frame
+    return version, frame, metadata, digest
 
 
-def _check_frame(frame: pd.DataFrame, metadata: Any, path: Path) -> None:
+def _check_frame(frame: pd.DataFrame, metadata: Any, path: Path, measures: bool = True) -> None:
     if not isinstance(metadata, dict) or not isinstance(metadata.get("simulation"), dict):
         raise MapError(f"map file {path} is damaged: its metadata is not a mapping with simulation settings")
     try:
         k = n_params(metadata["simulation"].get("layout"))
     except ValueError as error:
         raise MapError(f"map file {path} is damaged: {error}") from None
-    expected = ["cell", *(f"d{i + 1}" for i in range(N_LEGS)), "fitness", *(f"p{j + 1}" for j in range(k))]
+    expected = ["cell", *(f"d{i + 1}" for i in range(N_LEGS)), "fitness"]
+    expected += [*MEASURE_COLUMNS] if measures else []
+    expected += [f"p{j + 1}" for j in range(k)]
     columns = list(frame.columns)
     if columns != expected:
         wrong = next((i for i, (a, b) in enumerate(zip(columns, expected, strict=False)) if a != b), None)
@@ -313,9 +387,11 @@ def _check_frame(frame: pd.DataFrame, metadata: Any, path: Path) -> None:
         raise MapError(f"map file {path} is damaged: missing or non-finite values")
     cells = frame["cell"].to_numpy()
     descriptor = values[:, 1 : 1 + N_LEGS]
-    params = values[:, 2 + N_LEGS :]
+    params = values[:, len(expected) - k :]
     if np.any((descriptor < 0) | (descriptor > 1)) or np.any((params < 0) | (params > 1)):
         raise MapError(f"map file {path} is damaged: descriptor or parameters outside [0, 1]")
+    if measures and np.any(frame["lateral_variance"].to_numpy(float) < 0):
+        raise MapError(f"map file {path} is damaged: a negative lateral variance")
     if len(frame) and (not np.all(np.diff(cells) > 0) or not np.array_equal(cells, cell_index(descriptor))):
         raise MapError(
             f"map file {path} is damaged: cells are not unique, sorted and those of the descriptors"
@@ -384,6 +460,10 @@ class ElitesMap:
         Name of the fitness the performance is measured with.
     fitness_settings : FitnessSettings
         Its weights and length unit.
+    seed : int or None
+        The MAP-Elites seed the map was built with, when known.
+    checksum : str or None
+        The map file's SHA-256 (see :func:`load_map`), when read from one.
     """
 
     cells: np.ndarray
@@ -392,6 +472,8 @@ class ElitesMap:
     params: np.ndarray
     fitness: str = "original"
     fitness_settings: FitnessSettings = field(default_factory=FitnessSettings)
+    seed: int | None = None
+    checksum: str | None = None
 
     def __post_init__(self) -> None:
         descriptors = as_matrix("map descriptors", self.descriptors, N_LEGS)
@@ -422,7 +504,8 @@ class ElitesMap:
         """The map of :func:`load_map`'s DataFrame.
 
         Reads columns ``cell``, ``d1``..``d6``, ``fitness``, ``p1``..``pK``
-        and the fitness name, weights and length unit from ``frame.attrs``.
+        and, from ``frame.attrs``, the fitness name, weights and length unit,
+        the seed and the checksum.
 
         Raises
         ------
@@ -442,6 +525,7 @@ class ElitesMap:
         if n_params is not None and len(param_columns) != n_params:
             raise ValueError(f"the map's gaits have {len(param_columns)} parameters, expected {n_params}")
         name, fitness_settings = map_fitness(frame.attrs)
+        seed = frame.attrs.get("seed")
         return cls(
             cells=frame["cell"].to_numpy(),
             descriptors=frame[descriptor_columns].to_numpy(dtype=float),
@@ -449,6 +533,8 @@ class ElitesMap:
             params=frame[param_columns].to_numpy(dtype=float),
             fitness=name,
             fitness_settings=fitness_settings,
+            seed=int(seed) if isinstance(seed, int) else None,
+            checksum=frame.attrs.get("checksum"),
         )
 
 

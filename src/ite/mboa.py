@@ -169,8 +169,10 @@ class Trial:
         The elite's descriptor as the map stores it.
     mu, sigma : float or None
         Posterior mean and standard deviation at the elite when it was
-        chosen, before its own observation.
+        chosen, before its own observation, in the map's fitness units.
     measurement : Measurement
+    params : numpy.ndarray or None
+        ``(P,)`` the gait parameters tried.
     """
 
     index: int
@@ -180,6 +182,7 @@ class Trial:
     mu: float | None
     sigma: float | None
     measurement: Measurement
+    params: np.ndarray | None = None
 
     @property
     def performance(self) -> float:
@@ -238,6 +241,7 @@ class Adaptation:
             "best_cell": best.cell,
             "best_performance": m.performance,
             "best_valid": m.valid,
+            "best_params": None if best.params is None else [float(v) for v in best.params],
             "forward_distance": m.forward_distance,
             "max_forward": m.max_forward,
             "lateral_variance": m.lateral_variance,
@@ -254,6 +258,7 @@ def adapt(
     settings: AdaptationSettings | None = None,
     acquisition: Acquisition | None = None,
     method: str = "mboa",
+    performance_scale: float = 1.0,
 ) -> Adaptation:
     """M-BOA: try elites on the damaged robot until a stopping criterion holds.
 
@@ -270,6 +275,14 @@ def adapt(
     keep recommending a gait that cannot be the answer; its measured
     performance is what the trial records.
 
+    The Gaussian process sees performance divided by ``performance_scale``:
+    its noise, signal variance and kappa are numbers on that scale (with
+    ``adaptation.gp_units = "metres"``, the fitness unit's factor, so that
+    they keep their meaning in metres whatever the unit). Trials record mu
+    and sigma multiplied back, in the map's fitness units, and eq 11 compares
+    like with like, so the scale changes which elites are tried only through
+    the model. ``fall_performance`` is on the model's scale.
+
     Parameters
     ----------
     elites : ElitesMap
@@ -281,13 +294,18 @@ def adapt(
         ``(mu, sigma) -> elite``; UCB with ``settings.kappa`` when None.
     method : str
         Name recorded in the result.
+    performance_scale : float
+        Fitness units per unit of the Gaussian process (> 0).
 
     Returns
     -------
     Adaptation
     """
     settings = settings or AdaptationSettings()
-    prior = MapPrior(elites.descriptors, elites.performance)
+    scale = float(performance_scale)
+    if not (np.isfinite(scale) and scale > 0):
+        raise ValueError(f"performance_scale must be a finite number > 0, got {performance_scale!r}")
+    prior = MapPrior(elites.descriptors, elites.performance / scale)
     gp = GaussianProcess(Matern52(settings.length_scale), prior, settings.noise, settings.max_trials)
     acquisition = acquisition or UCB(settings.kappa)
     stops: tuple[StopCriterion, ...] = (RatioStop(settings.stop_ratio), MaxTrials(settings.max_trials))
@@ -302,17 +320,18 @@ def adapt(
                 elite=elite,
                 cell=int(elites.cells[elite]),
                 descriptor=elites.descriptors[elite],
-                mu=float(gp.mean[elite]),
-                sigma=float(sigma[elite]),
+                mu=float(gp.mean[elite]) * scale,
+                sigma=float(sigma[elite]) * scale,
                 measurement=measurement,
+                params=elites.params[elite],
             )
         )
-        observed = measurement.performance
+        observed = measurement.performance / scale
         if not measurement.valid:
             observed = min(observed, settings.fall_performance)
         gp.add(elite, observed)
         for stop in stops:
-            if stop(trials, gp.mean):
+            if stop(trials, gp.mean * scale):
                 return Adaptation(method=method, trials=tuple(trials), stopped_by=stop.name)
 
 

@@ -202,6 +202,10 @@ class MapElitesSettings:
             raise ConfigError(f"map_elites.qd_offset must be a finite number, got {self.qd_offset!r}")
 
 
+#: Scales on which M-BOA's Gaussian process can see performance.
+GP_UNITS: tuple[str, ...] = ("metres", "fitness")
+
+
 @dataclass(frozen=True)
 class AdaptationSettings:
     """M-BOA hyperparameters (phase 2), as the paper sets them.
@@ -224,6 +228,13 @@ class AdaptationSettings:
         it enters as ``min(measured, fall_performance)``. The paper does not
         say; 0 reads a fall as no progress, which keeps the model from
         proposing that gait again.
+    gp_units : str
+        The scale on which the Gaussian process, UCB and eq 11 see
+        performance: ``"metres"`` (default) divides it by the fitness's
+        length-unit factor, so that noise, kappa and the signal variance keep
+        their meaning when the unit changes and only the fitness's shape
+        does; ``"fitness"`` uses the raw fitness values. The two are the same
+        in metres.
     """
 
     max_trials: int = 30
@@ -232,6 +243,7 @@ class AdaptationSettings:
     kappa: float = 0.05
     noise: float = 0.01
     fall_performance: float = 0.0
+    gp_units: str = "metres"
 
     def __post_init__(self) -> None:
         if self.max_trials < 1:
@@ -244,6 +256,8 @@ class AdaptationSettings:
             raise ConfigError(
                 f"adaptation.fall_performance must be a finite number, got {self.fall_performance!r}"
             )
+        if self.gp_units not in GP_UNITS:
+            raise ConfigError(f"adaptation.gp_units must be one of {list(GP_UNITS)}, got {self.gp_units!r}")
 
 
 def _coerce(section: str, name: str, kind: Any, value: Any) -> Any:
@@ -292,6 +306,8 @@ WORKFLOW_KEYS: tuple[str, ...] = (
     "seeds",
     "baselines",
     "map_seed",
+    "map_seeds",
+    "scenarios",
     "statistics",
     "figures",
 )
@@ -338,8 +354,35 @@ class Settings:
         return asdict(self)
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """A safe YAML loader that refuses a key given twice in one mapping.
+
+    Plain YAML keeps the last of two equal keys, which would silently drop,
+    say, the first of two scenarios of one name.
+    """
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if key in seen:
+                line = key_node.start_mark.line + 1
+                raise ConfigError(f"key {key!r} appears twice in one mapping (line {line})")
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def _load_unique(text: str) -> Any:
+    """``yaml.safe_load`` that also refuses repeated keys."""
+    loader = _UniqueKeyLoader(text)
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
+
+
 def read_config(path: str | Path) -> dict[str, Any]:
-    """Parse a YAML config file safely (no arbitrary objects)."""
+    """Parse a YAML config file safely (no arbitrary objects, no key given twice)."""
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -348,7 +391,9 @@ def read_config(path: str | Path) -> dict[str, Any]:
     except UnicodeDecodeError:
         raise ConfigError(f"config file {path} is not UTF-8 text") from None
     try:
-        data = yaml.safe_load(text)
+        data = _load_unique(text)
+    except ConfigError as error:
+        raise ConfigError(f"config file {path}: {error}") from None
     except yaml.YAMLError as error:
         where = getattr(error, "problem_mark", None)
         position = f" (line {where.line + 1}, column {where.column + 1})" if where is not None else ""

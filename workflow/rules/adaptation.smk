@@ -1,44 +1,48 @@
+# One job per study, map replicate and variant runs every damage and seed of
+# M-BOA; one job per method does the same for a baseline. An experiment takes
+# a fraction of a second, far less than starting a process for it, and a
+# killed job reruns whole in seconds.
 rule adapt:
     input:
-        map="results/maps/{variant}/map.csv",
+        map=experiment_map,
     output:
-        "results/adaptation/{variant}/{damage}/seed{seed}.json",
+        directory("{study}/adaptation/{replicate}{variant}"),
     log:
-        "results/logs/adapt/{variant}/{damage}/seed{seed}.log",
+        "{study}/logs/adapt/{replicate}{variant}.log",
     benchmark:
-        "results/benchmarks/adapt/{variant}/{damage}/seed{seed}.tsv"
+        "{study}/benchmarks/adapt/{replicate}{variant}.tsv"
     conda:
         "../envs/ite.yaml"
     threads: 1
     params:
-        settings=settings_params("simulation", "reality_gap", "adaptation"),
+        settings=lambda wildcards: study_of(wildcards).sections(
+            "simulation", "reality_gap", "adaptation"
+        ),
+        damages=lambda wildcards: study_of(wildcards).damages,
+        seeds=lambda wildcards: study_of(wildcards).seeds,
         method="mboa",
     script:
-        "../scripts/adapt.py"
+        "../scripts/experiments.py"
 
 
-# One job per method and variant runs every damage and seed: each experiment
-# is a single trial (none, map-best) or a short random search, far cheaper
-# than starting a process for it.
 rule baseline:
     input:
-        map="results/maps/{variant}/map.csv",
+        map=experiment_map,
     output:
-        expand(
-            "results/baselines/{{method}}/{{variant}}/{damage}/seed{seed}.json",
-            damage=DAMAGES,
-            seed=SEEDS,
-        ),
+        directory("{study}/baselines/{replicate}{method}/{variant}"),
     log:
-        "results/logs/baseline/{method}/{variant}.log",
+        "{study}/logs/baseline/{replicate}{method}/{variant}.log",
     benchmark:
-        "results/benchmarks/baseline/{method}/{variant}.tsv"
+        "{study}/benchmarks/baseline/{replicate}{method}/{variant}.tsv"
     conda:
         "../envs/ite.yaml"
     threads: 1
     params:
-        settings=settings_params("simulation", "reality_gap", "adaptation"),
-        damages=DAMAGES,
-        seeds=SEEDS,
+        settings=lambda wildcards: study_of(wildcards).sections(
+            "simulation", "reality_gap", "adaptation"
+        ),
+        damages=lambda wildcards: study_of(wildcards).damages,
+        seeds=lambda wildcards: study_of(wildcards).seeds,
+        method=lambda wildcards: wildcards.method,
     script:
-        "../scripts/baseline.py"
+        "../scripts/experiments.py"

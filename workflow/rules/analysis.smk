@@ -1,69 +1,70 @@
 rule summarize:
     input:
-        adaptation_results(),
+        lambda wildcards: adaptation_dirs(study_of(wildcards)),
     output:
         report(
-            "results/summary.csv",
+            "{study}/summary.csv",
             caption="../report/summary.rst",
             category="Tables",
+            subcategory="{study}",
         ),
     log:
-        "results/logs/summarize.log",
+        "{study}/logs/summarize.log",
     conda:
         "../envs/ite.yaml"
     threads: 1
     params:
-        variants=VARIANTS,
-        damages=DAMAGES,
-        seeds=SEEDS,
+        files=lambda wildcards, input: result_files(study_of(wildcards), input),
     script:
         "../scripts/summarize.py"
 
 
 rule summarize_baselines:
     input:
-        baseline_results(),
+        lambda wildcards: baseline_dirs(study_of(wildcards)),
     output:
         report(
-            "results/baselines.csv",
+            "{study}/baselines.csv",
             caption="../report/baselines.rst",
             category="Tables",
+            subcategory="{study}",
         ),
     log:
-        "results/logs/summarize_baselines.log",
+        "{study}/logs/summarize_baselines.log",
     conda:
         "../envs/ite.yaml"
     threads: 1
     params:
-        methods=BASELINES,
-        variants=VARIANTS,
-        damages=DAMAGES,
-        seeds=SEEDS,
+        files=lambda wildcards, input: result_files(study_of(wildcards), input),
     script:
         "../scripts/summarize.py"
 
 
 rule statistics:
     input:
-        summary="results/summary.csv",
+        summary="{study}/summary.csv",
     output:
         statistics=report(
-            "results/statistics.csv",
+            "{study}/statistics.csv",
             caption="../report/statistics.rst",
             category="Tables",
+            subcategory="{study}",
         ),
         verdict=report(
-            "results/verdict.md",
+            "{study}/verdict.md",
             caption="../report/verdict.rst",
             category="Verdict",
+            subcategory="{study}",
         ),
     log:
-        "results/logs/statistics.log",
+        "{study}/logs/statistics.log",
     conda:
         "../envs/ite.yaml"
     threads: 1
     params:
         statistics=config["statistics"],
-        map_evaluations=config["map_elites"]["evaluations"],
+        map_evaluations=lambda wildcards: study_of(
+            wildcards
+        ).settings.map_elites.evaluations,
     script:
         "../scripts/statistics.py"

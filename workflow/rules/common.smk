@@ -3,59 +3,81 @@ import re
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from ite.settings import ConfigError, Settings
+from ite import maps as ite_maps
+from ite import study as ite_study
+from ite.settings import ConfigError, read_config
 
 validate(config, schema="../schemas/config.schema.yaml")
 
-# Checks the schema cannot express (a timestep must divide 10 ms, ...) run
-# here too, so that a bad value stops the workflow before any job starts.
+# Scenarios are checked on their own and without defaults: filling them would
+# silently replace the base's values that a scenario does not set.
+for _name, _overrides in config["scenarios"].items():
+    try:
+        validate(
+            _overrides or {},
+            schema="../schemas/scenario.schema.yaml",
+            set_default=False,
+        )
+    except WorkflowError as error:
+        raise WorkflowError(f"invalid config: scenario {_name!r}: {error}") from None
+
+# YAML keeps the last of two equal keys; a scenario defined twice in one file
+# is an error, not a silent choice.
+for _file in workflow.configfiles:
+    try:
+        read_config(_file)
+    except ConfigError as error:
+        raise WorkflowError(f"invalid config: {error}") from None
+
+# Checks the schema cannot express (a timestep must divide 10 ms, a damage
+# name must parse, ...) run here for the base and every scenario, so that a
+# bad value stops the workflow before any job starts.
 try:
-    Settings.from_mapping(config, strict=True)
+    PLAN = ite_study.plan(config)
 except ConfigError as error:
     raise WorkflowError(f"invalid config: {error}") from None
 
 if sorted(config["variants"]) != ["modified", "original"]:
-    raise ValueError(
+    raise WorkflowError(
         "config key variants must list both original and modified: "
         "the statistics, verdict and Figures 3-7 compare the two"
     )
 for _damage in config["figures"]["paths"]:
-    if _damage not in config["damages"]:
-        raise ValueError(
+    if not PLAN.scenarios and _damage not in config["damages"]:
+        raise WorkflowError(
             f"config key figures.paths names {_damage!r}, which is not in damages "
             f"{config['damages']}"
         )
 
+# A map of an older file format would be rebuilt by no rule and read by
+# every job: say how to upgrade it before anything runs.
+for _spec in PLAN.maps.values():
+    _format = ite_maps.map_format(_spec.path)
+    if os.path.exists(_spec.path) and _format != ite_maps.FORMAT_VERSION:
+        raise WorkflowError(
+            f"{_spec.path} has map format {_format}, not {ite_maps.FORMAT_VERSION}: "
+            f"{ite_maps.upgrade_advice(_spec.path)}"
+        )
+
 VARIANTS = list(config["variants"])
-DAMAGES = list(config["damages"])
-SEEDS = list(range(config["seeds"]))
 BASELINES = list(config["baselines"])
-PATH_FIGURES = {
-    number: damage for number, damage in zip((3, 4), config["figures"]["paths"])
-}
 FIGURE_FORMATS = ["png", "pdf"]
+BASE = None if PLAN.scenarios else PLAN.studies[0]
+PATH_FIGURES = (
+    {}
+    if BASE is None
+    else {number: damage for number, damage in zip((3, 4), config["figures"]["paths"])}
+)
 
 
 wildcard_constraints:
+    study=r"results(/scenarios/[a-z0-9][a-z0-9.-]*)?",
+    replicate=r"(map-seed[0-9]+/)?",
+    suffix=r"(-seed[0-9]+-[0-9a-f]{16})?",
     variant="original|modified",
     method="none|map-best|random-map",
     damage="[a-z0-9,=.+-]+",
-    seed=r"\d+",
     ext="png|pdf",
-
-
-def settings_params(*sections):
-    """The config sections a job reads, passed as params so a change reruns it."""
-    return {section: config[section] for section in sections}
-
-
-def map_params():
-    """What a map depends on: the checkpoint interval is left out, as it changes no map."""
-    sections = settings_params("simulation", "fitness", "map_elites")
-    sections["map_elites"] = {
-        k: v for k, v in sections["map_elites"].items() if k != "checkpoint_every"
-    }
-    return sections
 
 
 def damage_tag(damage):
@@ -63,43 +85,101 @@ def damage_tag(damage):
     return re.sub(r"[^a-z0-9]+", "", damage)
 
 
-def adaptation_results():
+def map_spec(wildcards):
+    """The map of a build_map job."""
+    return PLAN.maps[f"{wildcards.variant}{wildcards.suffix}"]
+
+
+def study_of(wildcards):
+    return PLAN.study(wildcards.study)
+
+
+def replicate_seed(study, replicate):
+    """The map seed of a replicate path part ('' is the study's first)."""
+    return int(replicate[len("map-seed") : -1]) if replicate else study.map_seeds[0]
+
+
+def experiment_map(wildcards):
+    """The map file an adaptation or baseline job adapts with."""
+    study = study_of(wildcards)
+    seed = replicate_seed(study, wildcards.replicate)
+    return PLAN.maps[study.maps[(wildcards.variant, seed)]].path
+
+
+def first_maps(name):
+    """A file of each variant's first-replicate map of the (first) study: Figures 2 and S1."""
+    study = PLAN.studies[0]
+    return [
+        f"{PLAN.maps[study.maps[(variant, study.map_seeds[0])]].directory}/{name}"
+        for variant in VARIANTS
+    ]
+
+
+def adaptation_dirs(study, seeds=None):
+    return [
+        study.adaptation_dir(variant, seed)
+        for variant in VARIANTS
+        for seed in (seeds or study.map_seeds)
+    ]
+
+
+def baseline_dirs(study):
+    return [
+        study.baseline_dir(method, variant, seed)
+        for method in BASELINES
+        for variant in VARIANTS
+        for seed in study.map_seeds
+    ]
+
+
+def result_files(study, directories):
+    """Every experiment file inside a study's job directories, in a fixed order."""
+    return [path for directory in directories for path in study.result_files(directory)]
+
+
+def by_damage_figures(study):
     return expand(
-        "results/adaptation/{variant}/{damage}/seed{seed}.json",
-        variant=VARIANTS,
-        damage=DAMAGES,
-        seed=SEEDS,
+        f"{study.root}/figures/{{name}}.{{ext}}",
+        name=["fig5_iterations", "fig6_distance", "fig7_variance"],
+        ext=FIGURE_FORMATS,
     )
 
 
-def baseline_results():
-    return expand(
-        "results/baselines/{method}/{variant}/{damage}/seed{seed}.json",
-        method=BASELINES,
-        variant=VARIANTS,
-        damage=DAMAGES,
-        seed=SEEDS,
-    )
-
-
-def figure_names():
+def base_figure_names():
     names = ["fig1_robot", "fig2_map"]
     names += [f"fig{n}_paths_{damage_tag(d)}" for n, d in PATH_FIGURES.items()]
-    names += ["fig5_iterations", "fig6_distance", "fig7_variance", "figS1_map_progress"]
+    names += ["figS1_map_progress"]
     if BASELINES:
         names.append("figS2_baselines")
     return names
 
 
-def final_targets():
+def study_targets(study):
     targets = [
-        "results/summary.csv",
-        "results/statistics.csv",
-        "results/verdict.md",
+        f"{study.root}/{name}"
+        for name in ("summary.csv", "statistics.csv", "verdict.md")
     ]
     if BASELINES:
-        targets.append("results/baselines.csv")
-    targets += expand(
-        "results/figures/{name}.{ext}", name=figure_names(), ext=FIGURE_FORMATS
-    )
+        targets.append(f"{study.root}/baselines.csv")
+    return targets + by_damage_figures(study)
+
+
+def final_targets():
+    targets = []
+    for study in PLAN.studies:
+        targets += study_targets(study)
+    if BASE is not None:
+        targets += expand(
+            "results/figures/{name}.{ext}", name=base_figure_names(), ext=FIGURE_FORMATS
+        )
+    else:
+        targets += expand(
+            "results/robustness/{name}",
+            name=["claims.csv", "replicates.csv", "maps.csv", "verdict.md"],
+        )
+        targets += expand(
+            "results/figures/{name}.{ext}",
+            name=["figS3_map_measures", "figS4_robustness"],
+            ext=FIGURE_FORMATS,
+        )
     return targets

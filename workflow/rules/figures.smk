@@ -1,3 +1,7 @@
+# Figures 1-4, S1 and S2 belong to the base study (results/figures); Figures
+# 5-7 to every study, scenarios included ({study}/figures).
+
+
 rule figure_robot:
     output:
         png=report(
@@ -12,7 +16,7 @@ rule figure_robot:
         "../envs/ite.yaml"
     threads: 1
     params:
-        settings=settings_params("simulation"),
+        settings=lambda wildcards: PLAN.studies[0].sections("simulation"),
         render=config["figures"]["render"],
     script:
         "../scripts/figure.py"
@@ -20,7 +24,7 @@ rule figure_robot:
 
 rule figure_map:
     input:
-        maps=expand("results/maps/{variant}/map.csv", variant=VARIANTS),
+        maps=first_maps("map.csv"),
     output:
         png=report(
             "results/figures/fig2_map.png",
@@ -45,12 +49,7 @@ for _number, _damage in PATH_FIGURES.items():
         name:
             f"figure_paths_{_number}"
         input:
-            results=expand(
-                "results/adaptation/{variant}/{damage}/seed{seed}.json",
-                variant=VARIANTS,
-                damage=[_damage],
-                seed=SEEDS,
-            ),
+            results=adaptation_dirs(BASE, [BASE.map_seeds[0]]),
         output:
             png=report(
                 f"results/figures/fig{_number}_paths_{damage_tag(_damage)}.png",
@@ -68,6 +67,7 @@ for _number, _damage in PATH_FIGURES.items():
             number=_number,
             damage=_damage,
             variants=VARIANTS,
+            seeds=BASE.seeds,
         script:
             "../scripts/figure.py"
 
@@ -78,16 +78,17 @@ for _figure in ("fig5_iterations", "fig6_distance", "fig7_variance"):
         name:
             f"figure_{_figure.split('_', 1)[1]}"
         input:
-            summary="results/summary.csv",
+            summary="{study}/summary.csv",
         output:
             png=report(
-                f"results/figures/{_figure}.png",
+                f"{{study}}/figures/{_figure}.png",
                 caption=f"../report/{_figure}.rst",
                 category="Figures",
+                subcategory="{study}",
             ),
-            pdf=f"results/figures/{_figure}.pdf",
+            pdf=f"{{study}}/figures/{_figure}.pdf",
         log:
-            f"results/logs/figures/{_figure}.log",
+            f"{{study}}/logs/figures/{_figure}.log",
         conda:
             "../envs/ite.yaml"
         threads: 1
@@ -97,7 +98,7 @@ for _figure in ("fig5_iterations", "fig6_distance", "fig7_variance"):
 
 rule figure_map_progress:
     input:
-        logs=expand("results/maps/{variant}/log.csv", variant=VARIANTS),
+        logs=first_maps("log.csv"),
     output:
         png=report(
             "results/figures/figS1_map_progress.png",

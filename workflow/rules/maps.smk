@@ -1,17 +1,19 @@
+# One job per distinct map (ite.study names them): a map shared by several
+# scenarios or replicates is built once.
 rule build_map:
     output:
-        map="results/maps/{variant}/map.csv",
-        progress="results/maps/{variant}/log.csv",
+        map="results/maps/{variant}{suffix}/map.csv",
+        progress="results/maps/{variant}{suffix}/log.csv",
     log:
-        "results/logs/build_map/{variant}.log",
+        "results/logs/build_map/{variant}{suffix}.log",
     benchmark:
-        "results/benchmarks/build_map/{variant}.tsv"
+        "results/benchmarks/build_map/{variant}{suffix}.tsv"
     conda:
         "../envs/ite.yaml"
     # Snakemake caps this at --cores; the map is the same whatever the thread count.
     threads: 256
     params:
-        settings=map_params(),
-        seed=config["map_seed"],
+        settings=lambda wildcards: map_spec(wildcards).sections,
+        seed=lambda wildcards: map_spec(wildcards).seed,
     script:
         "../scripts/build_map.py"

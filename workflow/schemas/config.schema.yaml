@@ -39,10 +39,24 @@ properties:
     uniqueItems: true
     default: [none, map-best, random-map]
   map_seed:
-    description: seed of MAP-Elites (the same for every variant)
+    description: seed of MAP-Elites (the same for every variant); the first replicate's
     type: integer
     minimum: 0
     default: 0
+  map_seeds:
+    description: number R of independent maps per variant, with map seeds map_seed .. map_seed + R - 1
+    type: integer
+    minimum: 1
+    default: 1
+  scenarios:
+    description: >-
+      name -> partial config layered on this one; when set, the study is the scenarios,
+      each checked on its own against workflow/schemas/scenario.schema.yaml (without
+      defaults, which would override the layered values)
+    type: object
+    default: {}
+    propertyNames: {pattern: "^[a-z0-9][a-z0-9.-]*$"}
+    additionalProperties: {type: [object, "null"]}
 
   simulation:
     type: object
@@ -95,6 +109,7 @@ properties:
       kappa: {type: number, minimum: 0, default: 0.05}
       noise: {type: number, exclusiveMinimum: 0, default: 0.01}
       fall_performance: {type: number, default: 0.0}
+      gp_units: {type: string, enum: [metres, fitness], default: metres}
 
   statistics:
     type: object

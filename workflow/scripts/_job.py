@@ -1,11 +1,8 @@
 """What every job script shares: its output and errors go to the job's log."""
 
 import contextlib
-import re
-import sys
 import traceback
 from collections.abc import Iterator
-from pathlib import Path
 
 
 @contextlib.contextmanager
@@ -21,19 +18,3 @@ def logged(log_path: str) -> Iterator[None]:
         except BaseException:
             traceback.print_exc(file=log)
             raise
-
-
-RESULT_PATH = re.compile(
-    r"(?:baselines/(?P<method>[^/]+)|adaptation)/(?P<variant>original|modified)/(?P<damage>[^/]+)"
-    r"/seed(?P<seed>\d+)\.json$"
-)
-
-
-def result_entry(path: str) -> dict:
-    """Method (None for M-BOA), variant, damage and seed of a result file, read off its path."""
-    match = RESULT_PATH.search(Path(path).as_posix())
-    if match is None:
-        sys.exit(f"cannot tell variant, damage and seed from the result path {path}")
-    entry = match.groupdict()
-    entry["seed"] = int(entry["seed"])
-    return entry

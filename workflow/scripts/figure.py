@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from _job import logged, result_entry
+from _job import logged
 
 from ite import plots
 
@@ -30,11 +30,11 @@ def make_figure(name, inputs, params):
         from ite.maps import load_map
 
         return plots.plot_maps({v: load_map(p) for v, p in zip(params.variants, inputs.maps, strict=True)})
-    if name.startswith(("fig3_paths", "fig4_paths")):
-        paths = {variant: [] for variant in params.variants}
-        for path in inputs.results:
-            document = json.loads(Path(path).read_text())
-            paths[result_entry(path)["variant"]].append(np.asarray(document["path"], float))
+    if name in ("fig3_paths", "fig4_paths"):
+        paths = {}
+        for variant, directory in zip(params.variants, inputs.results, strict=True):
+            files = [Path(directory) / params.damage / f"seed{seed}.json" for seed in params.seeds]
+            paths[variant] = [np.asarray(json.loads(f.read_text())["path"], float) for f in files]
         return plots.plot_paths(paths, params.damage, params.number)
     if name in BY_DAMAGE:
         metric, number, label, include_all = BY_DAMAGE[name]
@@ -47,6 +47,15 @@ def make_figure(name, inputs, params):
         adapted = pd.read_csv(inputs.summary)
         adapted.insert(0, "method", "mboa")
         return plots.plot_baselines(pd.concat([adapted, pd.read_csv(inputs.baselines)], ignore_index=True))
+    if name == "figS3_map_measures":
+        from ite.maps import load_map
+        from ite.plots_robustness import plot_map_measures
+
+        return plot_map_measures([load_map(path) for path in inputs.maps])
+    if name == "figS4_robustness":
+        from ite.plots_robustness import plot_robustness
+
+        return plot_robustness(pd.read_csv(inputs.claims))
     raise ValueError(f"no figure called {name}")
 
 

@@ -1,21 +1,23 @@
-"""Snakemake job: the summary table of adaptation results, or of the baselines."""
+"""Snakemake job: the summary table of a study's adaptation results, or of its baselines."""
 
 import pandas as pd
-from _job import logged, result_entry
+from _job import logged
 
 from ite import analysis
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     by_method: dict = {}
-    for path in snakemake.input:  # noqa: F821
-        entry = result_entry(path)
-        by_method.setdefault(entry["method"], []).append(
-            (entry["variant"], entry["damage"], entry["seed"], path)
-        )
+    for path in snakemake.params.files:  # noqa: F821
+        document = analysis.read_result(path)
+        try:
+            row = analysis.summary_row(document)
+        except ValueError as error:
+            raise ValueError(f"{path}: {error}") from None
+        by_method.setdefault(document.get("method"), []).append(row)
     tables = []
-    for method, entries in sorted(by_method.items(), key=lambda item: str(item[0])):
-        table = analysis.summary_table(entries)
-        if method is not None:
+    for method, rows in sorted(by_method.items()):
+        table = analysis.summary_frame(rows)
+        if method != "mboa":
             table.insert(0, "method", method)
         tables.append(table)
     table = pd.concat(tables, ignore_index=True)

@@ -1,0 +1,33 @@
+# The robustness study's scenarios at a small scale, complete on its own (it
+# does not need config/robustness.yaml). Layered on the main config:
+#   snakemake --cores all --configfile config/robustness-quick.yaml
+# 3 maps of 20,000 evaluations per variant and reading (21 distinct maps),
+# 6 legs x 4 seeds per map; measured time in docs/replication-notes.md. Not
+# the paper's scale: its verdict is a preview.
+map_seeds: 3
+seeds: 4
+baselines: [map-best]
+map_elites:
+  evaluations: 20000
+  checkpoint_every: 5000
+statistics:
+  bootstrap: 2000
+scenarios:
+  paper: {}
+  unit-cm:
+    fitness: {length_unit: cm}
+  unit-mm:
+    fitness: {length_unit: mm}
+  unit-cm-raw-gp:
+    fitness: {length_unit: cm}
+    adaptation: {gp_units: fitness}
+  rho-0.4:
+    adaptation: {length_scale: 0.4}
+  cully-gp:
+    adaptation: {length_scale: 0.4, noise: 0.001}
+  gap-x2:
+    reality_gap: {friction: 0.4, mass: 0.2, gain: 0.2, heading_deg: 10.0}
+  weights-0.8-0.2:
+    fitness: {w_distance: 0.8, w_variance: 0.2}
+  damage-kinds:
+    damages: [short-1, short-4, blocked-2-knee, unpowered-5-hip, "leg-1,leg-4"]

@@ -1,0 +1,315 @@
+"""The study a config describes: its scenarios, map replicates, distinct maps and result paths.
+
+Base and scenarios
+------------------
+A config without ``scenarios`` is one study, the base, with its results in
+``results/``. With ``scenarios``, the study is the scenarios: each maps a
+name (:data:`NAME`) to a partial config over :data:`SCENARIO_KEYS`, layered
+on the base by :func:`layer` (a section's keys replace the base's one by
+one; ``damages``, ``seeds`` and ``map_seeds`` replace the base's value), and
+is a complete study of its own in ``results/scenarios/{name}/``. A scenario
+may have no overrides at all.
+
+Replicates
+----------
+``map_seeds`` = R builds R independent maps per variant, with map seeds
+``map_seed .. map_seed + R - 1``. Every experiment of replicate r adapts
+with replicate r's maps; experiments are paired across the variants by
+(map seed, damage, seed). The first replicate's experiments keep the
+historical paths (``{root}/adaptation/{variant}/{damage}/seed{S}.json``);
+replicate r's others lie under ``{root}/adaptation/map-seed{r}/``.
+
+Maps
+----
+A map depends on its variant, the fitness's length unit, the eq 7 weights
+(the modified variant only: the original fitness ignores them), the
+``simulation`` and ``map_elites`` sections (not ``checkpoint_every``) and
+its map seed: :func:`map_identity`. Each distinct map is built once and
+shared by every study that needs it, in ``results/maps/{name}/``:
+:func:`map_name` names the base's first-replicate maps by their variant
+alone (``results/maps/original``, as ever) and every other map
+``{variant}-seed{S}-{h}``, with ``h`` the first 16 hex digits of the
+SHA-256 of its identity. Distinct maps sharing a name would need a 64-bit
+hash collision, and no name ends in ``.checkpoint`` (the build's
+checkpoint directory) or lies inside another map's directory.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import re
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from ite.robot import DamageError, parse_damage
+from ite.settings import ConfigError, FitnessSettings, Settings
+
+#: Top-level keys a scenario may set.
+SCENARIO_KEYS: tuple[str, ...] = (
+    "simulation",
+    "reality_gap",
+    "fitness",
+    "map_elites",
+    "adaptation",
+    "damages",
+    "seeds",
+    "map_seeds",
+)
+#: Keys whose value is a section of settings, layered key by key.
+SECTIONS: tuple[str, ...] = ("simulation", "reality_gap", "fitness", "map_elites", "adaptation")
+#: What a scenario's name must look like: it becomes a directory name.
+NAME = re.compile(r"^[a-z0-9][a-z0-9.-]*$")
+RESULTS = "results"
+VARIANTS: tuple[str, ...] = ("original", "modified")
+
+
+def layer(base: Mapping[str, Any], overrides: Mapping[str, Any] | None) -> dict[str, Any]:
+    """The base config with a scenario's overrides on top (neither is changed).
+
+    A section (:data:`SECTIONS`) is merged key by key, so a scenario that
+    sets ``adaptation.length_scale`` keeps the base's other ``adaptation``
+    keys; any other key replaces the base's value. The result has no
+    ``scenarios`` of its own.
+    """
+    merged = copy.deepcopy(dict(base))
+    merged.pop("scenarios", None)
+    for key, value in (overrides or {}).items():
+        if key in SECTIONS:
+            merged[key] = {**merged.get(key, {}), **copy.deepcopy(value)}
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def check_scenarios(scenarios: Any) -> dict[str, dict[str, Any]]:
+    """The scenarios of a config as name -> overrides, or an error naming the first bad one.
+
+    Checks the names (:data:`NAME`) and the keys (:data:`SCENARIO_KEYS`);
+    a scenario of no overrides may be written ``name: {}`` or ``name:``.
+
+    Raises
+    ------
+    ConfigError
+        A name that does not match, a scenario that is not a mapping, a key
+        no scenario may set (``variants`` among them), naming the scenario.
+    """
+    if scenarios is None:
+        return {}
+    if not isinstance(scenarios, Mapping):
+        raise ConfigError(f"scenarios must map scenario names to partial configs, got {scenarios!r}")
+    checked = {}
+    for name, overrides in scenarios.items():
+        if not isinstance(name, str) or not NAME.match(name):
+            raise ConfigError(
+                f"scenario name {name!r} must match {NAME.pattern} (lower-case letters, digits, "
+                "'.' and '-', starting with a letter or digit)"
+            )
+        overrides = {} if overrides is None else overrides
+        if not isinstance(overrides, Mapping):
+            raise ConfigError(f"scenario {name!r} must be a mapping of config keys, got {overrides!r}")
+        for key in overrides:
+            if key == "variants":
+                raise ConfigError(
+                    f"scenario {name!r} changes variants: every scenario compares both variants "
+                    "(original and modified); remove the key"
+                )
+            if key not in SCENARIO_KEYS:
+                raise ConfigError(
+                    f"scenario {name!r} sets {key!r}, which a scenario cannot set; it may set "
+                    f"{', '.join(SCENARIO_KEYS)}"
+                )
+        for section in SECTIONS:
+            if section in overrides and not isinstance(overrides[section], Mapping):
+                raise ConfigError(f"scenario {name!r}: {section} must be a mapping of keys to values")
+        checked[name] = dict(overrides)
+    return checked
+
+
+def map_identity(settings: Settings, variant: str, seed: int) -> dict[str, Any]:
+    """What a map depends on, and nothing else."""
+    fitness: dict[str, Any] = {"length_unit": settings.fitness.length_unit}
+    if variant == "modified":
+        fitness.update(w_distance=settings.fitness.w_distance, w_variance=settings.fitness.w_variance)
+    return {
+        "variant": variant,
+        "seed": int(seed),
+        "fitness": fitness,
+        "simulation": asdict(settings.simulation),
+        "map_elites": _map_elites(settings),
+    }
+
+
+def map_sections(settings: Settings, variant: str) -> dict[str, Any]:
+    """The config sections a map's build job receives: those of :func:`map_identity`.
+
+    The original fitness ignores the eq 7 weights: its maps are built (and
+    record) the default weights whatever a scenario sets, so that one map
+    serves every scenario that differs only there.
+    """
+    fitness = settings.fitness
+    if variant == "original":
+        fitness = FitnessSettings(length_unit=fitness.length_unit)
+    return {
+        "simulation": asdict(settings.simulation),
+        "fitness": asdict(fitness),
+        "map_elites": _map_elites(settings),
+    }
+
+
+def _map_elites(settings: Settings) -> dict[str, Any]:
+    options = asdict(settings.map_elites)
+    del options["checkpoint_every"]  # how often to checkpoint changes no map
+    return options
+
+
+def map_name(identity: Mapping[str, Any], plain: bool) -> str:
+    """The directory name of a map under ``results/maps``; ``plain`` for the base's first replicate."""
+    if plain:
+        return str(identity["variant"])
+    digest = hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()[:16]
+    return f"{identity['variant']}-seed{identity['seed']}-{digest}"
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """One distinct map: its name, what builds it, and the studies that use it."""
+
+    name: str
+    variant: str
+    seed: int
+    sections: dict[str, Any]
+    studies: tuple[str, ...] = ()
+
+    @property
+    def directory(self) -> str:
+        return f"{RESULTS}/maps/{self.name}"
+
+    @property
+    def path(self) -> str:
+        return f"{self.directory}/map.csv"
+
+
+@dataclass(frozen=True)
+class Study:
+    """One complete study: the base, or a scenario layered on it.
+
+    Attributes
+    ----------
+    name : str
+        The scenario's name; ``""`` for the base.
+    root : str
+        Where its results go: ``results`` or ``results/scenarios/{name}``.
+    config : dict
+        The layered config.
+    settings : Settings
+        Its package settings.
+    map_seeds : tuple of int
+        The map seeds of its replicates, the first first.
+    maps : dict
+        ``(variant, map seed) -> map name``.
+    """
+
+    name: str
+    root: str
+    config: dict[str, Any]
+    settings: Settings
+    map_seeds: tuple[int, ...]
+    maps: dict[tuple[str, int], str] = field(default_factory=dict)
+
+    @property
+    def label(self) -> str:
+        """How a person names it: the scenario's name, or ``base``."""
+        return self.name or "base"
+
+    @property
+    def damages(self) -> list[str]:
+        return list(self.config["damages"])
+
+    @property
+    def seeds(self) -> list[int]:
+        return list(range(self.config["seeds"]))
+
+    def sections(self, *names: str) -> dict[str, Any]:
+        """The config sections a job reads, as its params (so that a change reruns it)."""
+        return {name: asdict(getattr(self.settings, name)) for name in names}
+
+    def replicate(self, map_seed: int) -> str:
+        """The path part of replicate ``map_seed``: empty for the first, ``map-seed{r}/`` for others."""
+        return "" if map_seed == self.map_seeds[0] else f"map-seed{map_seed}/"
+
+    def adaptation_dir(self, variant: str, map_seed: int) -> str:
+        return f"{self.root}/adaptation/{self.replicate(map_seed)}{variant}"
+
+    def baseline_dir(self, method: str, variant: str, map_seed: int) -> str:
+        return f"{self.root}/baselines/{self.replicate(map_seed)}{method}/{variant}"
+
+    def result_files(self, directory: str) -> list[str]:
+        """The experiment files of one job's directory: ``{damage}/seed{S}.json`` for each damage and seed."""
+        return [f"{directory}/{damage}/seed{seed}.json" for damage in self.damages for seed in self.seeds]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Every study of a config and the distinct maps they need."""
+
+    studies: tuple[Study, ...]
+    maps: dict[str, MapSpec]
+    scenarios: bool
+
+    def study(self, root: str) -> Study:
+        for study in self.studies:
+            if study.root == root:
+                return study
+        raise KeyError(f"no study has its results in {root}")
+
+
+def _study_settings(config: Mapping[str, Any], label: str) -> Settings:
+    try:
+        settings = Settings.from_mapping(dict(config), strict=True)
+        for damage in config["damages"]:
+            parse_damage(damage)
+    except (ConfigError, DamageError) as error:
+        raise ConfigError(f"{label}: {error}") from None
+    for key in ("seeds", "map_seeds"):
+        value = config[key]
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ConfigError(f"{label}: {key} must be an integer >= 1, got {value!r}")
+    return settings
+
+
+def plan(config: Mapping[str, Any]) -> Plan:
+    """The studies of a (schema-checked, defaults filled) config and their distinct maps.
+
+    Raises
+    ------
+    ConfigError
+        A bad scenario or a value the settings refuse, naming the scenario.
+    """
+    scenarios = check_scenarios(config.get("scenarios"))
+    base = layer(config, None)
+    base_settings = _study_settings(base, "config")
+    first = int(config["map_seed"])
+    plain = {v: map_identity(base_settings, v, first) for v in VARIANTS}
+    if scenarios:
+        layered = [(name, f"{RESULTS}/scenarios/{name}", layer(config, o)) for name, o in scenarios.items()]
+    else:
+        layered = [("", RESULTS, base)]
+    studies, maps = [], {}
+    users: dict[str, list[str]] = {}
+    for name, root, study_config in layered:
+        settings = base_settings if not name else _study_settings(study_config, f"scenario {name!r}")
+        seeds = tuple(range(first, first + study_config["map_seeds"]))
+        names = {}
+        for variant in config["variants"]:
+            for seed in seeds:
+                identity = map_identity(settings, variant, seed)
+                key = map_name(identity, identity == plain[variant])
+                maps.setdefault(key, MapSpec(key, variant, seed, map_sections(settings, variant)))
+                users.setdefault(key, []).append(name or "base")
+                names[(variant, seed)] = key
+        studies.append(Study(name, root, study_config, settings, seeds, names))
+    maps = {key: MapSpec(**{**asdict(spec), "studies": tuple(users[key])}) for key, spec in maps.items()}
+    return Plan(tuple(studies), maps, bool(scenarios))

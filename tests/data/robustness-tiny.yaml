@@ -1,0 +1,19 @@
+# A tiny robustness study for the test suite, layered on config/smoke.yaml:
+# two map replicates, three scenarios (one of no overrides, one with its own
+# maps, one sharing the first's maps), one baseline. Not a result.
+map_seeds: 2
+baselines: [map-best]
+map_elites:
+  evaluations: 600
+  random_init: 200
+adaptation:
+  max_trials: 5
+  kappa: 0.07
+damages: [leg-1]
+scenarios:
+  base: {}
+  unit-cm:
+    fitness: {length_unit: cm}
+  rho-0.4:
+    adaptation: {length_scale: 0.4}
+    seeds: 3

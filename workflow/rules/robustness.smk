@@ -1,0 +1,78 @@
+# The robustness study (config with scenarios): the claims in every scenario,
+# per map replicate, the maps' quality, and Figures S3 and S4.
+rule robustness:
+    input:
+        summaries=expand("{root}/summary.csv", root=[s.root for s in PLAN.studies]),
+        statistics=expand("{root}/statistics.csv", root=[s.root for s in PLAN.studies]),
+        maps=[spec.path for spec in PLAN.maps.values()],
+    output:
+        claims=report(
+            "results/robustness/claims.csv",
+            caption="../report/claims.rst",
+            category="Robustness",
+        ),
+        replicates=report(
+            "results/robustness/replicates.csv",
+            caption="../report/replicates.rst",
+            category="Robustness",
+        ),
+        maps=report(
+            "results/robustness/maps.csv",
+            caption="../report/maps.rst",
+            category="Robustness",
+        ),
+        verdict=report(
+            "results/robustness/verdict.md",
+            caption="../report/robustness_verdict.rst",
+            category="Robustness",
+        ),
+    log:
+        "results/logs/robustness.log",
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    params:
+        scenarios=[s.name for s in PLAN.studies],
+        map_names=list(PLAN.maps),
+        map_studies=[list(spec.studies) for spec in PLAN.maps.values()],
+        map_seeds=sorted({seed for s in PLAN.studies for seed in s.map_seeds}),
+    script:
+        "../scripts/robustness.py"
+
+
+rule figure_map_measures:
+    input:
+        maps=[spec.path for spec in PLAN.maps.values()],
+    output:
+        png=report(
+            "results/figures/figS3_map_measures.png",
+            caption="../report/figS3_map_measures.rst",
+            category="Robustness",
+        ),
+        pdf="results/figures/figS3_map_measures.pdf",
+    log:
+        "results/logs/figures/figS3_map_measures.log",
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    script:
+        "../scripts/figure.py"
+
+
+rule figure_robustness:
+    input:
+        claims="results/robustness/claims.csv",
+    output:
+        png=report(
+            "results/figures/figS4_robustness.png",
+            caption="../report/figS4_robustness.rst",
+            category="Robustness",
+        ),
+        pdf="results/figures/figS4_robustness.pdf",
+    log:
+        "results/logs/figures/figS4_robustness.log",
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    script:
+        "../scripts/figure.py"
