@@ -12,9 +12,11 @@ include: "workflow/rules/adaptation.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/robustness.smk"
+include: "workflow/rules/videos.smk"
 
 
 rule all:
     default_target: True
     input:
         final_targets(),
+    localrule: True

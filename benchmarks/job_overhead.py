@@ -15,6 +15,7 @@ import argparse
 import re
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -29,7 +30,8 @@ IMPORTS: dict[str, str] = {
     "baseline": "import ite.experiments, ite.maps, ite.settings, ite.simulation",
     "summarize": "import pandas, ite.analysis",
     "statistics": "import pandas, ite.analysis",
-    "figure": "import numpy, pandas, ite.plots, ite.maps, ite.robot",
+    "robustness": "import pandas, ite.robustness, ite.maps",
+    "figure": "import numpy, pandas, ite.plots, ite.plots_robustness, ite.maps, ite.robot",
 }
 
 
@@ -44,10 +46,12 @@ def startup_seconds(imports: str, repeats: int) -> float:
 
 
 def job_counts(configfile: str | None) -> dict[str, int]:
-    argv = [sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--forceall"]
-    if configfile:
-        argv += ["--configfile", configfile]
-    out = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    with tempfile.TemporaryDirectory() as empty:
+        argv = [sys.executable, "-m", "snakemake", "-n", "--cores", "1", "--directory", empty]
+        argv += ["--snakefile", str(ROOT / "Snakefile")]
+        if configfile:
+            argv += ["--configfile", str(Path(configfile).resolve())]
+        out = subprocess.run(argv, cwd=ROOT, capture_output=True, text=True, check=True).stdout
     table = out.split("Job stats:")[1].split("Reasons:")[0]
     return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, flags=re.M) if m[1] != "total"}
 

@@ -12,6 +12,15 @@ Prints evaluations per second (and per core) and the ratios the project
 targets: evaluator / raw rollout >= 0.9, and >= 1.8x from 1 to 2 threads.
 
     python benchmarks/throughput.py --gaits 512 --threads 2
+
+With ``--backend warp`` it times MuJoCo Warp instead (``pip install -e
+'.[warp]'``): evaluations per second against the number of worlds stepped
+together (``--worlds``, e.g. 1024,2048,4096,8192,16384 on a GPU, a few
+dozen on a CPU), the device memory per world and the largest batch that
+fits in 80 GiB, and the projected time of a 300,000-evaluation map and of
+config/robustness.yaml's 35 maps.
+
+    python benchmarks/throughput.py --backend warp --worlds 1024,2048,4096,8192,16384
 """
 
 from __future__ import annotations
@@ -39,6 +48,44 @@ def best_of(repeats: int, fn) -> float:
     return min(times)
 
 
+#: Maps of config/robustness.yaml (5 replicates of 7 kinds), each of the paper's 300,000 evaluations.
+ROBUSTNESS_MAPS = 35
+MAP_EVALUATIONS = 300_000
+
+
+def warp(args: argparse.Namespace) -> None:
+    """Evaluations per second of MuJoCo Warp against the number of worlds, and what they project."""
+    from ite.warp_backend import WarpEvaluator, device_name, largest_batch, world_bytes
+
+    settings = SimulationSettings(timestep=args.timestep, backend="warp")
+    model = build_model(timestep=settings.timestep)
+    per_world = world_bytes(model, settings)
+    print(f"device: {device_name()}; dt={settings.timestep} steps/eval={settings.n_steps}")
+    print(
+        f"device memory per world: {per_world / 2**10:.1f} KiB; "
+        f"largest batch in 80 GiB: {largest_batch(per_world, 80 * 2**30):,} worlds"
+    )
+    rng = np.random.default_rng(0)
+    best = 0.0
+    for worlds in (int(w) for w in args.worlds.split(",")):
+        gaits = random_gaits(rng, worlds)
+        with WarpEvaluator(model, settings, batch_size=worlds) as evaluator:
+            started = time.perf_counter()
+            evaluator.evaluate(gaits)  # the first call compiles (or loads) the kernels
+            first = time.perf_counter() - started
+            rate = worlds / best_of(args.repeats, lambda ev=evaluator, g=gaits: ev.evaluate(g))
+        best = max(best, rate)
+        print(f"{worlds:6d} worlds: {rate:9.1f} evals/s  (first call {first:.1f} s)")
+    print(
+        f"projected {MAP_EVALUATIONS:,}-evaluation map at the best rate: "
+        f"{MAP_EVALUATIONS / best / 60:.1f} min"
+    )
+    print(
+        f"projected config/robustness.yaml ({ROBUSTNESS_MAPS} maps; experiments not counted): "
+        f"{ROBUSTNESS_MAPS * MAP_EVALUATIONS / best / 3600:.2f} h"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--gaits", type=int, default=512)
@@ -46,7 +93,12 @@ def main() -> None:
     parser.add_argument("--timestep", type=float, default=SimulationSettings().timestep)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--python-gaits", type=int, default=32, help="gaits for the slow mj_step loop")
+    parser.add_argument("--backend", choices=["mujoco", "warp"], default="mujoco")
+    parser.add_argument("--worlds", default="8,16,32", help="warp: comma-separated world counts")
     args = parser.parse_args()
+    if args.backend == "warp":
+        warp(args)
+        return
 
     settings = SimulationSettings(timestep=args.timestep)
     model = build_model(timestep=settings.timestep)

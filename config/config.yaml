@@ -15,6 +15,7 @@ simulation:
   timestep: 0.01
   duration: 5.0
   layout: "36"
+  backend: mujoco
 
 reality_gap:
   friction: 0.2
@@ -52,3 +53,4 @@ statistics:
 figures:
   paths: [leg-1, leg-3]
   render: true
+  video_seed: 0

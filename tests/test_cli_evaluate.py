@@ -193,3 +193,15 @@ def test_console_script_prints_only_json(tmp_path):
         check=True,
     )
     assert len(json.loads(result.stdout)) == 2
+
+
+def test_the_warp_backend_without_its_packages_says_how_to_install_them():
+    # Whether or not warp is installed here: a child process that cannot import it.
+    code = (
+        "import sys; sys.modules['warp'] = None; sys.modules['mujoco_warp'] = None\n"
+        "from ite.cli import main\n"
+        "sys.exit(main(['evaluate', '--gait', 'tripod', '--backend', 'warp']))\n"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert result.returncode == 1
+    assert result.stderr.count("\n") == 1 and "pip install -e '.[warp]'" in result.stderr

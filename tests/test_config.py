@@ -42,7 +42,13 @@ def test_every_key_is_explained_in_the_config_readme():
 
 
 def test_smaller_configs_load_as_settings():
-    for name in ("quick.yaml", "smoke.yaml", "robustness.yaml", "robustness-quick.yaml"):
+    for name in (
+        "quick.yaml",
+        "smoke.yaml",
+        "robustness.yaml",
+        "robustness-quick.yaml",
+        "robustness-shared-maps.yaml",
+    ):
         load_settings(ROOT / "config" / name)
 
 
@@ -51,3 +57,6 @@ def test_the_quick_robustness_config_has_the_full_ones_scenarios():
     quick = yaml.safe_load((ROOT / "config" / "robustness-quick.yaml").read_text())
     assert quick["scenarios"] == full["scenarios"]
     assert full["map_seeds"] == 5 and "map_elites" not in full  # the paper's 300,000 evaluations
+    shared = yaml.safe_load((ROOT / "config" / "robustness-shared-maps.yaml").read_text())
+    for name, overrides in shared["scenarios"].items():
+        assert full["scenarios"][name] == overrides and "fitness" not in overrides, name

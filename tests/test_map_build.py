@@ -113,6 +113,8 @@ def format_1_copy(short_map, directory, edit=None):
     if edit is not None:
         edit(old)
     metadata = {k: v for k, v in frame.attrs.items() if k != "checksum"}
+    # Format 1 predates the backend setting.
+    metadata["simulation"] = {k: v for k, v in metadata["simulation"].items() if k != "backend"}
     data, _ = maps.map_bytes(old, metadata, version=1)
     (directory / maps.MAP_FILE).write_bytes(data)
     (directory / maps.LOG_FILE).write_bytes((out / maps.LOG_FILE).read_bytes())

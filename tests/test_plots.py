@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 
 from ite import plots
+from ite.rendering import RenderingError
 from ite.robot import build_model
 
 
@@ -15,12 +16,31 @@ def test_figure_1_falls_back_to_the_drawing_without_gl(monkeypatch):
 
     monkeypatch.setattr(mujoco, "Renderer", no_gl)
     model = build_model()
-    assert plots.render_robot(model) is None
+    with pytest.raises(RenderingError, match=r"cannot render offscreen with MUJOCO_GL=.*no OpenGL context"):
+        plots.render_robot(model)
     figure = plots.plot_robot(model, None)
     top = figure.axes[0]
     assert len(figure.axes) == 2
     labels = sorted(text.get_text() for text in top.texts if text.get_text())
     assert labels == ["1", "2", "3", "4", "5", "6", "forward"]
+
+
+def test_this_machine_renders_the_robot_offscreen():
+    image = plots.render_robot(build_model(), 320, 240)
+    assert image.shape == (240, 320, 3)
+    # The robot and the floor, not a blank frame: many distinct colours.
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 100
+
+
+def test_the_backend_choice_respects_the_user_and_a_display():
+    from ite.rendering import select_backend
+
+    user = {"MUJOCO_GL": "osmesa"}
+    assert select_backend(user).backend == "osmesa" and user == {"MUJOCO_GL": "osmesa"}
+    shown = {"DISPLAY": ":0"}
+    assert select_backend(shown).backend is None and "MUJOCO_GL" not in shown
+    platform = {"PYOPENGL_PLATFORM": "egl"}
+    assert "user's setting" in select_backend(platform).reason and "MUJOCO_GL" not in platform
 
 
 def test_figure_1_shows_a_rendering_beside_the_drawing():

@@ -5,14 +5,16 @@ every test that inspects its outputs shares it.
 """
 
 import json
+import os
 import re
+import shutil
 import subprocess
 import sys
 
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT, snakemake
+from conftest import ROOT, SMOKE, snakemake
 from conftest import SNAKEMAKE as SNAKEMAKE_CMD
 
 from ite import analysis
@@ -77,9 +79,41 @@ def test_every_figure_is_written_as_png_and_pdf(smoke_run, name):
     assert width >= 600 and height >= 400
 
 
-def test_figure_1_fell_back_to_the_drawing(smoke_run):
+def test_figure_1_is_the_drawing_when_rendering_is_off(smoke_run):
     log = (smoke_run / "logs" / "figures" / "fig1_robot.log").read_text()
-    assert "drawing the geoms" in log
+    assert "figures.render is false: drawing the geoms only" in log
+    assert not (smoke_run / "videos").exists()
+    assert not (smoke_run / "robustness").exists()  # a study without scenarios has no robustness part
+
+
+def test_rendering_on_gives_figure_1_its_mujoco_panel_and_the_videos(smoke_run, tmp_path):
+    # A copy of the smoke run (times kept, so nothing upstream reruns), rendering on.
+    work = tmp_path / "work"
+    shutil.copytree(smoke_run.parent, work, symlinks=True)
+    render = tmp_path / "render.yaml"
+    render.write_text("figures:\n  render: true\n  video_seed: 1\n")
+    targets = ["results/figures/fig1_robot.png", "results/videos/leg1.mp4", "results/videos/leg1.html"]
+    result = snakemake(
+        work, "--configfile", str(SMOKE), str(render), "--cores", "2", "--", *targets, check=False
+    )
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert "Job stats" in result.stdout + result.stderr
+    jobs = job_counts(result.stdout + result.stderr)
+    assert set(jobs) - {"total"} <= {"figure_robot", "video_paths"}, jobs  # no map or adaptation reran
+    log = (work / "results" / "logs" / "figures" / "fig1_robot.log").read_text()
+    assert "MuJoCo rendering beside the drawing" in log
+    mp4 = (work / "results" / "videos" / "leg1.mp4").read_bytes()
+    assert mp4[4:8] == b"ftyp" and b"avc1" in mp4
+    page = (work / "results" / "videos" / "leg1.html").read_text()
+    assert "data:video/mp4;base64," in page and "seed 1" in page
+
+
+def test_rendering_on_without_a_backend_stops_the_workflow_at_the_start(tmp_path):
+    env = {**os.environ, "MUJOCO_GL": "disable"}  # the user's setting is respected, and fails
+    result = snakemake(tmp_path, "-n", "--cores", "1", check=False, env=env)
+    assert result.returncode != 0
+    assert "figures.render is true, but cannot render offscreen" in result.stdout + result.stderr
+    assert not (tmp_path / "results").exists()
 
 
 def test_adaptation_results_hold_paths(smoke_run):

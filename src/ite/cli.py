@@ -9,6 +9,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import tempfile
+import time
 import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -45,9 +47,26 @@ MAX_RANDOM_GAITS = 100_000
 
 
 def _settings(args: argparse.Namespace):
+    """The settings of ``--config``, with ``--backend`` where the command has it."""
+    from dataclasses import replace
+
     from ite.settings import load_settings
 
-    return load_settings(getattr(args, "config", None))
+    settings = load_settings(getattr(args, "config", None))
+    backend = getattr(args, "backend", None)
+    if backend is not None:
+        settings = replace(settings, simulation=replace(settings.simulation, backend=backend))
+    return settings
+
+
+def _add_backend(parser: argparse.ArgumentParser) -> None:
+    from ite.settings import BACKENDS
+
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        help="physics engine (default: simulation.backend of the config, else mujoco)",
+    )
 
 
 def _check_damage(name: str) -> str:
@@ -82,7 +101,7 @@ def write_output(path: Path, text: str) -> None:
 def _add_export_model(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("export-model", help="write the MJCF of the robot the evaluator simulates")
     p.add_argument("--damage", default="none", help="damage name (default: none)")
-    p.add_argument("-o", "--output", type=Path, help="output file (default: stdout)")
+    p.add_argument("-o", "--out", "--output", dest="output", type=Path, help="output file (default: stdout)")
     p.add_argument("--config", type=Path, help="config file for the simulation settings")
     p.set_defaults(run=_run_export_model)
 
@@ -144,6 +163,7 @@ def _add_evaluate(sub: argparse._SubParsersAction) -> None:
         "--reality-gap", action="store_true", help="perturb the physics with the seed's reality gap"
     )
     p.add_argument("--threads", type=_positive_int, default=1)
+    _add_backend(p)
     p.add_argument("--json", action="store_true", help="print a JSON list and nothing else")
     p.add_argument("--config", type=Path, help="config file (simulation, reality_gap, fitness)")
     p.set_defaults(run=_run_evaluate)
@@ -220,7 +240,7 @@ def _add_adapt(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--method", choices=ADAPT_METHODS, default="mboa", help="default: mboa")
     p.add_argument("--config", type=Path, help="config file (simulation, reality_gap, adaptation)")
-    p.add_argument("--out", type=Path, required=True, metavar="FILE", help="output JSON file")
+    p.add_argument("-o", "--out", type=Path, required=True, metavar="FILE", help="output JSON file")
     p.set_defaults(run=_run_adapt)
 
 
@@ -252,6 +272,7 @@ def _add_build_map(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seed", required=True, type=_non_negative_int, metavar="S")
     p.add_argument(
+        "-o",
         "--out",
         required=True,
         type=Path,
@@ -268,6 +289,7 @@ def _add_build_map(sub: argparse._SubParsersAction) -> None:
         help="evaluations between checkpoints (default: map_elites.checkpoint_every of the config)",
     )
     p.add_argument("--config", type=Path, metavar="FILE", help="config (simulation, fitness, map_elites)")
+    _add_backend(p)
     p.add_argument("--overwrite", action="store_true", help="replace a finished map in DIR")
     p.set_defaults(run=_run_build_map)
 
@@ -333,6 +355,150 @@ def _run_upgrade_map(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- video -------------------------------------------------------------------
+
+
+def _size(text: str) -> tuple[int, int]:
+    """An argparse type for WIDTHxHEIGHT."""
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected WIDTHxHEIGHT in pixels, e.g. 640x480, got {text!r}"
+        ) from None
+    return width, height
+
+
+def _add_video(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("video", help="render a gait walking to an MP4 video (H.264)")
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument(
+        "--result",
+        type=Path,
+        metavar="FILE",
+        help="an ite adapt result: its answer on its damaged, perturbed robot",
+    )
+    source.add_argument("--map", type=Path, metavar="DIR", help="a map directory; the elite of --cell")
+    source.add_argument("--gait", choices=["tripod"], help="a reference gait")
+    source.add_argument("--params", type=Path, metavar="FILE", help="CSV or .npy, one gait per row; --row")
+    p.add_argument("--cell", type=_non_negative_int, metavar="C", help="the map cell whose elite walks")
+    p.add_argument("--row", type=_non_negative_int, metavar="N", help="the row of --params (default 0)")
+    p.add_argument("--damage", help="damage name (default: none; a result brings its own)")
+    p.add_argument(
+        "--seed",
+        type=_non_negative_int,
+        help="perturb the robot by this seed's reality gap, as ite adapt does (default: the nominal robot)",
+    )
+    p.add_argument("--config", type=Path, help="config file (simulation, reality_gap)")
+    p.add_argument("--fps", type=int, default=25, help="frames per second, a divisor of 100 (default 25)")
+    p.add_argument("--size", type=_size, default=(640, 480), metavar="WxH", help="default 640x480")
+    p.add_argument("-o", "--out", type=Path, required=True, metavar="FILE", help="output MP4 file")
+    p.set_defaults(run=_run_video)
+
+
+def _check_writable(path: Path) -> None:
+    """Fail before any rendering if ``path`` cannot be written; nothing is left behind."""
+    if path.is_dir():
+        raise CliError(f"cannot write {path}: it is a directory")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=path.parent):
+            pass
+    except OSError as error:
+        raise CliError(f"cannot write {path}: {error.strerror or error}") from None
+
+
+def _video_subject(args: argparse.Namespace):
+    """What ``ite video`` shows, from its arguments."""
+    from ite.controller import check_params, tripod
+    from ite.video import Subject, result_subject
+
+    if args.result is not None:
+        for flag in ("cell", "row", "damage", "seed"):
+            if getattr(args, flag) is not None:
+                raise CliError(f"--{flag} does not go with --result: the result fixes what it shows")
+        try:
+            document = json.loads(args.result.read_text())
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+            raise CliError(
+                f"{args.result} is not an adaptation result (ite adapt writes JSON): {error}"
+            ) from None
+        try:
+            subject = result_subject(document)
+        except ValueError as error:
+            raise CliError(
+                f"{args.result} is not an adaptation result that can be replayed: {error}"
+            ) from None
+        _check_damage(subject.damage)
+        return subject, document
+    if args.cell is not None and args.map is None:
+        raise CliError("--cell goes with --map")
+    if args.row is not None and args.params is None:
+        raise CliError("--row goes with --params")
+    settings = _settings(args)
+    damage = _check_damage(args.damage or "none")
+    shown = f"{damage}, " + (f"seed {args.seed}'s robot" if args.seed is not None else "nominal robot")
+    if args.map is not None:
+        from ite.maps import load_map
+
+        if args.cell is None:
+            raise CliError("--map needs --cell: the cell whose elite walks")
+        try:
+            frame = load_map(args.map, settings)
+        except ValueError as error:
+            raise CliError(f"cannot use map {args.map}: {error}") from None
+        matches = np.flatnonzero(frame["cell"].to_numpy() == args.cell)
+        if len(matches) == 0:
+            raise CliError(f"cell {args.cell} is not in the map {args.map} ({len(frame)} elites)")
+        params = frame.filter(regex=r"^p\d+$").to_numpy(float)[matches[0]]
+        variant = frame.attrs["fitness"]
+        title = f"{shown}; {variant} map, cell {args.cell}"
+    elif args.gait == "tripod":
+        params, variant, title = tripod(settings.simulation.layout), None, f"{shown}; tripod gait"
+    else:
+        gaits = read_params(args.params)
+        row = args.row or 0
+        if row >= len(gaits):
+            raise CliError(f"--row {row} is out of range: {args.params} holds {len(gaits)} gaits")
+        try:
+            params = check_params(gaits[row], settings.simulation.layout)[0]
+        except ValueError as error:
+            raise CliError(f"params file {args.params}: {error}") from None
+        variant, title = None, f"{shown}; gait {row} of {args.params.name}"
+    gap = settings.reality_gap if args.seed is not None else None
+    return Subject(params, damage, args.seed, settings.simulation, gap, variant, title), None
+
+
+def _run_video(args: argparse.Namespace) -> int:
+    from ite.rendering import RenderingError
+    from ite.video import check_fps, check_size, replays, write_mp4
+
+    try:
+        check_fps(args.fps)
+        check_size(args.size)
+    except ValueError as error:
+        raise CliError(str(error)) from None
+    subject, document = _video_subject(args)
+    _check_writable(args.out)
+    started = time.process_time()
+    try:
+        clip = subject.clip(args.fps, args.size)
+    except RenderingError as error:
+        raise CliError(str(error)) from None
+    if document is not None and not replays(document, clip):
+        raise CliError(
+            f"replaying {args.result} does not reproduce the walk it measured: it was made by another "
+            "version of the robot or of MuJoCo"
+        )
+    try:
+        write_mp4(clip.frames, args.out, args.fps)
+    except OSError as error:
+        raise CliError(f"cannot write {args.out}: {error.strerror or error}") from None
+    cpu = time.process_time() - started
+    print(f"wrote {args.out}: {len(clip.frames)} frames at {args.fps} fps, {cpu:.1f} s of CPU")
+    return 0
+
+
 # --- registry ----------------------------------------------------------------
 
 #: One function per command, each adding its subparser. Commands of other
@@ -343,6 +509,7 @@ COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_build_map,
     _add_adapt,
     _add_upgrade_map,
+    _add_video,
 ]
 
 
@@ -365,10 +532,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     from ite.robot import DamageError
     from ite.settings import ConfigError
+    from ite.simulation import BackendUnavailable
 
     try:
         return int(args.run(args) or 0)
-    except (CliError, ConfigError, DamageError) as error:
+    except (CliError, ConfigError, DamageError, BackendUnavailable) as error:
         print(f"ite {args.command}: error: {error}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # the reader went away (e.g. `| head`): not an error of ours

@@ -368,6 +368,11 @@ def upgrade_map(directory: str | Path, threads: int = 1) -> tuple[int, int]:
     version, frame, metadata, _ = read_map_file(path)
     if version == FORMAT_VERSION:
         return version, 0
+    # Format 1 predates the choice of physics backend: its maps are C MuJoCo's.
+    metadata["simulation"] = {
+        **metadata["simulation"],
+        "backend": metadata["simulation"].get("backend", "mujoco"),
+    }
     simulation = section_from_mapping(SimulationSettings, "simulation", metadata["simulation"])
     check_compatible(metadata, simulation, path)
     name = metadata["fitness"]

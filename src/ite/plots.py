@@ -170,12 +170,17 @@ def plot_maps(maps: dict[str, pd.DataFrame], cmap: str = "viridis") -> Figure:
 # --- Figure 1: the robot ------------------------------------------------------------
 
 
-def render_robot(model: mujoco.MjModel, width: int = 640, height: int = 480) -> np.ndarray | None:
-    """Offscreen MuJoCo rendering of ``model`` in its initial pose; None where no GL backend exists."""
-    try:
-        renderer = mujoco.Renderer(model, height=height, width=width)
-    except Exception:  # any failure to create a GL context means: no rendering on this machine
-        return None
+def render_robot(model: mujoco.MjModel, width: int = 640, height: int = 480) -> np.ndarray:
+    """Offscreen MuJoCo rendering of ``model`` in its initial pose.
+
+    Raises
+    ------
+    ite.rendering.RenderingError
+        Where no offscreen backend works, saying which were tried.
+    """
+    from ite.rendering import make_renderer
+
+    renderer = make_renderer(model, width, height)
     try:
         data = mujoco.MjData(model)
         mujoco.mj_forward(model, data)
@@ -186,8 +191,6 @@ def render_robot(model: mujoco.MjModel, width: int = 640, height: int = 480) -> 
         camera.elevation = -30.0
         renderer.update_scene(data, camera)
         return renderer.render().copy()
-    except Exception:
-        return None
     finally:
         renderer.close()
 

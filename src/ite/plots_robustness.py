@@ -72,19 +72,25 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
             text = f"{label} ({len(members)} maps, {len(elites):,} elites)"
             values = np.clip(elites["lateral_variance"].to_numpy(float), low, None)
             style = {"density": True, "histtype": "step", "lw": 1.6, "color": colour}
-            top.hist(values, bins=lateral_bins, label=text, **style)
+            top.hist(values, bins=lateral_bins, **style)
             top.axvline(np.median(values), color=colour, ls=":", lw=1)
-            bottom.hist(elites["max_forward"], bins=forward_bins, **style)
+            bottom.hist(elites["max_forward"], bins=forward_bins, label=text, **style)
             bottom.axvline(elites["max_forward"].median(), color=colour, ls=":", lw=1)
         top.set_xscale("log")
         top.set(title=f"fitness lengths in {unit}", xlabel="lateral variance of an elite, mean x^2 (m^2)")
         bottom.set(xlabel="maximum forward distance of an elite (m)")
-        top.legend(fontsize=7, loc="upper left")
+        # The long right tail of the distances leaves room for the legend.
+        bottom.legend(fontsize=7, loc="upper right")
         for ax in (top, bottom):
             ax.set_ylabel("density")
             ax.grid(alpha=0.3)
     fig.suptitle("Figure S3. What each fitness does to the map (dotted: medians)")
     return fig
+
+
+def _minor_label(value: float, dense: bool) -> str:
+    leading = round(value / 10 ** np.floor(np.log10(value)))
+    return f"{value:g}" if dense or leading in (2, 5) else ""
 
 
 def plot_robustness(claims: pd.DataFrame) -> Figure:
@@ -127,9 +133,10 @@ def plot_robustness(claims: pd.DataFrame) -> Figure:
         ax.plot(ratio[~agrees], rows[~agrees], "o", mfc="white", mec="k", ms=6, label="does not agree")
         ax.set_xscale("log")
         ax.set_xlim(left, right)
-        plain = FuncFormatter(lambda value, _: f"{value:g}")
-        ax.xaxis.set_major_formatter(plain)
-        ax.xaxis.set_minor_formatter(plain)
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+        # Within a decade every minor tick gets its number; over several, only 2 and 5.
+        dense = right / left < 12
+        ax.xaxis.set_minor_formatter(FuncFormatter(lambda value, _, dense=dense: _minor_label(value, dense)))
         ax.tick_params(axis="x", which="minor", labelsize=7)
         ax.set_title(claim["metric"].replace("_", " "))
         ax.set_xlabel("ratio original / modified (log scale)")

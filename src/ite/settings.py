@@ -26,6 +26,10 @@ def _positive(section: str, name: str, value: float) -> None:
         raise ConfigError(f"{section}.{name} must be a finite number > 0, got {value!r}")
 
 
+#: Physics engines an evaluation can run on.
+BACKENDS: tuple[str, ...] = ("mujoco", "warp")
+
+
 @dataclass(frozen=True)
 class SimulationSettings:
     """How one evaluation is simulated.
@@ -38,11 +42,17 @@ class SimulationSettings:
         Length of one evaluation (s); a whole number of 10 ms samples.
     layout : str
         Controller parameter layout, ``"36"`` (original IT&E) or ``"54"``.
+    backend : str
+        The physics engine: ``"mujoco"``, MuJoCo's C library on the CPU
+        (``mujoco.rollout``), or ``"warp"``, MuJoCo Warp, every gait of a
+        batch stepped together on a GPU (or, slowly, the CPU). Part of a
+        map's identity: the two agree closely, not bit for bit.
     """
 
     timestep: float = 0.01
     duration: float = 5.0
     layout: str = "36"
+    backend: str = "mujoco"
 
     def __post_init__(self) -> None:
         _positive("simulation", "timestep", self.timestep)
@@ -58,6 +68,8 @@ class SimulationSettings:
             raise ConfigError(f"simulation.duration {self.duration!r} must be a multiple of 0.01 s")
         if self.layout not in LAYOUTS:
             raise ConfigError(f"simulation.layout must be one of {list(LAYOUTS)}, got {self.layout!r}")
+        if self.backend not in BACKENDS:
+            raise ConfigError(f"simulation.backend must be one of {list(BACKENDS)}, got {self.backend!r}")
 
     @property
     def steps_per_sample(self) -> int:

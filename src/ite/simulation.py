@@ -1,108 +1,32 @@
-"""Batched evaluation of gaits: many 5 s walks stepped in C by MuJoCo's rollout.
+"""Batched evaluation of gaits with MuJoCo's C library: many 5 s walks stepped by ``mujoco.rollout``.
 
-One evaluation starts the robot at rest in its initial pose, plays the gait's
-joint targets (updated every 10 ms) for ``duration`` seconds and samples the
-body's path and each foot's contact every 10 ms, at t = 0.01, 0.02, ...,
-duration. Nothing else is recorded (no full physics state), so memory stays
-at a few kilobytes per evaluation beside one batch of sensor readings.
-
-A gait is invalid when, at any physics step, the torso touches the floor, the
-torso turns upside down, or the simulation diverges. MuJoCo resets a
-diverging simulation silently; the clock sensor betrays it, since after a
-reset it no longer reads ``step * timestep``.
+What an evaluation measures is in :mod:`ite.evaluation`; this module steps
+the physics in C on a persistent thread pool, and :func:`make_evaluator`
+chooses the backend, the C library or MuJoCo Warp (:mod:`ite.warp_backend`),
+in one place.
 """
 
 from __future__ import annotations
 
 import contextlib
 from collections.abc import Iterator
-from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 from mujoco import rollout
 
-from ite import behaviour, fitness
-from ite.controller import JOINT_NAMES, N_LEGS, SAMPLES_PER_PERIOD, check_params, joint_targets
+from ite.controller import check_params
+from ite.evaluation import (  # noqa: F401 - the names callers import from here
+    BODY_CONTACT,
+    DIVERGED,
+    FLIPPED,
+    STATUS_NAMES,
+    VALID,
+    BatchEvaluator,
+    Evaluation,
+)
 from ite.robot import build_model
-from ite.settings import FitnessSettings, RealityGap, SimulationSettings
-
-VALID = 0
-BODY_CONTACT = 1
-FLIPPED = 2
-DIVERGED = 3
-STATUS_NAMES: dict[int, str] = {
-    VALID: "valid",
-    BODY_CONTACT: "body touched the ground",
-    FLIPPED: "flipped over",
-    DIVERGED: "simulation diverged",
-}
-
-
-@dataclass
-class Evaluation:
-    """What a batch of evaluations measured.
-
-    Attributes
-    ----------
-    path : numpy.ndarray
-        ``(n, T, 2)`` body (x, y) in metres relative to the start, every 10 ms,
-        in the nominal start frame (y forward, x lateral).
-    contacts : numpy.ndarray
-        ``(n, T, 6)`` bool, foot k touching the floor; all false for a removed
-        leg.
-    status : numpy.ndarray
-        ``(n,)`` int8, :data:`VALID` or the reason the gait is invalid.
-    mujoco_warnings : int
-        Warnings MuJoCo raised while simulating (instabilities mostly); they
-        are counted here instead of being appended to ``MUJOCO_LOG.TXT`` in
-        the working directory.
-    """
-
-    path: np.ndarray
-    contacts: np.ndarray
-    status: np.ndarray
-    mujoco_warnings: int = 0
-
-    def __len__(self) -> int:
-        return len(self.status)
-
-    @property
-    def valid(self) -> np.ndarray:
-        return self.status == VALID
-
-    @property
-    def descriptor(self) -> np.ndarray:
-        """``(n, 6)`` duty factor of each foot (eq 10)."""
-        return behaviour.descriptor(self.contacts)
-
-    @property
-    def forward_distance(self) -> np.ndarray:
-        return behaviour.forward_distance(self.path)
-
-    @property
-    def max_forward(self) -> np.ndarray:
-        return behaviour.max_forward(self.path)
-
-    @property
-    def lateral_variance(self) -> np.ndarray:
-        return behaviour.lateral_variance(self.path)
-
-    def fitness(self, name: str, settings: FitnessSettings | None = None) -> np.ndarray:
-        """Fitness ``name`` of every path, in the settings' length unit."""
-        settings = settings or FitnessSettings()
-        return fitness.evaluate(
-            name, self.path * settings.unit_scale, settings.w_distance, settings.w_variance
-        )
-
-    @classmethod
-    def concatenate(cls, parts: list[Evaluation]) -> Evaluation:
-        return cls(
-            path=np.concatenate([p.path for p in parts]),
-            contacts=np.concatenate([p.contacts for p in parts]),
-            status=np.concatenate([p.status for p in parts]),
-            mujoco_warnings=sum(p.mujoco_warnings for p in parts),
-        )
+from ite.settings import RealityGap, SimulationSettings
 
 
 @contextlib.contextmanager
@@ -117,8 +41,8 @@ def _counting_mujoco_warnings() -> Iterator[list[str]]:
         mujoco.set_mju_user_warning(previous)
 
 
-class Evaluator:
-    """Evaluates gaits on one robot model in batches, on a persistent thread pool.
+class Evaluator(BatchEvaluator):
+    """Evaluates gaits with MuJoCo's C library, in batches, on a persistent ``mujoco.rollout`` pool.
 
     The trajectories of a batch are independent: each starts from the same
     initial state with a zero warm start, so the results are bitwise the same
@@ -144,48 +68,12 @@ class Evaluator:
         threads: int = 1,
         batch_size: int = 256,
     ) -> None:
-        self.settings = settings or SimulationSettings()
-        if abs(model.opt.timestep - self.settings.timestep) > 1e-12:
-            raise ValueError(
-                f"model timestep {model.opt.timestep} differs from settings {self.settings.timestep}"
-            )
         if threads < 1:
             raise ValueError(f"threads must be >= 1, got {threads}")
-        if batch_size < 1:
-            raise ValueError(f"batch_size must be >= 1, got {batch_size}")
-        self.model = model
+        super().__init__(model, settings, batch_size)
         self.threads = threads
-        self.batch_size = batch_size
         self._datas = [mujoco.MjData(model) for _ in range(threads)]
         self._pool = rollout.Rollout(nthread=threads if threads > 1 else 0)
-
-        data = mujoco.MjData(model)
-        mujoco.mj_resetData(model, data)
-        mujoco.mj_forward(model, data)
-        size = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
-        self._initial_state = np.empty(size)
-        mujoco.mj_getState(model, data, self._initial_state, mujoco.mjtState.mjSTATE_FULLPHYSICS)
-        self._start_xy = data.site("torso").xpos[:2].copy()
-
-        names = [model.actuator(i).name for i in range(model.nu)]
-        self._actuator_joint = np.array([JOINT_NAMES.index(n) for n in names], dtype=np.intp)
-        steps = np.arange(self.settings.n_steps)
-        self._step_sample = (steps // self.settings.steps_per_sample) % SAMPLES_PER_PERIOD
-        self._sample_steps = np.arange(1, self.settings.n_samples + 1) * self.settings.steps_per_sample
-
-        adr = {model.sensor(i).name: int(model.sensor_adr[i]) for i in range(model.nsensor)}
-        self._clock = adr["clock"]
-        self._pos = adr["torso_pos"]
-        self._quat = adr["torso_quat"]
-        self._torso_contact = adr["torso_contact"]
-        self._feet = [
-            (leg, adr[f"leg{leg + 1}_contact"]) for leg in range(N_LEGS) if f"leg{leg + 1}_contact" in adr
-        ]
-
-    @property
-    def initial_state(self) -> np.ndarray:
-        """The full physics state every evaluation starts from (a copy)."""
-        return self._initial_state.copy()
 
     def close(self) -> None:
         """Stop the worker threads."""
@@ -193,34 +81,39 @@ class Evaluator:
             self._pool.close()
             self._pool = None
 
-    def __enter__(self) -> Evaluator:
-        return self
+    def trajectory(self, params: np.ndarray) -> tuple[Evaluation, np.ndarray]:
+        """One gait's evaluation and the robot's full physics state at every 10 ms sample.
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+        The states are recorded by the very rollout that makes the
+        evaluation, so a picture drawn from them shows the robot the
+        evaluation measured.
 
-    def controls(self, params: np.ndarray) -> np.ndarray:
-        """``(n, n_steps, nu)`` actuator targets of each gait, one row per physics step."""
-        targets = joint_targets(params, self.settings.layout)[:, :, self._actuator_joint]
-        # np.take along one axis copies rows far faster than a 2-D fancy index.
-        return np.take(targets, self._step_sample, axis=1)
+        Parameters
+        ----------
+        params : numpy.ndarray
+            ``(P,)`` one gait.
 
-    def evaluate(self, params: np.ndarray) -> Evaluation:
-        """Simulate every gait of ``params`` (shape ``(n, P)``, values in [0, 1])."""
-        params = check_params(params, self.settings.layout)
-        parts = [
-            self._evaluate_batch(params[start : start + self.batch_size])
-            for start in range(0, len(params), self.batch_size)
-        ]
-        if not parts:
-            return Evaluation(
-                path=np.zeros((0, self.settings.n_samples, 2)),
-                contacts=np.zeros((0, self.settings.n_samples, N_LEGS), bool),
-                status=np.zeros(0, np.int8),
-            )
-        return Evaluation.concatenate(parts)
+        Returns
+        -------
+        Evaluation
+            Of the one gait.
+        numpy.ndarray
+            ``(n_samples + 1, nstate)`` the ``mjSTATE_FULLPHYSICS`` state at
+            t = 0, 0.01, ..., duration: row k is the state whose body position
+            the path's sample k - 1 records (row 0, the start).
+        """
+        params = check_params(np.atleast_2d(params), self.settings.layout)
+        if len(params) != 1:
+            raise ValueError(f"trajectory() takes one gait, got {len(params)}")
+        size = mujoco.mj_stateSize(self.model, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+        states = np.empty((1, self.settings.n_steps, size))
+        result = self._evaluate_batch(params, states)
+        # The rollout's state row t is the state after step t + 1; the sensors
+        # of row t describe the state before that step, i.e. after step t.
+        sampled = states[0, self._sample_steps - 1]
+        return result, np.vstack([self._initial_state, sampled])
 
-    def _evaluate_batch(self, params: np.ndarray) -> Evaluation:
+    def _evaluate_batch(self, params: np.ndarray, states: np.ndarray | None = None) -> Evaluation:
         if self._pool is None:
             raise RuntimeError("evaluator is closed")
         n = len(params)
@@ -236,39 +129,12 @@ class Evaluator:
                 skip_checks=True,
                 nstep=self.settings.n_steps,
                 initial_warmstart=np.zeros((n, model.nv)),
-                state=None,
+                state=states,
                 sensordata=sensordata,
             )
         result = self._measure(sensordata)
         result.mujoco_warnings = len(warnings)
         return result
-
-    def _measure(self, sensordata: np.ndarray) -> Evaluation:
-        n, n_steps, _ = sensordata.shape
-        expected_time = np.arange(n_steps) * self.settings.timestep
-        clock = sensordata[:, :, self._clock]
-        diverged = np.any(np.abs(clock - expected_time) > 0.5 * self.settings.timestep, axis=1)
-        diverged |= ~np.all(np.isfinite(sensordata), axis=(1, 2))
-        quat = sensordata[:, :, self._quat : self._quat + 4]
-        up_z = 1.0 - 2.0 * (quat[..., 1] ** 2 + quat[..., 2] ** 2)
-        flipped = np.any(up_z < 0.0, axis=1)
-        touched = np.any(sensordata[:, :, self._torso_contact] > 0, axis=1)
-
-        status = np.full(n, VALID, np.int8)
-        status[touched] = BODY_CONTACT
-        status[flipped] = FLIPPED
-        status[diverged] = DIVERGED
-
-        sampled = sensordata[:, self._sample_steps, :]
-        path = sampled[:, :, self._pos : self._pos + 2] - self._start_xy
-        contacts = np.zeros((n, len(self._sample_steps), N_LEGS), bool)
-        for leg, column in self._feet:
-            contacts[:, :, leg] = sampled[:, :, column] > 0
-        # A diverged run's readings are meaningless; keep them finite so that
-        # no NaN reaches an archive, a table or a plot.
-        path[diverged] = 0.0
-        contacts[diverged] = False
-        return Evaluation(path=path, contacts=contacts, status=status)
 
 
 def make_evaluator(
@@ -278,8 +144,32 @@ def make_evaluator(
     seed: int | None = None,
     threads: int = 1,
     batch_size: int = 256,
-) -> Evaluator:
-    """An :class:`Evaluator` for the damaged (and, with a gap and seed, perturbed) robot."""
+) -> BatchEvaluator:
+    """An evaluator for the damaged (and, with a gap and seed, perturbed) robot.
+
+    The one place the physics backend is chosen (``settings.backend``):
+    :class:`Evaluator` for ``mujoco``, :class:`ite.warp_backend.WarpEvaluator`
+    for ``warp``; both take the same gaits and return the same
+    :class:`Evaluation`. ``threads`` concerns the C backend only.
+    """
     settings = settings or SimulationSettings()
+    check_backend(settings.backend)
     model = build_model(damage, settings.timestep, gap, seed)
+    if settings.backend == "warp":
+        from ite.warp_backend import WarpEvaluator
+
+        return WarpEvaluator(model, settings, batch_size=batch_size)
     return Evaluator(model, settings, threads=threads, batch_size=batch_size)
+
+
+class BackendUnavailable(RuntimeError):
+    """A physics backend whose packages are not installed; the message says how to install them."""
+
+
+def check_backend(backend: str) -> None:
+    """Raise :class:`BackendUnavailable` unless ``backend`` can run here."""
+    if backend == "warp":
+        try:
+            import ite.warp_backend  # noqa: F401 - importing it is the check
+        except ImportError as error:
+            raise BackendUnavailable(str(error)) from None

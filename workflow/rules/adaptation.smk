@@ -14,6 +14,9 @@ rule adapt:
     conda:
         "../envs/ite.yaml"
     threads: 1
+    resources:
+        runtime=experiments_runtime,
+        mem_mb=experiments_mem_mb,
     params:
         settings=lambda wildcards: study_of(wildcards).sections(
             "simulation", "reality_gap", "adaptation"
@@ -37,6 +40,9 @@ rule baseline:
     conda:
         "../envs/ite.yaml"
     threads: 1
+    resources:
+        runtime=experiments_runtime,
+        mem_mb=experiments_mem_mb,
     params:
         settings=lambda wildcards: study_of(wildcards).sections(
             "simulation", "reality_gap", "adaptation"

@@ -10,6 +10,7 @@ rule summarize:
         ),
     log:
         "{study}/logs/summarize.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1
@@ -31,6 +32,7 @@ rule summarize_baselines:
         ),
     log:
         "{study}/logs/summarize_baselines.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1
@@ -58,6 +60,7 @@ rule statistics:
         ),
     log:
         "{study}/logs/statistics.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1

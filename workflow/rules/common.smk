@@ -1,11 +1,14 @@
+import math
 import re
 
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from ite import maps as ite_maps
+from ite import rendering as ite_rendering
 from ite import study as ite_study
 from ite.settings import ConfigError, read_config
+from ite.simulation import BackendUnavailable, check_backend
 
 validate(config, schema="../schemas/config.schema.yaml")
 
@@ -49,6 +52,13 @@ for _damage in config["figures"]["paths"]:
             f"{config['damages']}"
         )
 
+# A backend whose packages are missing would fail every job that simulates.
+for _study in PLAN.studies:
+    try:
+        check_backend(_study.settings.simulation.backend)
+    except BackendUnavailable as error:
+        raise WorkflowError(f"invalid config ({_study.label}): {error}") from None
+
 # A map of an older file format would be rebuilt by no rule and read by
 # every job: say how to upgrade it before anything runs.
 for _spec in PLAN.maps.values():
@@ -59,6 +69,22 @@ for _spec in PLAN.maps.values():
             f"{ite_maps.upgrade_advice(_spec.path)}"
         )
 
+if not PLAN.scenarios:
+    if config["figures"]["video_seed"] >= config["seeds"]:
+        raise WorkflowError(
+            f"config key figures.video_seed is {config['figures']['video_seed']}, but the "
+            f"seeds run are 0..{config['seeds'] - 1} (seeds: {config['seeds']})"
+        )
+    if config["figures"]["render"]:
+        # Figure 1 and the videos need an offscreen renderer: find out now,
+        # before any map is built, not after an hour.
+        try:
+            ite_rendering.check_rendering()
+        except ite_rendering.RenderingError as error:
+            raise WorkflowError(
+                f"figures.render is true, but {error}; or set figures.render: false"
+            ) from None
+
 VARIANTS = list(config["variants"])
 BASELINES = list(config["baselines"])
 FIGURE_FORMATS = ["png", "pdf"]
@@ -68,6 +94,7 @@ PATH_FIGURES = (
     if BASE is None
     else {number: damage for number, damage in zip((3, 4), config["figures"]["paths"])}
 )
+RENDER = BASE is not None and config["figures"]["render"]
 
 
 wildcard_constraints:
@@ -78,6 +105,48 @@ wildcard_constraints:
     method="none|map-best|random-map",
     damage="[a-z0-9,=.+-]+",
     ext="png|pdf",
+
+
+# --- cluster resources -------------------------------------------------------
+# A job's runtime and memory, as a scheduler needs them, from its size and the
+# rates measured on the project's 2-core machine (docs/replication-notes.md):
+# the evaluator makes 157 evaluations/s per core on 2 threads
+# (benchmarks/throughput.py); a map job peaked at 410 MiB; an experiment on a
+# paper-scale map takes under 0.5 s. The margins are wide: a job that runs out
+# of time or memory is retried with both scaled by the attempt.
+EVALUATIONS_PER_CORE_S = 150
+THREAD_EFFICIENCY = 0.75  # assumed beyond the 2 threads measured (0.94 there)
+EXPERIMENT_S = 2.0
+JOB_START_S = 60
+MIN_RUNTIME_MIN = 10
+MAX_MEM_MB = 8000  # well within any cluster node
+
+
+def _minutes(seconds, attempt):
+    return max(MIN_RUNTIME_MIN, math.ceil(2 * seconds * attempt / 60))
+
+
+def map_runtime(wildcards, threads, attempt):
+    evaluations = map_spec(wildcards).sections["map_elites"]["evaluations"]
+    rate = (
+        EVALUATIONS_PER_CORE_S * threads * (THREAD_EFFICIENCY if threads > 2 else 0.9)
+    )
+    return _minutes(JOB_START_S + evaluations / rate, attempt)
+
+
+def map_mem_mb(wildcards, threads, attempt):
+    return min(MAX_MEM_MB, (800 + 20 * threads) * attempt)
+
+
+def experiments_runtime(wildcards, attempt):
+    study = study_of(wildcards)
+    return _minutes(
+        JOB_START_S + EXPERIMENT_S * len(study.damages) * len(study.seeds), attempt
+    )
+
+
+def experiments_mem_mb(wildcards, attempt):
+    return min(MAX_MEM_MB, 1000 * attempt)
 
 
 def damage_tag(damage):
@@ -145,6 +214,9 @@ def by_damage_figures(study):
     )
 
 
+VIDEO_TAGS = {damage_tag(d): d for d in PATH_FIGURES.values()} if RENDER else {}
+
+
 def base_figure_names():
     names = ["fig1_robot", "fig2_map"]
     names += [f"fig{n}_paths_{damage_tag(d)}" for n, d in PATH_FIGURES.items()]
@@ -168,11 +240,7 @@ def final_targets():
     targets = []
     for study in PLAN.studies:
         targets += study_targets(study)
-    if BASE is not None:
-        targets += expand(
-            "results/figures/{name}.{ext}", name=base_figure_names(), ext=FIGURE_FORMATS
-        )
-    else:
+    if PLAN.scenarios:
         targets += expand(
             "results/robustness/{name}",
             name=["claims.csv", "replicates.csv", "maps.csv", "verdict.md"],
@@ -181,5 +249,15 @@ def final_targets():
             "results/figures/{name}.{ext}",
             name=["figS3_map_measures", "figS4_robustness"],
             ext=FIGURE_FORMATS,
+        )
+    else:
+        targets += expand(
+            "results/figures/{name}.{ext}", name=base_figure_names(), ext=FIGURE_FORMATS
+        )
+    if RENDER:
+        targets += expand(
+            "results/videos/{name}.{ext}",
+            name=[*VIDEO_TAGS, "intact_tripod"],
+            ext=["mp4", "html"],
         )
     return targets

@@ -12,6 +12,7 @@ rule figure_robot:
         pdf="results/figures/fig1_robot.pdf",
     log:
         "results/logs/figures/fig1_robot.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1
@@ -34,6 +35,7 @@ rule figure_map:
         pdf="results/figures/fig2_map.pdf",
     log:
         "results/logs/figures/fig2_map.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1
@@ -59,6 +61,7 @@ for _number, _damage in PATH_FIGURES.items():
             pdf=f"results/figures/fig{_number}_paths_{damage_tag(_damage)}.pdf",
         log:
             f"results/logs/figures/fig{_number}_paths.log",
+        localrule: True
         conda:
             "../envs/ite.yaml"
         threads: 1
@@ -89,6 +92,7 @@ for _figure in ("fig5_iterations", "fig6_distance", "fig7_variance"):
             pdf=f"{{study}}/figures/{_figure}.pdf",
         log:
             f"{{study}}/logs/figures/{_figure}.log",
+        localrule: True
         conda:
             "../envs/ite.yaml"
         threads: 1
@@ -108,6 +112,7 @@ rule figure_map_progress:
         pdf="results/figures/figS1_map_progress.pdf",
     log:
         "results/logs/figures/figS1_map_progress.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1
@@ -130,6 +135,7 @@ rule figure_baselines:
         pdf="results/figures/figS2_baselines.pdf",
     log:
         "results/logs/figures/figS2_baselines.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1

@@ -10,8 +10,12 @@ rule build_map:
         "results/benchmarks/build_map/{variant}{suffix}.tsv"
     conda:
         "../envs/ite.yaml"
-    # Snakemake caps this at --cores; the map is the same whatever the thread count.
+    # Locally Snakemake caps this at --cores; a cluster profile sets it
+    # (--set-threads build_map=N). The map is the same whatever the threads.
     threads: 256
+    resources:
+        runtime=map_runtime,
+        mem_mb=map_mem_mb,
     params:
         settings=lambda wildcards: map_spec(wildcards).sections,
         seed=lambda wildcards: map_spec(wildcards).seed,

@@ -28,6 +28,7 @@ rule robustness:
         ),
     log:
         "results/logs/robustness.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1
@@ -52,6 +53,7 @@ rule figure_map_measures:
         pdf="results/figures/figS3_map_measures.pdf",
     log:
         "results/logs/figures/figS3_map_measures.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1
@@ -71,6 +73,7 @@ rule figure_robustness:
         pdf="results/figures/figS4_robustness.pdf",
     log:
         "results/logs/figures/figS4_robustness.log",
+    localrule: True
     conda:
         "../envs/ite.yaml"
     threads: 1

@@ -66,6 +66,7 @@ properties:
       timestep: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 0.01}
       duration: {type: number, exclusiveMinimum: 0, default: 5.0}
       layout: {type: string, enum: ["36", "54"], default: "36"}
+      backend: {type: string, enum: [mujoco, warp], default: mujoco}
 
   reality_gap:
     type: object
@@ -134,6 +135,13 @@ properties:
         uniqueItems: true
         default: [leg-1, leg-3]
       render:
-        description: try a MuJoCo offscreen rendering for Figure 1 (falls back to a drawing without GL)
+        description: >-
+          render the robot offscreen: Figure 1's MuJoCo panel and the videos; the workflow
+          stops at the start if no offscreen backend works
         type: boolean
         default: true
+      video_seed:
+        description: the seed whose answers the videos of the figures.paths damages show (below seeds)
+        type: integer
+        minimum: 0
+        default: 0

@@ -18,13 +18,21 @@ BY_DAMAGE = {
 
 def make_figure(name, inputs, params):
     if name == "fig1_robot":
+        from ite.rendering import RenderingError
         from ite.robot import build_model
         from ite.settings import Settings
 
         settings = Settings.from_mapping(params.settings)
         model = build_model(timestep=settings.simulation.timestep)
-        image = plots.render_robot(model) if params.render else None
-        print("MuJoCo rendering" if image is not None else "no GL backend: drawing the geoms")
+        image = None
+        if not params.render:
+            print("figures.render is false: drawing the geoms only")
+        else:
+            try:
+                image = plots.render_robot(model)
+                print("MuJoCo rendering beside the drawing")
+            except RenderingError as error:
+                print(f"no MuJoCo rendering, drawing the geoms only: {error}")
         return plots.plot_robot(model, image)
     if name == "fig2_map":
         from ite.maps import load_map

@@ -1,5 +1,7 @@
-# Defaults for every run from the repository root (Snakemake reads
-# workflow/profiles/default automatically).
+# Defaults for a run on this machine. With the Snakefile at the repository's
+# root, Snakemake does not read this profile by itself (it looks for
+# profiles/default beside the Snakefile, not in workflow/): pass
+#   --workflow-profile workflow/profiles/default
 cores: all
 rerun-incomplete: true
 keep-going: false

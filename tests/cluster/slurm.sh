@@ -1,0 +1,176 @@
+#!/usr/bin/env bash
+# A one-node Slurm on this machine, for the cluster tests.
+#
+#   tests/cluster/slurm.sh up DIR     install slurm-wlm and munge if missing, write a munge key
+#                                     and a slurm.conf into DIR, start munged, slurmctld and
+#                                     slurmd, wait until the node is idle
+#   tests/cluster/slurm.sh down DIR   stop exactly the daemons that `up DIR` started (by the
+#                                     pids it recorded) and restore /etc/slurm/slurm.conf
+#
+# Snakemake's Slurm job step strips every SLURM_* variable, SLURM_CONF included,
+# before its nested srun, which then reads /etc/slurm/slurm.conf: while this
+# Slurm runs, its config is there too (a file found there is kept in DIR and put
+# back by `down`). A Slurm or munge this script did not start is never stopped,
+# read or reconfigured: if one runs, `up` says so and exits with status 1.
+# Runs as root (it installs packages and starts daemons as root).
+set -euo pipefail
+
+usage() { echo "usage: $0 up|down DIR" >&2; exit 2; }
+[ $# -eq 2 ] || usage
+action=$1
+mkdir -p "$2"
+dir=$(cd "$2" && pwd)
+etc_conf=/etc/slurm/slurm.conf
+daemons=(munged slurmctld slurmd)
+
+log() { echo "slurm.sh: $*" >&2; }
+
+pid_file() { echo "$dir/$1.pid"; }
+
+# A pid recorded by `up`, still alive and still the daemon it was (pids are reused).
+live_pid() {
+    local name=$1 file pid
+    file=$(pid_file "$name")
+    [ -s "$file" ] || return 1
+    pid=$(cat "$file")
+    [ -d "/proc/$pid" ] || return 1
+    [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$name" ] || return 1
+    echo "$pid"
+}
+
+stop_ours() {
+    local name pid i
+    for name in slurmd slurmctld munged; do
+        pid=$(live_pid "$name") || continue
+        kill -TERM "$pid" 2>/dev/null || true
+        for i in $(seq 50); do [ -d "/proc/$pid" ] || break; sleep 0.1; done
+        if [ -d "/proc/$pid" ]; then kill -KILL "$pid" 2>/dev/null || true; fi
+        log "stopped $name (pid $pid)"
+    done
+    rm -f "$dir"/*.pid
+    if [ -f "$dir/etc-slurm.conf.ours" ] && cmp -s "$dir/etc-slurm.conf.ours" "$etc_conf" 2>/dev/null; then
+        if [ -f "$dir/etc-slurm.conf.kept" ]; then
+            mv "$dir/etc-slurm.conf.kept" "$etc_conf"
+            log "restored the $etc_conf that was there before"
+        else
+            rm -f "$etc_conf"
+        fi
+    fi
+    rm -f "$dir/etc-slurm.conf.ours"
+}
+
+down() {
+    stop_ours
+    log "down"
+}
+
+install_if_missing() {
+    if command -v slurmctld >/dev/null && command -v slurmd >/dev/null && command -v munged >/dev/null \
+        && command -v sbatch >/dev/null; then
+        return
+    fi
+    log "installing slurm-wlm and munge from the Debian packages"
+    DEBIAN_FRONTEND=noninteractive apt-get update -q >/dev/null
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q slurm-wlm munge >/dev/null
+}
+
+refuse_foreign() {
+    local name pid ours
+    for name in "${daemons[@]}"; do
+        for pid in $(pgrep -x "$name" || true); do
+            ours=$(live_pid "$name" || true)
+            if [ "$pid" != "$ours" ]; then
+                log "a $name this script did not start is running (pid $pid); leaving it alone and exiting"
+                exit 1
+            fi
+        done
+    done
+}
+
+write_config() {
+    local host cpus mem_kb real_mb
+    host=$(hostname -s)
+    cpus=$(nproc)
+    mem_kb=$(awk '/MemTotal/ {print $2}' /proc/meminfo)
+    real_mb=$((mem_kb / 1024 * 3 / 4))  # below the machine's, as slurmd checks it against what it finds
+    mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
+    head -c 1024 /dev/urandom > "$dir/munge/munge.key"
+    chmod 400 "$dir/munge/munge.key"
+    cat > "$dir/slurm.conf" <<CONF
+# Written by tests/cluster/slurm.sh: a one-node test cluster on $host.
+ClusterName=ite-test
+SlurmctldHost=$host
+SlurmctldPort=16817
+SlurmdPort=16818
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$dir/munge/munge.socket
+MpiDefault=none
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SwitchType=switch/none
+SchedulerType=sched/backfill
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core_Memory
+AccountingStorageType=accounting_storage/none
+JobAcctGatherType=jobacct_gather/none
+JobCompType=jobcomp/filetxt
+JobCompLoc=$dir/jobcomp.txt
+# Finished jobs stay visible to squeue (the status command without accounting) for an hour.
+MinJobAge=3600
+# Jobs that name no memory get this much per CPU, not the whole node.
+DefMemPerCPU=1000
+ReturnToService=2
+StateSaveLocation=$dir/state
+SlurmdSpoolDir=$dir/spool
+SlurmctldPidFile=$dir/slurmctld.pid
+SlurmdPidFile=$dir/slurmd.pid
+SlurmctldLogFile=$dir/slurmctld.log
+SlurmdLogFile=$dir/slurmd.log
+NodeName=$host CPUs=$cpus RealMemory=$real_mb State=UNKNOWN
+PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
+CONF
+}
+
+up() {
+    install_if_missing
+    refuse_foreign
+    if live_pid slurmctld >/dev/null || live_pid slurmd >/dev/null || live_pid munged >/dev/null; then
+        log "a Slurm started from $dir runs already; run '$0 down $dir' first"
+        exit 1
+    fi
+    trap 'log "start-up failed; stopping what was started"; stop_ours' ERR
+    write_config
+    mkdir -p /etc/slurm
+    if [ -e "$etc_conf" ]; then
+        cp -p "$etc_conf" "$dir/etc-slurm.conf.kept"
+    fi
+    cp "$dir/slurm.conf" "$etc_conf"
+    cp "$dir/slurm.conf" "$dir/etc-slurm.conf.ours"
+
+    munged --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.socket" \
+        --pid-file="$(pid_file munged)" --log-file="$dir/munged.log" --seed-file="$dir/munge/munge.seed"
+    slurmctld -f "$dir/slurm.conf"
+    slurmd -f "$dir/slurm.conf"
+
+    local i state=""
+    for i in $(seq 120); do
+        state=$(SLURM_CONF="$dir/slurm.conf" sinfo -h -o %T 2>/dev/null | head -n 1 || true)
+        [ "$state" = "idle" ] && break
+        sleep 0.5
+    done
+    if [ "$state" != "idle" ]; then
+        log "the node did not come up idle (state: '${state:-none}'); see $dir/slurmctld.log and $dir/slurmd.log"
+        false
+    fi
+    trap - ERR
+    log "up: node $(hostname -s) idle, $(nproc) CPUs; SLURM_CONF=$dir/slurm.conf (also $etc_conf)"
+}
+
+case "$action" in
+    up) up ;;
+    down) down ;;
+    *) usage ;;
+esac

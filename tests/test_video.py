@@ -1,0 +1,142 @@
+"""Videos (ite.video, ite video): the frames are the evaluation, the MP4 is H.264, bad input is refused."""
+
+import json
+
+import numpy as np
+import pytest
+
+from ite import video
+from ite.cli import main
+from ite.controller import random_gaits, tripod
+from ite.settings import RealityGap, SimulationSettings
+from ite.simulation import make_evaluator
+
+SHORT = SimulationSettings(duration=1.0)
+
+
+@pytest.mark.parametrize(
+    ("damage", "seed", "fps"), [("none", None, 25), ("leg-1", 3, 20), ("short-4", 7, 100)]
+)
+def test_the_body_drawn_is_the_evaluators_path_at_the_frames_times(damage, seed, fps):
+    gap = RealityGap() if seed is not None else None
+    params = random_gaits(np.random.default_rng(2), 1)[0]
+    with make_evaluator(damage, SHORT, gap, seed) as evaluator:
+        clip = video.render_clip(evaluator, params, "test", "modified", fps=fps, size=(96, 64))
+        reference = evaluator.evaluate(params[None, :])
+    step = 100 // fps
+    assert len(clip.frames) == 100 // step + 1 and clip.frames.shape[1:] == (64, 96, 3)
+    np.testing.assert_allclose(clip.times, np.arange(0, 101, step) / 100)
+    # Frame 0 is the start; frame k shows sample k * step, the path's row k * step - 1.
+    assert np.array_equal(clip.body_xy[0], [0.0, 0.0])
+    assert np.array_equal(clip.body_xy[1:], reference.path[0, step - 1 :: step])
+    assert np.array_equal(clip.evaluation.path, reference.path)
+
+
+def test_fps_and_size_are_checked():
+    assert video.check_fps(25) == 25
+    for bad in (0, 3, 30, 200):
+        with pytest.raises(ValueError, match="must divide 100"):
+            video.check_fps(bad)
+    assert video.check_size((640, 480)) == (640, 480)
+    with pytest.raises(ValueError, match="even"):
+        video.check_size((641, 480))
+
+
+def mp4_is_h264(path):
+    data = path.read_bytes()
+    return data[4:8] == b"ftyp" and b"avc1" in data
+
+
+@pytest.fixture(scope="module")
+def short_config(tmp_path_factory):
+    path = tmp_path_factory.mktemp("config") / "short.yaml"
+    path.write_text("simulation: {duration: 1.0}\n")
+    return path
+
+
+def test_ite_video_of_a_gait_writes_an_h264_mp4(tmp_path, short_config, capsys):
+    out = tmp_path / "tripod.mp4"
+    argv = ["video", "--gait", "tripod", "--config", str(short_config), "--size", "160x120", "-o", str(out)]
+    assert main(argv) == 0
+    assert "26 frames at 25 fps" in capsys.readouterr().out
+    assert mp4_is_h264(out)
+    import imageio.v2 as imageio
+
+    frames = [frame for frame in imageio.get_reader(out, format="FFMPEG")]  # its len() is inf
+    assert len(frames) == 26 and frames[0].shape == (120, 160, 3)
+
+
+def test_ite_video_replays_a_result_on_its_robot(tmp_path, short_map, capsys):
+    map_dir, _ = short_map
+    config = tmp_path / "short.yaml"
+    config.write_text("simulation: {duration: 1.0}\nadaptation: {max_trials: 3}\n")
+    result = tmp_path / "result.json"
+    adapt = ["adapt", "--map", str(map_dir), "--damage", "leg-3", "--seed", "2", "--config", str(config)]
+    assert main([*adapt, "-o", str(result)]) == 0
+    document = json.loads(result.read_text())
+    out = tmp_path / "answer.mp4"
+    assert main(["video", "--result", str(result), "--fps", "10", "--size", "96x64", "--out", str(out)]) == 0
+    assert mp4_is_h264(out) and "11 frames" in capsys.readouterr().out
+    subject = video.result_subject(document)
+    assert (subject.damage, subject.seed, subject.variant) == ("leg-3", 2, "original")
+    np.testing.assert_array_equal(subject.params, document["best_params"])
+
+
+@pytest.mark.parametrize(
+    ("case", "status", "message"),
+    [
+        ("not a result", 1, "is not an adaptation result"),
+        ("a result without its answer", 1, "lacks best_params"),
+        ("a cell not in the map", 1, "cell 15624 is not in the map"),
+        ("a row out of range", 1, "--row 5 is out of range"),
+        ("an unwritable output", 1, "cannot write"),
+        ("an unknown damage", 1, "unknown damage 'leg-7'"),
+        ("fps not dividing 100", 1, "fps must divide 100"),
+        ("an odd size", 1, "even number of pixels"),
+        ("a size that is no size", 2, "WIDTHxHEIGHT"),
+        ("--cell without --map", 1, "--cell goes with --map"),
+        ("--seed with --result", 1, "--seed does not go with --result"),
+    ],
+)
+def test_ite_video_bad_input(tmp_path, short_map, short_config, capsys, case, status, message):
+    out = tmp_path / "out.mp4"
+    not_result = tmp_path / "notes.json"
+    not_result.write_text("[1, 2]" if case == "a result without its answer" else "not json")
+    gaits = tmp_path / "gaits.csv"
+    np.savetxt(gaits, np.vstack([tripod()] * 2), delimiter=",")
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    base = ["video", "--config", str(short_config), "--size", "96x64"]
+    argv = {
+        "not a result": ["--result", str(not_result)],
+        "a result without its answer": ["--result", str(not_result)],
+        "a cell not in the map": ["--map", str(short_map[0]), "--cell", "15624"],
+        "a row out of range": ["--params", str(gaits), "--row", "5"],
+        "an unwritable output": ["--gait", "tripod", "-o", str(blocker / "x.mp4")],
+        "an unknown damage": ["--gait", "tripod", "--damage", "leg-7"],
+        "fps not dividing 100": ["--gait", "tripod", "--fps", "30"],
+        "an odd size": ["--gait", "tripod", "--size", "97x64"],
+        "a size that is no size": ["--gait", "tripod", "--size", "big"],
+        "--cell without --map": ["--gait", "tripod", "--cell", "3"],
+        "--seed with --result": ["--result", str(not_result), "--seed", "1"],
+    }[case]
+    if "-o" not in argv:
+        argv = [*argv, "-o", str(out)]
+    capsys.readouterr()
+    if status == 2:
+        with pytest.raises(SystemExit) as exit_info:
+            main([*base, *argv])
+        assert exit_info.value.code == 2
+    else:
+        assert main([*base, *argv]) == status
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+    assert not out.exists() and not (blocker / "x.mp4").exists()
+    assert not list(tmp_path.glob(".*.mp4"))  # no temporary file left either
+
+
+def test_the_html_page_embeds_the_video(tmp_path):
+    mp4 = tmp_path / "v.mp4"
+    video.write_mp4(np.zeros((3, 64, 96, 3), np.uint8), mp4, fps=25)
+    page = video.html_page(mp4, "A <title>", "caption & more")
+    assert "data:video/mp4;base64," in page and "A &lt;title&gt;" in page and "caption &amp; more" in page
