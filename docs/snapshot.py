@@ -165,6 +165,10 @@ def main() -> None:
     parser.add_argument("--scale", required=True, help="one sentence: the base study's scale")
     parser.add_argument("--robustness-scale", help="one sentence: the robustness study's scale")
     parser.add_argument("--readme", type=Path, default=ROOT / "README.md")
+    parser.add_argument(
+        "--commit", help="the commit that produced the results (default: this checkout's HEAD)"
+    )
+    parser.add_argument("--note", action="append", default=[], help="a line about how the results were made")
     args = parser.parse_args()
     robustness = args.robustness or args.results
     SNAPSHOT.mkdir(parents=True, exist_ok=True)
@@ -193,18 +197,20 @@ def main() -> None:
             f"({size / 2**20:.1f} MB; the MP4 is `results/videos/{videos[0].name}`)."
         )
         (SNAPSHOT / "gif.txt").write_text(gif_line + "\n")
-    commit = subprocess.run(
+    head = subprocess.run(
         ["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True
     ).stdout.strip()
     lines = [
         "# Snapshot of results",
         "",
-        f"Made by `docs/snapshot.py` at commit `{commit or 'n/a'}` on {machine()}.",
+        f"Results made at commit `{args.commit or head}` on {machine()}; this snapshot written by "
+        f"`docs/snapshot.py` at commit `{head}`.",
         "",
         f"Base study: {args.scale.strip()}",
     ]
     if args.robustness_scale:
         lines.append(f"Robustness study: {args.robustness_scale.strip()}")
+    lines += [f"- {note}" for note in args.note]
     lines += ["", "## The runs", ""]
     for log in args.runs:
         record = run_record(log)

@@ -83,6 +83,26 @@ def test_bar_figures_have_one_group_per_damage_and_all_for_figure_7():
     assert heights == [0.005, 0.01]
 
 
+def test_the_intervals_of_figure_7_stay_above_zero_and_every_experiment_is_drawn():
+    # Lateral variance is skewed: most experiments near 0, a few large. Mean
+    # minus one standard deviation would fall below 0; the bootstrap interval
+    # of the mean does not.
+    rng = np.random.default_rng(4)
+    rows = [
+        {"variant": v, "damage": "leg-1", "seed": s, "lateral_variance": value}
+        for v in ("original", "modified")
+        for s, value in enumerate(rng.exponential(0.002, 12) ** 2 * 1e3)
+    ]
+    summary = pd.DataFrame(rows)
+    values = summary["lateral_variance"]
+    assert (values.mean() - values.std()) < 0
+    ax = plots.plot_metric_by_damage(summary, "lateral_variance", 7, "m^2", include_all=True).axes[0]
+    lows = [segment[0][1] for collection in ax.collections for segment in collection.get_segments()]
+    assert min(lows) >= 0 and ax.get_ylim()[0] == 0
+    dots = sum(len(line.get_xdata()) for line in ax.get_lines() if line.get_marker() == ".")
+    assert dots == 2 * (12 + 12)  # each experiment once per damage and once in "all"
+
+
 def test_baseline_figure_hatches_methods_whose_answer_fell():
     results = summary_frame().assign(method="mboa")
     fallen = results.assign(method="none")

@@ -185,6 +185,8 @@ def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
         ("damages: [leg-9]\n", "leg-9"),
         ("figures:\n  paths: [leg-2, leg-5]\ndamages: [leg-1, leg-2]\n", "figures.paths"),
         ("map_seeds: 0\n", "map_seeds"),
+        ("figures:\n  video_seed: 10\n", "figures.video_seed is 10"),
+        ("simulation:\n  backend: gpu\n", "backend"),
         ("adaptation:\n  gp_units: furlongs\n", "gp_units"),
         ("scenarios:\n  Paper: {}\n", "Paper"),
         ("scenarios:\n  a: {}\n  a: {seeds: 2}\n", "key 'a' appears twice"),

@@ -303,7 +303,8 @@ def plot_paths(paths: dict[str, list[np.ndarray]], damage: str, number: int) -> 
         ax.set_ylim(min(-0.05, low - 0.05 * reach), 1.1 * reach)
         ax.set_aspect("equal", adjustable="box")
     axes[0].set_ylabel("y, forward (m)")
-    axes[0].legend(loc="lower left", fontsize=8)
+    # Below the panels: inside, it would cover the paths' common start.
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=9)
     fig.suptitle(
         f"Figure {number}. Paths after adaptation, {damage} ({len(paths.get('modified', []))} seeds)"
     )
@@ -313,32 +314,68 @@ def plot_paths(paths: dict[str, list[np.ndarray]], damage: str, number: int) -> 
 # --- Figures 5-7: per-damage comparisons ---------------------------------------------------
 
 
+#: Resamples of the bootstrap intervals drawn on the bars; seeded, so a figure is the same every time.
+BAR_RESAMPLES = 2000
+
+
+def _interval_of_mean(values: np.ndarray, rng: np.random.Generator) -> tuple[float, float]:
+    """95 % percentile bootstrap interval of the mean: it stays within the values' own range."""
+    if len(values) < 2:
+        value = float(values[0]) if len(values) else np.nan
+        return value, value
+    means = values[rng.integers(0, len(values), size=(BAR_RESAMPLES, len(values)))].mean(axis=1)
+    low, high = np.percentile(means, [2.5, 97.5])
+    return float(low), float(high)
+
+
+def _group_values(rows: pd.DataFrame, metric: str, groups: list[str]) -> list[np.ndarray]:
+    """The values of ``metric`` in each group: a damage, or ``all`` for every row."""
+    return [
+        rows[metric].to_numpy(float)
+        if group == "all"
+        else rows.loc[rows["damage"] == group, metric].to_numpy(float)
+        for group in groups
+    ]
+
+
 def _grouped_bars(
     ax,
     groups: list[str],
-    series: dict[str, tuple[np.ndarray, np.ndarray]],
+    series: dict[str, list[np.ndarray]],
     colours: dict[str, str],
     labels: dict[str, str],
     hatched: dict[str, np.ndarray] | None = None,
+    points: bool = True,
 ) -> None:
-    """Bars of ``series[name] = (means, errors)`` side by side in each group.
+    """Per group, side by side, a bar per series: the mean of its values, the 95 % bootstrap
+    interval of the mean as an error bar, and each value as a dot.
 
-    ``hatched[name]`` marks, per group, bars to draw hatched.
+    ``series[name]`` holds one array of values per group; ``hatched[name]``
+    marks, per group, bars to draw hatched.
     """
+    rng = np.random.default_rng(0)
     width = 0.8 / max(len(series), 1)
     x = np.arange(len(groups))
-    for k, (name, (means, errors)) in enumerate(series.items()):
+    for k, (name, values) in enumerate(series.items()):
+        centre = x + (k - (len(series) - 1) / 2) * width
+        means = np.array([v.mean() if len(v) else np.nan for v in values])
+        intervals = np.array([_interval_of_mean(v, rng) for v in values]).reshape(-1, 2)
         bars = ax.bar(
-            x + (k - (len(series) - 1) / 2) * width,
+            centre,
             means,
             width,
-            yerr=errors,
+            yerr=np.abs(np.vstack([means - intervals[:, 0], intervals[:, 1] - means])),
             capsize=3,
             color=colours.get(name),
             label=labels.get(name, name),
             edgecolor="k",
             lw=0.5,
+            alpha=0.85,
         )
+        if points:
+            for position, group_values in zip(centre, values, strict=True):
+                jitter = rng.uniform(-0.3, 0.3, len(group_values)) * width
+                ax.plot(position + jitter, group_values, ".", color="k", ms=3, alpha=0.55, zorder=3)
         if hatched is not None and name in hatched:
             for bar, hatch in zip(bars, hatched[name], strict=True):
                 if hatch:
@@ -347,17 +384,8 @@ def _grouped_bars(
     ax.grid(axis="y", alpha=0.3)
 
 
-def _mean_and_sd(
-    rows: pd.DataFrame, metric: str, damages: list[str], include_all: bool = False
-) -> tuple[np.ndarray, np.ndarray]:
-    """Mean and standard deviation of ``metric`` per damage (then over all rows); sd 0 for one value."""
-    grouped = rows.groupby("damage")[metric]
-    means = grouped.mean().reindex(damages)
-    sds = grouped.std(ddof=1).reindex(damages)
-    if include_all:
-        means = pd.concat([means, pd.Series({"all": rows[metric].mean()})])
-        sds = pd.concat([sds, pd.Series({"all": rows[metric].std(ddof=1)})])
-    return means.to_numpy(float), sds.fillna(0.0).to_numpy(float)
+#: How Figures 5-7 and S2 draw their bars, for titles and captions.
+BARS = "bars: means; lines: 95 % bootstrap intervals of the means; dots: each experiment"
 
 
 def plot_metric_by_damage(
@@ -365,36 +393,44 @@ def plot_metric_by_damage(
 ) -> Figure:
     """Figures 5, 6 and 7: a metric per damage, original against modified.
 
-    Grouped bars of the mean over seeds, error bars one standard deviation;
-    with ``include_all``, a last group pools every damage (the paper's
-    "overall mean" of Figure 7).
+    Grouped bars of the mean over the experiments (seeds, and map seeds
+    where there are several), each experiment a dot, and the 95 % bootstrap
+    interval of the mean as the error bar (where a standard deviation would
+    run below zero for a quantity that cannot); with ``include_all``, a last
+    group pools every damage (the paper's "overall mean" of Figure 7).
     """
     damages = sorted(summary["damage"].unique())
     groups = [*damages, "all"] if include_all else damages
     series = {
-        variant: _mean_and_sd(summary[summary["variant"] == variant], metric, damages, include_all)
+        variant: _group_values(summary[summary["variant"] == variant], metric, groups)
         for variant in ("original", "modified")
     }
-    fig = Figure(figsize=(8, 4.5), layout="constrained")
+    fig = Figure(figsize=(8.5, 4.8), layout="constrained")
     ax = fig.subplots()
     _grouped_bars(ax, groups, series, VARIANT_COLOURS, VARIANT_LABELS)
     ax.set_xlabel("damage")
     ax.set_ylabel(ylabel)
-    ax.legend()
+    ax.set_ylim(bottom=0)
+    # Above the axes, where it hides no bar or dot.
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False, fontsize=9)
     titles = {
         5: "Figure 5. Trials needed to adapt",
         6: "Figure 6. Maximum distance travelled forward (performance)",
         7: "Figure 7. Lateral variance, mean x^2 (eq 8)",
     }
-    ax.set_title(f"{titles.get(number, f'Figure {number}')} (mean +- sd over seeds)")
+    fig.suptitle(f"{titles.get(number, f'Figure {number}')}\n{BARS}", fontsize=11)
     return fig
 
 
 # --- Supplementary figures -----------------------------------------------------------------
 
 
-def plot_map_progress(logs: dict[str, pd.DataFrame]) -> Figure:
-    """Figure S1: coverage, QD-score and best fitness against evaluations, one line per map."""
+def plot_map_progress(logs: dict[str, pd.DataFrame], unit: str = "m") -> Figure:
+    """Figure S1: coverage, QD-score and best fitness against evaluations, one line per map.
+
+    ``unit`` is the fitness's length unit, for the labels: the original
+    fitness is a distance in it, the modified one eq 7 of lengths in it.
+    """
     fig = Figure(figsize=(12, 3.8), layout="constrained")
     axes = fig.subplots(1, 3)
     for variant, log in logs.items():
@@ -407,7 +443,11 @@ def plot_map_progress(logs: dict[str, pd.DataFrame]) -> Figure:
             )
     for ax, label in zip(
         axes,
-        ("coverage (share of 15,625 cells)", "QD-score (offset, see notes)", "best fitness"),
+        (
+            "coverage (share of 15,625 cells)",
+            f"QD-score (sum of fitness - offset; lengths in {unit})",
+            f"best fitness (lengths in {unit})",
+        ),
         strict=True,
     ):
         ax.set_xlabel("evaluations")
@@ -419,8 +459,8 @@ def plot_map_progress(logs: dict[str, pd.DataFrame]) -> Figure:
 
 
 METHOD_COLOURS: dict[str, str] = {
-    "mboa": "#4f81bd",
-    "none": "#7f7f7f",
+    "mboa": "#404040",
+    "none": "#c0c0c0",
     "map-best": "#9bbb59",
     "random-map": "#f79646",
 }
@@ -436,9 +476,11 @@ def plot_baselines(results: pd.DataFrame, metric: str = "max_forward") -> Figure
     """Figure S2: M-BOA against the baselines per damage, one panel per variant.
 
     ``results`` has the summary columns plus ``method`` (``mboa`` for the
-    adaptation runs). Bars are means over seeds, error bars one standard
-    deviation; a bar is hatched when the answer's gait fell (body on the
+    adaptation runs). Bars are means over the experiments, error bars the
+    95 % bootstrap intervals of the means; a bar is hatched when the answer's gait fell (body on the
     ground) in at least one seed, since its distance then is not a walk.
+    M-BOA is dark grey: blue and red mean the two fitness variants in every
+    other figure.
     """
     variants = [v for v in ("original", "modified") if v in set(results["variant"])]
     methods = [m for m in METHOD_LABELS if m in set(results["method"])]
@@ -450,16 +492,20 @@ def plot_baselines(results: pd.DataFrame, metric: str = "max_forward") -> Figure
         series, fell = {}, {}
         for method in methods:
             part = rows[rows["method"] == method]
-            series[method] = _mean_and_sd(part, metric, damages)
+            series[method] = _group_values(part, metric, damages)
             fell[method] = (
                 (~part.groupby("damage")["valid"].all()).reindex(damages).fillna(False).to_numpy(bool)
             )
-        _grouped_bars(ax, damages, series, METHOD_COLOURS, METHOD_LABELS, hatched=fell)
+        _grouped_bars(ax, damages, series, METHOD_COLOURS, METHOD_LABELS, hatched=fell, points=False)
         ax.set_title(f"{VARIANT_LABELS[variant]} map")
         ax.set_xlabel("damage")
     axes[0].set_ylabel(metric.replace("_", " ") + (" (m)" if metric != "iterations" else ""))
-    axes[0].legend(fontsize=8)
+    # Below the panels, where it hides no bar.
+    fig.legend(
+        *axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=len(methods), fontsize=9
+    )
     fig.suptitle(
-        "Figure S2. M-BOA against baselines (mean +- sd over seeds; hatched: the answer fell in some seed)"
+        "Figure S2. M-BOA against baselines (bars: means, lines: 95 % bootstrap intervals of the means; "
+        "hatched: the answer fell in some seed)"
     )
     return fig

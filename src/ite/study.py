@@ -266,17 +266,19 @@ class Plan:
         raise KeyError(f"no study has its results in {root}")
 
 
-def _study_settings(config: Mapping[str, Any], label: str) -> Settings:
+def _study_settings(config: Mapping[str, Any], label: str | None) -> Settings:
+    """The settings of one study's layered config; errors name the scenario (``label``) if any."""
+    prefix = f"{label}: " if label else ""
     try:
         settings = Settings.from_mapping(dict(config), strict=True)
         for damage in config["damages"]:
             parse_damage(damage)
     except (ConfigError, DamageError) as error:
-        raise ConfigError(f"{label}: {error}") from None
+        raise ConfigError(f"{prefix}{error}") from None
     for key in ("seeds", "map_seeds"):
         value = config[key]
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise ConfigError(f"{label}: {key} must be an integer >= 1, got {value!r}")
+            raise ConfigError(f"{prefix}{key} must be an integer >= 1, got {value!r}")
     return settings
 
 
@@ -290,7 +292,7 @@ def plan(config: Mapping[str, Any]) -> Plan:
     """
     scenarios = check_scenarios(config.get("scenarios"))
     base = layer(config, None)
-    base_settings = _study_settings(base, "config")
+    base_settings = _study_settings(base, None)
     first = int(config["map_seed"])
     plain = {v: map_identity(base_settings, v, first) for v in VARIANTS}
     if scenarios:

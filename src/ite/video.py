@@ -174,7 +174,8 @@ def render_clip(
     )
     data = mujoco.MjData(model)
     camera = mujoco.MjvCamera()
-    camera.distance, camera.azimuth, camera.elevation = 1.1, -135.0, -25.0
+    # Behind and to the left of the start, high enough to see the trail past the body.
+    camera.distance, camera.azimuth, camera.elevation = 1.4, -120.0, -35.0
     fixed = _floor_marks(start)
     frames, drawn = [], []
     renderer = make_renderer(model, width, height)

@@ -75,29 +75,40 @@ for _number, _damage in PATH_FIGURES.items():
             "../scripts/figure.py"
 
 
-for _figure in ("fig5_iterations", "fig6_distance", "fig7_variance"):
-
-    rule:
-        name:
-            f"figure_{_figure.split('_', 1)[1]}"
-        input:
-            summary="{study}/summary.csv",
-        output:
-            png=report(
-                f"{{study}}/figures/{_figure}.png",
-                caption=f"../report/{_figure}.rst",
-                category="Figures",
-                subcategory="{study}",
-            ),
-            pdf=f"{{study}}/figures/{_figure}.pdf",
-        log:
-            f"{{study}}/logs/figures/{_figure}.log",
-        localrule: True
-        conda:
-            "../envs/ite.yaml"
-        threads: 1
-        script:
-            "../scripts/figure.py"
+# Figures 5-7 of a study in one job: three figures of one table.
+rule figures_by_damage:
+    input:
+        summary="{study}/summary.csv",
+    output:
+        fig5=report(
+            "{study}/figures/fig5_iterations.png",
+            caption="../report/fig5_iterations.rst",
+            category="Figures",
+            subcategory="{study}",
+        ),
+        fig5_pdf="{study}/figures/fig5_iterations.pdf",
+        fig6=report(
+            "{study}/figures/fig6_distance.png",
+            caption="../report/fig6_distance.rst",
+            category="Figures",
+            subcategory="{study}",
+        ),
+        fig6_pdf="{study}/figures/fig6_distance.pdf",
+        fig7=report(
+            "{study}/figures/fig7_variance.png",
+            caption="../report/fig7_variance.rst",
+            category="Figures",
+            subcategory="{study}",
+        ),
+        fig7_pdf="{study}/figures/fig7_variance.pdf",
+    log:
+        "{study}/logs/figures/figures_by_damage.log",
+    localrule: True
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    script:
+        "../scripts/figure.py"
 
 
 rule figure_map_progress:
@@ -118,6 +129,7 @@ rule figure_map_progress:
     threads: 1
     params:
         variants=VARIANTS,
+        unit=lambda wildcards: PLAN.studies[0].settings.fitness.length_unit,
     script:
         "../scripts/figure.py"
 

@@ -50,7 +50,7 @@ def make_figure(name, inputs, params):
         return plots.plot_metric_by_damage(summary, metric, number, label, include_all)
     if name == "figS1_map_progress":
         logs = {v: pd.read_csv(p) for v, p in zip(params.variants, inputs.logs, strict=True)}
-        return plots.plot_map_progress(logs)
+        return plots.plot_map_progress(logs, params.unit)
     if name == "figS2_baselines":
         adapted = pd.read_csv(inputs.summary)
         adapted.insert(0, "method", "mboa")
@@ -68,11 +68,12 @@ def make_figure(name, inputs, params):
 
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
-    output = snakemake.output  # noqa: F821
-    name = Path(output.png).stem
-    name = "fig3_paths" if name.startswith("fig3_paths") else name
-    name = "fig4_paths" if name.startswith("fig4_paths") else name
-    figure = make_figure(name, snakemake.input, snakemake.params)  # noqa: F821
-    figure.savefig(output.png, dpi=150)
-    figure.savefig(output.pdf)
-    print(f"wrote {output.png} and {output.pdf}")
+    # Every PNG output is one figure, saved beside the PDF of the same name.
+    for png in (Path(p) for p in snakemake.output if p.endswith(".png")):  # noqa: F821
+        name = png.stem
+        name = "fig3_paths" if name.startswith("fig3_paths") else name
+        name = "fig4_paths" if name.startswith("fig4_paths") else name
+        figure = make_figure(name, snakemake.input, snakemake.params)  # noqa: F821
+        figure.savefig(png, dpi=150)
+        figure.savefig(png.with_suffix(".pdf"))
+        print(f"wrote {png} and its PDF")

@@ -1,0 +1,49 @@
+"""The README's Results section and the committed snapshot in docs/results/ agree."""
+
+import importlib.util
+import re
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+README = (ROOT / "README.md").read_text()
+
+
+def snapshot_module():
+    spec = importlib.util.spec_from_file_location("snapshot", ROOT / "docs" / "snapshot.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_every_file_the_readme_links_exists():
+    links = re.findall(r"\]\(([^)#\s]+)\)", README)
+    local = [link for link in links if not link.startswith("http")]
+    missing = [link for link in local if not (ROOT / link).exists()]
+    assert local and not missing, missing
+
+
+def test_the_readmes_results_are_the_snapshots_own_numbers():
+    snapshot = snapshot_module()
+    block = re.search(re.escape(snapshot.START) + ".*?" + re.escape(snapshot.END), README, flags=re.S)
+    assert block, "README.md has no results block"
+    assert block[0] == snapshot.results_block(), (
+        "README's Results differ from docs/results/: run docs/snapshot.py"
+    )
+
+
+def test_the_verdict_table_quotes_the_statistics_csv():
+    statistics = pd.read_csv(ROOT / "docs" / "results" / "statistics.csv")
+    overall = statistics[statistics.damage == "all"].set_index("metric")
+    for metric in ("lateral_variance", "iterations", "max_forward"):
+        row = overall.loc[metric]
+        cell = f"{row['ratio']:.2f} [{row['ratio_ci_low']:.2f}, {row['ratio_ci_high']:.2f}]"
+        assert cell in README, metric
+
+
+def test_the_snapshot_names_its_commit_runs_and_machine():
+    text = (ROOT / "docs" / "results" / "SNAPSHOT.md").read_text()
+    assert re.search(r"made at commit `[0-9a-f]{7,40}`", text) and "cores" in text and "snakemake" in text
+    gifs = list((ROOT / "docs" / "results").glob("*.gif"))
+    assert gifs and all(g.stat().st_size < 5 * 2**20 for g in gifs)
