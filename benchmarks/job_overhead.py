@@ -32,6 +32,7 @@ IMPORTS: dict[str, str] = {
     "statistics": "import pandas, ite.analysis",
     "robustness": "import pandas, ite.robustness, ite.maps",
     "figure": "import numpy, pandas, ite.plots, ite.plots_robustness, ite.maps, ite.robot",
+    "video": "import ite.video, ite.settings, ite.controller, imageio.v2",
 }
 
 
@@ -61,6 +62,8 @@ def kind(rule: str) -> str | None:
         return None
     if rule.startswith("figure"):
         return "figure"
+    if rule.startswith("video"):
+        return "video"
     if rule.startswith("summarize"):
         return "summarize"
     return rule

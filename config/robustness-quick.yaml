@@ -1,14 +1,14 @@
 # The robustness study's scenarios at a small scale, complete on its own (it
 # does not need config/robustness.yaml). Layered on the main config:
 #   snakemake --cores all --configfile config/robustness-quick.yaml
-# 3 maps of 20,000 evaluations per variant and reading (21 distinct maps),
+# 3 maps of 25,000 evaluations per variant and reading (21 distinct maps),
 # 6 legs x 4 seeds per map; measured time in docs/replication-notes.md. Not
 # the paper's scale: its verdict is a preview.
 map_seeds: 3
 seeds: 4
 baselines: [map-best]
 map_elites:
-  evaluations: 20000
+  evaluations: 25000
   checkpoint_every: 5000
 statistics:
   bootstrap: 2000
