@@ -140,3 +140,17 @@ def test_the_html_page_embeds_the_video(tmp_path):
     video.write_mp4(np.zeros((3, 64, 96, 3), np.uint8), mp4, fps=25)
     page = video.html_page(mp4, "A <title>", "caption & more")
     assert "data:video/mp4;base64," in page and "A &lt;title&gt;" in page and "caption &amp; more" in page
+
+
+def test_a_walk_of_another_backend_is_not_drawn_as_if_it_were_the_c_librarys():
+    document = {
+        "best_params": tripod().tolist(),
+        "damage": "none",
+        "seed": 0,
+        "simulation": {"timestep": 0.01, "duration": 1.0, "layout": "36", "backend": "warp"},
+        "reality_gap": {"friction": 0.2, "mass": 0.1, "gain": 0.1, "heading_deg": 5.0},
+        "fitness": {"name": "modified"},
+        "method": "mboa",
+    }
+    with pytest.raises(ValueError, match=r"simulation\.backend 'warp'"):
+        video.result_subject(document).clip()

@@ -483,7 +483,7 @@ def _run_video(args: argparse.Namespace) -> int:
     started = time.process_time()
     try:
         clip = subject.clip(args.fps, args.size)
-    except RenderingError as error:
+    except (RenderingError, ValueError) as error:
         raise CliError(str(error)) from None
     if document is not None and not replays(document, clip):
         raise CliError(

@@ -220,7 +220,20 @@ class Subject:
     title: str
 
     def clip(self, fps: int = DEFAULT_FPS, size: Sequence[int] = DEFAULT_SIZE) -> Clip:
-        """Simulate and render it (:func:`render_clip`)."""
+        """Simulate and render it (:func:`render_clip`).
+
+        Raises
+        ------
+        ValueError
+            For a subject simulated by another backend than MuJoCo's C
+            library, the only one that records the states a video is drawn
+            from: replaying it on the C library would show another walk.
+        """
+        if self.simulation.backend != "mujoco":
+            raise ValueError(
+                f"videos are drawn from the states MuJoCo's C library records; this walk was simulated "
+                f"by simulation.backend {self.simulation.backend!r}"
+            )
         with make_evaluator(self.damage, self.simulation, self.reality_gap, self.seed) as evaluator:
             return render_clip(evaluator, self.params, self.title, self.variant, fps, size)
 

@@ -2,6 +2,7 @@ import math
 import re
 
 from snakemake.exceptions import WorkflowError
+from snakemake_interface_executor_plugins.settings import ExecMode
 from snakemake.utils import validate
 
 from ite import maps as ite_maps
@@ -75,9 +76,11 @@ if not PLAN.scenarios:
             f"config key figures.video_seed is {config['figures']['video_seed']}, but the "
             f"seeds run are 0..{config['seeds'] - 1} (seeds: {config['seeds']})"
         )
-    if config["figures"]["render"]:
+    if config["figures"]["render"] and workflow.exec_mode == ExecMode.DEFAULT:
         # Figure 1 and the videos need an offscreen renderer: find out now,
-        # before any map is built, not after an hour.
+        # before any map is built, not after an hour. Only where Snakemake
+        # was started: a cluster job re-reads this file on its node, where
+        # it renders nothing (the figures and videos are local rules).
         try:
             ite_rendering.check_rendering()
         except ite_rendering.RenderingError as error:
