@@ -3,7 +3,7 @@
     python docs/snapshot.py --results results --runs .snakemake/log/A.snakemake.log ...
 
 copies the base study's statistics, verdict and Figures 5-7, the robustness
-study's claims and Figure S4, turns the first video of Figures 3-4's damages
+study's claims and Figures S3 and S4, turns the first video of Figures 3-4's damages
 into a small animated GIF, writes docs/results/SNAPSHOT.md (the commit, the
 runs with their commands, configs and times, the machine) and rewrites the
 block of README.md between the two ``results`` markers from those files.
@@ -27,10 +27,17 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAPSHOT = ROOT / "docs" / "results"
 START, END = "<!-- results: start (docs/snapshot.py writes this block) -->", "<!-- results: end -->"
 FIGURES = ("fig5_iterations", "fig6_distance", "fig7_variance")
+ROBUSTNESS_FIGURES = ("figS4_robustness", "figS3_map_measures")
 CLAIM_NAMES = {
     "lateral_variance": "lateral variance about 4x lower with the modification",
     "iterations": "iterations not significantly affected",
     "max_forward": "farther forward with the modification",
+}
+#: What the paper reports for each claim, as a ratio original / modified.
+PAPER_SAYS = {
+    "lateral_variance": "about 4 (the band 3-5)",
+    "iterations": "about 1 (no significant change)",
+    "max_forward": 'below 1 ("better results")',
 }
 GIF_WIDTH = 480
 GIF_FPS = 10
@@ -53,16 +60,17 @@ def results_block(snapshot: Path = SNAPSHOT) -> str:
         "",
         f"From the committed snapshot in [docs/results/](docs/results/SNAPSHOT.md). {scale}",
         "",
-        "| claim of the paper | original | modified | ratio original / modified [95 % CI] "
-        "| p (paired) | agrees |",
-        "| --- | --- | --- | --- | --- | --- |",
+        "| claim | the paper: ratio original / modified | this replication: original | modified "
+        "| ratio [95 % CI] | p (paired) | agrees |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
     ]
     for claim in CLAIMS:
         row = overall.loc[claim["metric"]]
         interval = {"ratio": row["ratio"], "ci_low": row["ratio_ci_low"], "ci_high": row["ratio_ci_high"]}
         verdict = agrees(claim["metric"], row["ratio_ci_low"], row["ratio_ci_high"])
         lines.append(
-            f"| {CLAIM_NAMES[claim['metric']]} | {row['mean_original']:.4g} | {row['mean_modified']:.4g} | "
+            f"| {CLAIM_NAMES[claim['metric']]} | {PAPER_SAYS[claim['metric']]} | "
+            f"{row['mean_original']:.4g} | {row['mean_modified']:.4g} | "
             f"{_ratio(interval)} | {row['p_wilcoxon']:.2g} | {'yes' if verdict else 'no'} |"
         )
     lines += ["", "The full verdict, with the paper's words: [verdict.md](docs/results/verdict.md)."]
@@ -89,8 +97,9 @@ def results_block(snapshot: Path = SNAPSHOT) -> str:
     lines += [""]
     for name in FIGURES:
         lines.append(f"![{name}](docs/results/{name}.png)")
-    if (snapshot / "figS4_robustness.png").exists():
-        lines.append("![figS4_robustness](docs/results/figS4_robustness.png)")
+    for name in ROBUSTNESS_FIGURES:
+        if (snapshot / f"{name}.png").exists():
+            lines.append(f"![{name}](docs/results/{name}.png)")
     gifs = sorted(snapshot.glob("*.gif"))
     if gifs:
         lines += [
@@ -168,6 +177,7 @@ def main() -> None:
     parser.add_argument(
         "--commit", help="the commit that produced the results (default: this checkout's HEAD)"
     )
+    parser.add_argument("--machine", help="the machine the runs were made on (default: this one, described)")
     parser.add_argument("--note", action="append", default=[], help="a line about how the results were made")
     args = parser.parse_args()
     robustness = args.robustness or args.results
@@ -183,7 +193,8 @@ def main() -> None:
     if (robustness / "robustness" / "claims.csv").exists():
         shutil.copy(robustness / "robustness" / "claims.csv", SNAPSHOT / "claims.csv")
         shutil.copy(robustness / "robustness" / "verdict.md", SNAPSHOT / "robustness-verdict.md")
-        shutil.copy(robustness / "figures" / "figS4_robustness.png", SNAPSHOT / "figS4_robustness.png")
+        for name in ROBUSTNESS_FIGURES:
+            shutil.copy(robustness / "figures" / f"{name}.png", SNAPSHOT / f"{name}.png")
         (SNAPSHOT / "robustness-scale.txt").write_text((args.robustness_scale or "").strip() + "\n")
     videos = sorted(p for p in (args.results / "videos").glob("*.mp4") if p.stem != "intact_tripod")
     gif_line = "no video"
@@ -203,8 +214,8 @@ def main() -> None:
     lines = [
         "# Snapshot of results",
         "",
-        f"Results made at commit `{args.commit or head}` on {machine()}; this snapshot written by "
-        f"`docs/snapshot.py` at commit `{head}`.",
+        f"Results made at commit `{args.commit or head}` on {args.machine or machine()}; this "
+        f"snapshot written by `docs/snapshot.py` at commit `{head}`.",
         "",
         f"Base study: {args.scale.strip()}",
     ]

@@ -52,3 +52,24 @@ def test_modules_stay_small():
 def test_package_never_imports_snakemake():
     for path in PACKAGE.rglob("*.py"):
         assert not re.search(r"^\s*(import|from)\s+snakemake", path.read_text(), flags=re.M), path
+
+
+def test_the_conda_environment_lists_every_runtime_dependency():
+    import yaml
+
+    root = PACKAGE.parents[1]
+    # tomllib is Python 3.11+; the project supports 3.10, and this list is plain.
+    block = re.search(r"^dependencies = \[(.*?)^\]", (root / "pyproject.toml").read_text(), re.M | re.S)
+    requirements = re.findall(r'^\s*"([^"]+)"', block.group(1), re.M)
+
+    def name(requirement: str) -> str:
+        return re.split(r"[<>=!~ ]", requirement, maxsplit=1)[0].lower()
+
+    needed = {name(r) for r in requirements} - {"snakemake"}  # it runs the jobs, not in them
+    assert {"mujoco", "numpy", "imageio-ffmpeg"} <= needed
+    environment = yaml.safe_load((root / "workflow" / "envs" / "ite.yaml").read_text())
+    listed = set()
+    for entry in environment["dependencies"]:
+        for requirement in entry["pip"] if isinstance(entry, dict) else [entry]:
+            listed.add(name(requirement).removesuffix("-base"))  # conda's matplotlib-base
+    assert needed <= listed, sorted(needed - listed)

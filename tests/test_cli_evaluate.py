@@ -141,6 +141,30 @@ def test_bad_config_is_reported(tmp_path, capsys):
     assert "unknown key simulation.time_step" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    ("scenarios", "message"),
+    [
+        ("  a:\n    adaptation: {kapa: 1}\n", "scenario 'a': unknown key adaptation.kapa"),
+        ("  a:\n    variants: [original]\n", "scenario 'a' changes variants"),
+        ("  Paper: {}\n", "scenario name 'Paper' must match"),
+        ("  a:\n    simulation: {timestep: 0.003}\n", "scenario 'a': simulation.timestep"),
+    ],
+)
+def test_a_study_config_gives_its_base_settings_and_its_scenarios_are_checked(
+    tmp_path, capsys, scenarios, message
+):
+    config = tmp_path / "study.yaml"
+    config.write_text(
+        "simulation: {duration: 1.0}\nscenarios:\n  paper: {}\n  cm:\n    fitness: {length_unit: cm}\n"
+    )
+    assert main(["evaluate", "--gait", "tripod", "--config", str(config), "--json"]) == 0
+    capsys.readouterr()
+    config.write_text(f"scenarios:\n{scenarios}")
+    assert main(["evaluate", "--gait", "tripod", "--config", str(config)]) == 1
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+
+
 def test_export_model_refuses_unwritable_outputs_and_leaves_nothing(tmp_path, capsys):
     assert main(["export-model", "-o", str(tmp_path)]) == 1
     assert "is a directory" in capsys.readouterr().err
@@ -195,13 +219,19 @@ def test_console_script_prints_only_json(tmp_path):
     assert len(json.loads(result.stdout)) == 2
 
 
-def test_the_warp_backend_without_its_packages_says_how_to_install_them():
+@pytest.mark.parametrize(
+    "command",
+    ["evaluate --gait tripod", "build-map --fitness original --seed 0 --evaluations 8 -o {tmp}/map"],
+)
+def test_the_warp_backend_without_its_packages_says_how_to_install_them(tmp_path, command):
     # Whether or not warp is installed here: a child process that cannot import it.
+    argv = [*command.format(tmp=tmp_path).split(), "--backend", "warp"]
     code = (
         "import sys; sys.modules['warp'] = None; sys.modules['mujoco_warp'] = None\n"
         "from ite.cli import main\n"
-        "sys.exit(main(['evaluate', '--gait', 'tripod', '--backend', 'warp']))\n"
+        f"sys.exit(main({argv!r}))\n"
     )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 1
     assert result.stderr.count("\n") == 1 and "pip install -e '.[warp]'" in result.stderr
+    assert list(tmp_path.iterdir()) == []  # no map, no checkpoint directory, no lock

@@ -158,3 +158,10 @@ def test_elites_map_rejects_bad_arrays() -> None:
         replace(good, params=np.full((2, 36), 1.5))
     with pytest.raises(ValueError, match="unknown map fitness"):
         replace(good, fitness="speed")
+
+
+def test_the_physics_backend_is_part_of_a_maps_identity(short_map):
+    # Needs no Warp: the settings alone disagree with what the map records.
+    settings = Settings(simulation=replace(SHORT, backend="warp"))
+    with pytest.raises(maps.MapError, match=r"simulation\.backend = 'mujoco', not 'warp'"):
+        maps.load_map(short_map[0], settings)

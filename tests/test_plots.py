@@ -18,6 +18,11 @@ def test_figure_1_falls_back_to_the_drawing_without_gl(monkeypatch):
     model = build_model()
     with pytest.raises(RenderingError, match=r"cannot render offscreen with MUJOCO_GL=.*no OpenGL context"):
         plots.render_robot(model)
+    monkeypatch.setenv("MUJOCO_GL", "egl")
+    with pytest.raises(
+        RenderingError, match=r"Not tried \(one backend per process\): osmesa; to try, set MUJOCO_GL=osmesa"
+    ):
+        plots.render_robot(model)
     figure = plots.plot_robot(model, None)
     top = figure.axes[0]
     assert len(figure.axes) == 2

@@ -47,3 +47,30 @@ def test_the_snapshot_names_its_commit_runs_and_machine():
     assert re.search(r"made at commit `[0-9a-f]{7,40}`", text) and "cores" in text and "snakemake" in text
     gifs = list((ROOT / "docs" / "results").glob("*.gif"))
     assert gifs and all(g.stat().st_size < 5 * 2**20 for g in gifs)
+
+
+def test_the_verdicts_say_what_their_csvs_say():
+    from ite.analysis import CLAIMS, agrees
+
+    results = ROOT / "docs" / "results"
+    statistics = pd.read_csv(results / "statistics.csv")
+    overall = statistics[statistics.damage == "all"].set_index("metric")
+    verdict = (results / "verdict.md").read_text()
+    sections = re.split(r"^## Claim \d+: ", verdict, flags=re.M)[1:]
+    assert len(sections) == len(CLAIMS)
+    for claim, section in zip(CLAIMS, sections, strict=True):
+        row = overall.loc[claim["metric"]]
+        said = re.search(r"\*\*(Agrees|Does not agree)\.\*\*", section)[1] == "Agrees"
+        assert said == agrees(claim["metric"], row["ratio_ci_low"], row["ratio_ci_high"]), claim["metric"]
+        ratio = re.search(r"ratio original / modified: (\S+) \[95 % CI (\S+), (\S+)\]", section)
+        measured = [float(value) for value in ratio.groups()]
+        expected = [row["ratio"], row["ratio_ci_low"], row["ratio_ci_high"]]
+        assert measured == [float(f"{value:.3g}") for value in expected], claim["metric"]
+
+    claims = pd.read_csv(results / "claims.csv")
+    robustness = (results / "robustness-verdict.md").read_text()
+    for claim in CLAIMS:
+        section = robustness.split(f"> {claim['quote']}")[1]
+        named = re.search(r"^- reproduced: (.*)$", section, flags=re.M)[1]
+        held = claims[(claims.metric == claim["metric"]) & claims.agrees].scenario.tolist()
+        assert named == (", ".join(held) or "in no scenario"), claim["metric"]

@@ -81,6 +81,50 @@ def test_ite_video_replays_a_result_on_its_robot(tmp_path, short_map, capsys):
     assert (subject.damage, subject.seed, subject.variant) == ("leg-3", 2, "original")
     np.testing.assert_array_equal(subject.params, document["best_params"])
 
+    # A result whose recorded walk is not the replayed one fails after
+    # rendering: it writes no video and leaves no folder made for it.
+    document["max_forward"] += 0.01
+    result.write_text(json.dumps(document))
+    nested = tmp_path / "new" / "videos" / "answer.mp4"
+    capsys.readouterr()
+    assert main(["video", "--result", str(result), "--fps", "10", "--size", "96x64", "-o", str(nested)]) == 1
+    assert "does not reproduce the walk it measured" in capsys.readouterr().err
+    assert not (tmp_path / "new").exists()
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        ({"fitness": "original"}, "fitness is not a mapping with a name"),
+        ({"fitness": {"weights": [0.6, 0.4]}}, "fitness is not a mapping with a name"),
+        ({"seed": [1, 2]}, "seed is not an integer"),
+        ({"damage": 3}, "damage is not a string"),
+        ({"simulation": [0.01]}, "simulation is not a mapping"),
+        ({"best_params": ["fast"]}, "best_params are not a list of numbers"),
+        ({"max_forward": None}, "lacks max_forward"),
+    ],
+)
+def test_ite_video_names_what_is_wrong_with_a_malformed_result(tmp_path, capsys, change, message):
+    document = {
+        "best_params": tripod().tolist(),
+        "damage": "leg-1",
+        "seed": 0,
+        "simulation": {"duration": 1.0},
+        "reality_gap": {},
+        "fitness": {"name": "modified"},
+        "method": "mboa",
+        "max_forward": 0.1,
+        "lateral_variance": 0.0,
+        **change,
+    }
+    result = tmp_path / "result.json"
+    result.write_text(json.dumps(document))
+    out = tmp_path / "out.mp4"
+    assert main(["video", "--result", str(result), "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1, err
+    assert not out.exists()
+
 
 @pytest.mark.parametrize(
     ("case", "status", "message"),
@@ -151,6 +195,8 @@ def test_a_walk_of_another_backend_is_not_drawn_as_if_it_were_the_c_librarys():
         "reality_gap": {"friction": 0.2, "mass": 0.1, "gain": 0.1, "heading_deg": 5.0},
         "fitness": {"name": "modified"},
         "method": "mboa",
+        "max_forward": 0.1,
+        "lateral_variance": 0.0,
     }
     with pytest.raises(ValueError, match=r"simulation\.backend 'warp'"):
         video.result_subject(document).clip()

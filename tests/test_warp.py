@@ -11,8 +11,8 @@ import pytest
 
 from ite.cli import main
 from ite.controller import random_gaits, tripod
-from ite.maps import MapError, cell_index, load_map
-from ite.settings import ConfigError, RealityGap, Settings, SimulationSettings
+from ite.maps import cell_index
+from ite.settings import ConfigError, RealityGap, SimulationSettings
 from ite.simulation import make_evaluator
 
 SHORT = SimulationSettings(duration=1.0)
@@ -37,12 +37,6 @@ def test_warp_puts_gaits_in_the_cells_of_the_c_backend(damage, seed):
     np.testing.assert_array_equal(cell_index(result.descriptor), cell_index(reference.descriptor))
     np.testing.assert_allclose(result.forward_distance, reference.forward_distance, atol=2e-3)
     np.testing.assert_allclose(result.lateral_variance, reference.lateral_variance, atol=1e-4)
-
-
-def test_the_backend_is_part_of_a_maps_identity(short_map):
-    settings = Settings(simulation=replace(SHORT, backend="warp"))
-    with pytest.raises(MapError, match=r"simulation\.backend = 'mujoco', not 'warp'"):
-        load_map(short_map[0], settings)
 
 
 def test_a_batch_too_large_for_the_device_names_the_largest_that_fits():

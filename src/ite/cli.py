@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import tempfile
 import time
@@ -47,16 +48,37 @@ MAX_RANDOM_GAITS = 100_000
 
 
 def _settings(args: argparse.Namespace):
-    """The settings of ``--config``, with ``--backend`` where the command has it."""
+    """The settings of ``--config``, with ``--backend`` where the command has it.
+
+    A config with ``scenarios`` (a workflow's study) gives its base settings;
+    each scenario is still checked, so that a bad one is an error here too.
+    """
     from dataclasses import replace
 
-    from ite.settings import load_settings
+    from ite.settings import Settings, read_config
 
-    settings = load_settings(getattr(args, "config", None))
+    path = getattr(args, "config", None)
+    if path is None:
+        settings = Settings()
+    else:
+        data = read_config(path)
+        settings = Settings.from_mapping(data)
+        _check_scenarios(data)
     backend = getattr(args, "backend", None)
     if backend is not None:
         settings = replace(settings, simulation=replace(settings.simulation, backend=backend))
     return settings
+
+
+def _check_scenarios(data: dict) -> None:
+    from ite.settings import ConfigError, Settings
+    from ite.study import check_scenarios, layer
+
+    for name, overrides in check_scenarios(data.get("scenarios")).items():
+        try:
+            Settings.from_mapping(layer(data, overrides))
+        except ConfigError as error:
+            raise ConfigError(f"scenario {name!r}: {error}") from None
 
 
 def _add_backend(parser: argparse.ArgumentParser) -> None:
@@ -397,11 +419,23 @@ def _add_video(sub: argparse._SubParsersAction) -> None:
 
 
 def _check_writable(path: Path) -> None:
-    """Fail before any rendering if ``path`` cannot be written; nothing is left behind."""
+    """Fail before any rendering if ``path`` cannot be written; nothing is created or left behind.
+
+    Folders ``path`` needs are made only when the video is written, so a run
+    that fails while rendering leaves no empty folders either.
+    """
     if path.is_dir():
         raise CliError(f"cannot write {path}: it is a directory")
+    existing = path.parent
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise CliError(f"cannot write {path}: {existing} is not a directory")
+    if existing != path.parent:
+        if not os.access(existing, os.W_OK | os.X_OK):
+            raise CliError(f"cannot write {path}: {existing} is not writable")
+        return
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
         with tempfile.TemporaryFile(dir=path.parent):
             pass
     except OSError as error:
@@ -491,6 +525,7 @@ def _run_video(args: argparse.Namespace) -> int:
             "version of the robot or of MuJoCo"
         )
     try:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
         write_mp4(clip.frames, args.out, args.fps)
     except OSError as error:
         raise CliError(f"cannot write {args.out}: {error.strerror or error}") from None

@@ -298,7 +298,7 @@ def build_map(
         Bad arguments, an unusable output or checkpoint directory, a damaged
         checkpoint or one of another run. Nothing in ``out`` is touched then.
     """
-    from ite.simulation import make_evaluator
+    from ite.simulation import check_backend, make_evaluator
 
     settings = settings or Settings()
     options = settings.map_elites
@@ -312,6 +312,7 @@ def build_map(
     ckpt_dir = checkpoint_dir(out)
     _check_output(out, overwrite)
     check_entries(ckpt_dir, CHECKPOINT_ENTRIES, "checkpoint directory")
+    check_backend(settings.simulation.backend)
     created: list[Path] = []
     lock, log = _open(out, ckpt_dir, identity, map_elites, created)
     try:
@@ -324,7 +325,11 @@ def build_map(
             )
         frame = _write_outputs(out, map_elites, identity, rows)
     except BaseException:
-        # Leaves the checkpoints (and whatever is not empty) for the rerun.
+        # Leaves the checkpoints (and whatever is not empty) for the rerun;
+        # a checkpoint directory this call made and never filled goes.
+        lock.close()
+        if ckpt_dir in created and not (ckpt_dir / CHECKPOINT_FILE).exists():
+            (ckpt_dir / LOCK_FILE).unlink(missing_ok=True)
         _remove_created(created)
         raise
     finally:

@@ -84,7 +84,9 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
         for ax in (top, bottom):
             ax.set_ylabel("density")
             ax.grid(alpha=0.3)
-    fig.suptitle("Figure S3. What each fitness does to the map (dotted: medians)")
+    # One column is too narrow for the title on one line.
+    separator = " " if len(units) > 1 else "\n"
+    fig.suptitle(f"Figure S3. What each fitness does to the map{separator}(dotted: medians)")
     return fig
 
 

@@ -95,9 +95,20 @@ def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Rend
     except Exception as error:  # any failure to create a GL context means: no rendering here
         raise RenderingError(
             f"cannot render offscreen with MUJOCO_GL={os.environ.get('MUJOCO_GL', '(unset)')} "
-            f"({CHOICE.reason}): {error}. Install Mesa's EGL (Debian: libegl1) or OSMesa "
-            "(libosmesa6), or set MUJOCO_GL to a backend that works here"
+            f"({CHOICE.reason}): {error}.{_untried(os.environ.get('MUJOCO_GL'))} Install Mesa's "
+            "EGL (Debian: libegl1) or OSMesa (libosmesa6), or set MUJOCO_GL to a backend that "
+            "works here"
         ) from None
+
+
+def _untried(failed: str | None) -> str:
+    """The offscreen backends a process that failed with ``failed`` did not try, as advice."""
+    # MuJoCo binds its backend at import, so another one needs another process.
+    others = [backend for backend in OFFSCREEN if backend != failed]
+    if not others:
+        return ""
+    settings = " or ".join(f"MUJOCO_GL={backend}" for backend in others)
+    return f" Not tried (one backend per process): {', '.join(others)}; to try, set {settings}."
 
 
 def check_rendering() -> None:

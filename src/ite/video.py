@@ -247,6 +247,8 @@ RESULT_KEYS: tuple[str, ...] = (
     "reality_gap",
     "fitness",
     "method",
+    "max_forward",
+    "lateral_variance",
 )
 
 
@@ -261,15 +263,31 @@ def result_subject(document: Mapping[str, Any]) -> Subject:
     missing = [key for key in RESULT_KEYS if not isinstance(document, Mapping) or document.get(key) is None]
     if missing:
         raise ValueError(f"it lacks {', '.join(missing)}")
-    variant = document["fitness"]["name"]
+    fitness = document["fitness"]
+    if not isinstance(fitness, Mapping) or not isinstance(fitness.get("name"), str):
+        raise ValueError("its fitness is not a mapping with a name")
+    for key in ("damage", "method"):
+        if not isinstance(document[key], str):
+            raise ValueError(f"its {key} is not a string: {document[key]!r}")
+    seed = document["seed"]
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise ValueError(f"its seed is not an integer: {seed!r}")
+    for key in ("simulation", "reality_gap"):
+        if not isinstance(document[key], Mapping):
+            raise ValueError(f"its {key} is not a mapping")
+    try:
+        params = np.asarray(document["best_params"], float)
+    except (TypeError, ValueError):
+        raise ValueError("its best_params are not a list of numbers") from None
+    variant = fitness["name"]
     return Subject(
-        params=np.asarray(document["best_params"], float),
+        params=params,
         damage=document["damage"],
-        seed=int(document["seed"]),
+        seed=seed,
         simulation=section_from_mapping(SimulationSettings, "simulation", document["simulation"]),
         reality_gap=section_from_mapping(RealityGap, "reality_gap", document["reality_gap"]),
         variant=variant,
-        title=f"{document['damage']}, seed {document['seed']}'s robot; {variant} IT&E, {document['method']}",
+        title=f"{document['damage']}, seed {seed}'s robot; {variant} IT&E, {document['method']}",
     )
 
 

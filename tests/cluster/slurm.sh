@@ -22,6 +22,7 @@ mkdir -p "$2"
 dir=$(cd "$2" && pwd)
 etc_conf=/etc/slurm/slurm.conf
 daemons=(munged slurmctld slurmd)
+marker="# Written by tests/cluster/slurm.sh"
 
 log() { echo "slurm.sh: $*" >&2; }
 
@@ -48,12 +49,19 @@ stop_ours() {
         log "stopped $name (pid $pid)"
     done
     rm -f "$dir"/*.pid
-    if [ -f "$dir/etc-slurm.conf.ours" ] && cmp -s "$dir/etc-slurm.conf.ours" "$etc_conf" 2>/dev/null; then
-        if [ -f "$dir/etc-slurm.conf.kept" ]; then
-            mv "$dir/etc-slurm.conf.kept" "$etc_conf"
-            log "restored the $etc_conf that was there before"
+    if [ -f "$dir/etc-slurm.conf.ours" ]; then
+        if cmp -s "$dir/etc-slurm.conf.ours" "$etc_conf" 2>/dev/null; then
+            if [ -f "$dir/etc-slurm.conf.kept" ]; then
+                mv "$dir/etc-slurm.conf.kept" "$etc_conf"
+                log "restored the $etc_conf that was there before"
+            else
+                rm -f "$etc_conf"
+            fi
+        elif [ -f "$dir/etc-slurm.conf.kept" ]; then
+            log "left $etc_conf alone: it changed while this Slurm ran; the file that was there" \
+                "before is $dir/etc-slurm.conf.kept"
         else
-            rm -f "$etc_conf"
+            log "left $etc_conf alone: it changed while this Slurm ran"
         fi
     fi
     rm -f "$dir/etc-slurm.conf.ours"
@@ -76,7 +84,8 @@ install_if_missing() {
 
 refuse_foreign() {
     local name pid ours
-    for name in "${daemons[@]}"; do
+    # slurmdbd too: this script never starts one, and one running means a Slurm of someone else's.
+    for name in "${daemons[@]}" slurmdbd; do
         for pid in $(pgrep -x "$name" || true); do
             ours=$(live_pid "$name" || true)
             if [ "$pid" != "$ours" ]; then
@@ -97,7 +106,7 @@ write_config() {
     head -c 1024 /dev/urandom > "$dir/munge/munge.key"
     chmod 400 "$dir/munge/munge.key"
     cat > "$dir/slurm.conf" <<CONF
-# Written by tests/cluster/slurm.sh: a one-node test cluster on $host.
+$marker: a one-node test cluster on $host.
 ClusterName=ite-test
 SlurmctldHost=$host
 SlurmctldPort=16817
@@ -135,8 +144,8 @@ CONF
 }
 
 up() {
-    install_if_missing
     refuse_foreign
+    install_if_missing
     if live_pid slurmctld >/dev/null || live_pid slurmd >/dev/null || live_pid munged >/dev/null; then
         log "a Slurm started from $dir runs already; run '$0 down $dir' first"
         exit 1
@@ -144,7 +153,9 @@ up() {
     trap 'log "start-up failed; stopping what was started"; stop_ours' ERR
     write_config
     mkdir -p /etc/slurm
-    if [ -e "$etc_conf" ]; then
+    # A config of this script's own, left by an `up` without `down`, is not
+    # worth keeping; keeping it would overwrite the file that was there first.
+    if [ -e "$etc_conf" ] && ! head -n 1 "$etc_conf" | grep -qF "$marker"; then
         cp -p "$etc_conf" "$dir/etc-slurm.conf.kept"
     fi
     cp "$dir/slurm.conf" "$etc_conf"

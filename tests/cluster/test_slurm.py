@@ -116,8 +116,12 @@ def test_a_map_job_cancelled_mid_build_resumes_from_its_checkpoint(tmp_path):
 
 
 def test_the_slurm_profile_without_slurm_fails_at_once_naming_what_is_missing(tmp_path):
-    # Only the interpreter's own directory on PATH: no sbatch, squeue or sacct.
-    env = {**os.environ, "PATH": str(Path(sys.executable).parent)}
+    # The interpreter's own directory and `which` (the plugin calls it) on
+    # PATH: no sbatch, squeue or scancel.
+    tools = tmp_path / "tools"
+    tools.mkdir()
+    (tools / "which").symlink_to(shutil.which("which"))
+    env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{tools}"}
     started = time.monotonic()
     result = snakemake(
         tmp_path,
@@ -130,7 +134,9 @@ def test_the_slurm_profile_without_slurm_fails_at_once_naming_what_is_missing(tm
         timeout=120,
     )
     assert result.returncode != 0 and time.monotonic() - started < 60
-    assert re.search(r"sacct|squeue|sbatch", result.stdout + result.stderr), result.stderr[-2000:]
+    message = "the slurm executor needs Slurm's commands, and sbatch, squeue, scancel are not on PATH"
+    assert message in result.stdout + result.stderr, result.stderr[-2000:]
+    assert "Traceback" not in result.stdout + result.stderr
     assert not (tmp_path / "results").exists()
 
 

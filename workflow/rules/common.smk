@@ -1,5 +1,6 @@
 import math
 import re
+import shutil
 
 from snakemake.exceptions import WorkflowError
 from snakemake_interface_executor_plugins.settings import ExecMode
@@ -16,6 +17,11 @@ validate(config, schema="../schemas/config.schema.yaml")
 # Scenarios are checked on their own and without defaults: filling them would
 # silently replace the base's values that a scenario does not set.
 for _name, _overrides in config["scenarios"].items():
+    if isinstance(_overrides, dict) and "variants" in _overrides:
+        raise WorkflowError(
+            f"invalid config: scenario {_name!r} changes variants; every scenario compares "
+            "the base's variants (original and modified), so variants belongs to the base only"
+        )
     try:
         validate(
             _overrides or {},
@@ -53,6 +59,15 @@ for _damage in config["figures"]["paths"]:
             f"{config['damages']}"
         )
 
+# The videos (base study only) replay walks on MuJoCo's C library.
+_backend = PLAN.studies[0].settings.simulation.backend
+if not PLAN.scenarios and config["figures"]["render"] and _backend != "mujoco":
+    raise WorkflowError(
+        "figures.render is true, but the videos replay walks on MuJoCo's C library and "
+        f"simulation.backend is {_backend!r}: set figures.render: false, or build with "
+        "the mujoco backend"
+    )
+
 # A backend whose packages are missing would fail every job that simulates.
 for _study in PLAN.studies:
     try:
@@ -87,6 +102,25 @@ if not PLAN.scenarios:
             raise WorkflowError(
                 f"figures.render is true, but {error}; or set figures.render: false"
             ) from None
+
+
+onstart:
+    # The Slurm executor submits its first job only after the DAG is built;
+    # without Slurm's commands it would fail job by job. Say it once, first.
+    _plugin = workflow.executor_plugin
+    if _plugin is not None and _plugin.name == "slurm":
+        _missing = [
+            tool
+            for tool in ("sbatch", "squeue", "scancel")
+            if shutil.which(tool) is None
+        ]
+        if _missing:
+            raise WorkflowError(
+                f"the slurm executor needs Slurm's commands, and {', '.join(_missing)} "
+                f"{'is' if len(_missing) == 1 else 'are'} not on PATH: run on a Slurm login node, or drop --workflow-profile "
+                "workflow/profiles/slurm to run here"
+            )
+
 
 VARIANTS = list(config["variants"])
 BASELINES = list(config["baselines"])
