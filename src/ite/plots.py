@@ -164,6 +164,14 @@ def plot_maps(maps: dict[str, pd.DataFrame], cmap: str = "viridis") -> Figure:
     for ax, (variant, frame) in zip(axes, maps.items(), strict=True):
         title = f"{variant}: {len(frame)} elites ({len(frame) / N_CELLS:.1%} of {N_CELLS} cells)"
         _draw_map(fig, ax, frame, title, cmap, None, None)
+    evaluations = {frame.attrs.get("evaluations") for frame in maps.values()}
+    budget = ""
+    if len(evaluations) == 1 and None not in evaluations:
+        budget = f" after {next(iter(evaluations)):,} evaluations each"
+    fig.suptitle(
+        f"Figure 2. Behaviour-performance maps{budget}: one cell per combination of the six "
+        "feet's duty factors, coloured by its elite's fitness"
+    )
     return fig
 
 
