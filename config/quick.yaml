@@ -1,5 +1,5 @@
 # Quick look: every output of the paper-scale study at a small scale
-# (about 8 minutes on 2 cores). Layer it on the main config:
+# (9 min 42 s measured on 2 cores). Layer it on the main config:
 #   snakemake --configfile config/quick.yaml
 seeds: 5
 map_elites:
