@@ -115,10 +115,11 @@ onstart:
             if shutil.which(tool) is None
         ]
         if _missing:
+            _verb = "is" if len(_missing) == 1 else "are"
             raise WorkflowError(
                 f"the slurm executor needs Slurm's commands, and {', '.join(_missing)} "
-                f"{'is' if len(_missing) == 1 else 'are'} not on PATH: run on a Slurm login node, or drop --workflow-profile "
-                "workflow/profiles/slurm to run here"
+                f"{_verb} not on PATH: run on a Slurm login node, or drop "
+                "--workflow-profile workflow/profiles/slurm to run here"
             )
 
 
