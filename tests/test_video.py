@@ -99,7 +99,7 @@ def test_ite_video_replays_a_result_on_its_robot(tmp_path, short_map, capsys):
         ({"fitness": {"weights": [0.6, 0.4]}}, "fitness is not a mapping with a name"),
         ({"seed": [1, 2]}, "seed is not an integer"),
         ({"damage": 3}, "damage is not a string"),
-        ({"simulation": [0.01]}, "simulation is not a mapping"),
+        ({"simulation": [0.01]}, "simulation must be a mapping of keys to values"),
         ({"best_params": ["fast"]}, "best_params are not a list of numbers"),
         ({"max_forward": None}, "lacks max_forward"),
     ],

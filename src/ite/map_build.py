@@ -121,6 +121,19 @@ def _remove_created(created: list[Path]) -> None:
             pass
 
 
+def _undo(lock: IO[str] | None, ckpt_dir: Path, created: list[Path]) -> None:
+    """After a failure: release the lock and remove what this call made and left empty.
+
+    Checkpoints stay for the rerun; a checkpoint directory this call made
+    and never filled goes, lock file and all.
+    """
+    if lock is not None:
+        lock.close()
+    if ckpt_dir in created and not (ckpt_dir / CHECKPOINT_FILE).exists():
+        (ckpt_dir / LOCK_FILE).unlink(missing_ok=True)
+    _remove_created(created)
+
+
 def _check_counts(**counts: Any) -> None:
     for name, value in counts.items():
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
@@ -148,11 +161,7 @@ def _open(
             map_elites.restore(state)
         _make_directory(out, created)
     except BaseException:
-        if lock is not None:
-            lock.close()
-        if ckpt_dir in created:
-            (ckpt_dir / LOCK_FILE).unlink(missing_ok=True)
-        _remove_created(created)
+        _undo(lock, ckpt_dir, created)
         raise
     return lock, log
 
@@ -325,12 +334,7 @@ def build_map(
             )
         frame = _write_outputs(out, map_elites, identity, rows)
     except BaseException:
-        # Leaves the checkpoints (and whatever is not empty) for the rerun;
-        # a checkpoint directory this call made and never filled goes.
-        lock.close()
-        if ckpt_dir in created and not (ckpt_dir / CHECKPOINT_FILE).exists():
-            (ckpt_dir / LOCK_FILE).unlink(missing_ok=True)
-        _remove_created(created)
+        _undo(lock, ckpt_dir, created)
         raise
     finally:
         lock.close()

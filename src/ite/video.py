@@ -272,9 +272,6 @@ def result_subject(document: Mapping[str, Any]) -> Subject:
     seed = document["seed"]
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise ValueError(f"its seed is not an integer: {seed!r}")
-    for key in ("simulation", "reality_gap"):
-        if not isinstance(document[key], Mapping):
-            raise ValueError(f"its {key} is not a mapping")
     try:
         params = np.asarray(document["best_params"], float)
     except (TypeError, ValueError):
