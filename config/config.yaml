@@ -49,6 +49,13 @@ statistics:
   alpha: 0.05
   bootstrap: 10000
   seed: 0
+  map_interval: t-paired
+
+# Off here, so that this config rebuilds every map from scratch; the
+# robustness configs restore the maps the project ships in maps/.
+shipped_maps:
+  restore: false
+  folder: maps
 
 figures:
   paths: [leg-1, leg-3]

@@ -1,7 +1,7 @@
 # The robustness study's scenarios at a small scale, complete on its own (it
 # does not need config/robustness.yaml). Layered on the main config:
 #   snakemake --cores all --configfile config/robustness-quick.yaml
-# 3 maps of 25,000 evaluations per variant and reading (21 distinct maps),
+# 3 maps of 25,000 evaluations per variant and reading (15 distinct maps),
 # 6 legs x 4 seeds per map; measured time in docs/replication-notes.md. Not
 # the paper's scale: its verdict is a preview.
 map_seeds: 3

@@ -3,8 +3,11 @@
 # 0 and 1; seed 0's are the main config's maps, built once for both) and the
 # scenarios that need no maps beyond the paper's. Layered on the main config:
 #   snakemake --cores all --configfile config/robustness-shared-maps.yaml
-# config/robustness.yaml is the whole study (35 maps).
+# config/robustness.yaml is the whole study (25 maps). Shipped maps (maps/)
+# are restored instead of built.
 map_seeds: 2
+shipped_maps:
+  restore: true
 scenarios:
   paper: {}
   rho-0.4:

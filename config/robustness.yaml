@@ -2,11 +2,16 @@
 # reading of the paper's open choices or a larger reality gap change the
 # verdict? Layered on the main config:
 #   snakemake --cores all --configfile config/robustness.yaml
-# 5 maps per variant and reading (35 distinct maps of 300,000 evaluations,
-# about 10 hours on 2 cores; docs/cluster.md projects a cluster's time) and
-# 6 legs x 10 seeds per map. Results: results/scenarios/{name}/ and
+# 5 maps per variant and reading: 25 distinct maps of 300,000 evaluations
+# (5 original maps, stored in metres and read in every unit, and 5 modified
+# maps per unit and weights; about 7.5 hours on 2 cores to build them all;
+# docs/cluster.md projects a cluster's time), 6 legs x 10 seeds per map.
+# The maps the project ships in maps/ are restored instead of built
+# (maps/README.md lists them). Results: results/scenarios/{name}/ and
 # results/robustness/. config/README.md explains every key.
 map_seeds: 5
+shipped_maps:
+  restore: true
 scenarios:
   # The paper's settings as the main config reads them.
   paper: {}

@@ -2,8 +2,10 @@
 
     python docs/snapshot.py --results results --runs .snakemake/log/A.snakemake.log ...
 
-copies the base study's statistics, verdict and Figures 5-7, the robustness
-study's claims and Figures S3 and S4, turns the first video of Figures 3-4's damages
+copies the base study's per-experiment summaries, statistics, verdict and
+Figures 3-7, the robustness study's claims, per-map, per-damage and per-map
+quality tables, each scenario's summary and Figures S3 and S4, turns the
+first video of Figures 3-4's damages
 into a small animated GIF, writes docs/results/SNAPSHOT.md (the commit, the
 runs with their commands, configs and times, the machine) and rewrites the
 block of README.md between the two ``results`` markers from those files.
@@ -27,6 +29,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAPSHOT = ROOT / "docs" / "results"
 START, END = "<!-- results: start (docs/snapshot.py writes this block) -->", "<!-- results: end -->"
 FIGURES = ("fig5_iterations", "fig6_distance", "fig7_variance")
+#: The robustness study's tables copied as they are (claims.csv is copied too).
+ROBUSTNESS_TABLES = ("replicates.csv", "damages.csv", "maps.csv")
 ROBUSTNESS_FIGURES = ("figS4_robustness", "figS3_map_measures")
 CLAIM_NAMES = {
     "lateral_variance": "lateral variance about 4x lower with the modification",
@@ -43,58 +47,78 @@ GIF_WIDTH = 480
 GIF_FPS = 10
 
 
-def _ratio(row) -> str:
-    return f"{row['ratio']:.2f} [{row['ci_low']:.2f}, {row['ci_high']:.2f}]"
+def _ratio(ratio: float, low: float, high: float) -> str:
+    return f"{ratio:.2f} [{low:.2f}, {high:.2f}]"
+
+
+def base_rows(snapshot: Path) -> list[str]:
+    """The base study's table: one map per fitness, so every interval is conditional on it."""
+    from ite.claims import assess, conflict_note
+
+    statistics = pd.read_csv(snapshot / "statistics.csv")
+    summary = pd.read_csv(snapshot / "summary.csv")
+    rows = []
+    for assessment in assess(summary, statistics):
+        note = conflict_note(assessment, 0.05)
+        word = "yes" if assessment.agrees else "no"
+        rows.append(
+            f"| {CLAIM_NAMES[assessment.metric]} | {PAPER_SAYS[assessment.metric]} | "
+            f"{assessment.mean_original:.4g} | {assessment.mean_modified:.4g} | "
+            f"{_ratio(assessment.pooled_ratio, assessment.within_low, assessment.within_high)} | "
+            f"{assessment.p_experiments:.2g} | {word}{f' ({note})' if note else ''} |"
+        )
+    return rows
 
 
 def results_block(snapshot: Path = SNAPSHOT) -> str:
     """The README's Results section, made from the snapshot's own files only."""
-    from ite.analysis import CLAIMS, agrees
+    from ite.analysis import CLAIMS
+    from ite.robustness import row_note
 
-    statistics = pd.read_csv(snapshot / "statistics.csv")
-    overall = statistics[statistics["damage"] == "all"].set_index("metric")
     scale = (snapshot / "scale.txt").read_text().strip()
-    lines = [
-        START,
-        "## Results",
-        "",
-        f"From the committed snapshot in [docs/results/](docs/results/SNAPSHOT.md). {scale}",
-        "",
-        "| claim | the paper: ratio original / modified | this replication: original | modified "
-        "| ratio [95 % CI] | p (paired) | agrees |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
-    ]
-    for claim in CLAIMS:
-        row = overall.loc[claim["metric"]]
-        interval = {"ratio": row["ratio"], "ci_low": row["ratio_ci_low"], "ci_high": row["ratio_ci_high"]}
-        verdict = agrees(claim["metric"], row["ratio_ci_low"], row["ratio_ci_high"])
-        lines.append(
-            f"| {CLAIM_NAMES[claim['metric']]} | {PAPER_SAYS[claim['metric']]} | "
-            f"{row['mean_original']:.4g} | {row['mean_modified']:.4g} | "
-            f"{_ratio(interval)} | {row['p_wilcoxon']:.2g} | {'yes' if verdict else 'no'} |"
-        )
-    lines += ["", "The full verdict, with the paper's words: [verdict.md](docs/results/verdict.md)."]
+    lines = [START, "## Results", ""]
     claims_path = snapshot / "claims.csv"
     if claims_path.exists():
         claims = pd.read_csv(claims_path)
         robustness_scale = (snapshot / "robustness-scale.txt").read_text().strip()
         lines += [
-            "",
-            f"**Robustness.** {robustness_scale} Per scenario, whether the two-level interval agrees "
-            "with each claim ([claims.csv](docs/results/claims.csv), "
+            f"**The map as the unit.** {robustness_scale} Per scenario, the map-level ratio "
+            "original / modified with its 95 % interval (a t interval on the per-map log ratios), "
+            "and whether that interval agrees with each claim ([claims.csv](docs/results/claims.csv), "
             "[verdict](docs/results/robustness-verdict.md)):",
             "",
-            "| scenario | " + " | ".join(CLAIM_NAMES[c["metric"]] for c in CLAIMS) + " |",
-            "| --- |" + " --- |" * len(CLAIMS),
+            "| scenario | maps per fitness | " + " | ".join(CLAIM_NAMES[c["metric"]] for c in CLAIMS) + " |",
+            "| --- | --- |" + " --- |" * len(CLAIMS),
         ]
         for scenario, part in claims.groupby("scenario", sort=False):
-            part = part.set_index("metric")
+            part = part.set_index("metric", drop=False)
             cells = []
             for claim in CLAIMS:
                 row = part.loc[claim["metric"]]
-                cells.append(f"{'yes' if row['agrees'] else 'no'}, {_ratio(row)}")
-            lines.append(f"| {scenario} | " + " | ".join(cells) + " |")
-    lines += [""]
+                note = row_note(row)
+                interval = _ratio(row["ratio"], row["ci_low"], row["ci_high"])
+                cells.append(
+                    f"{'yes' if row['agrees'] else 'no'}, {interval}" + (f" ({note})" if note else "")
+                )
+            lines.append(f"| {scenario} | {int(part['n_maps'].iloc[0])} | " + " | ".join(cells) + " |")
+        lines.append("")
+    lines += [
+        f"**One map per fitness.** From the committed snapshot in [docs/results/](docs/results/SNAPSHOT.md). "
+        f"{scale} With one map per fitness no map-level interval exists: each interval below is "
+        "conditional on these two maps (experiments resampled within each damage) and says nothing "
+        "of another map seed.",
+        "",
+        "| claim | the paper: ratio original / modified | this replication: original | modified "
+        "| ratio of means [95 % CI, conditional on the maps] | p (paired) | agrees, conditional on one map |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+        *base_rows(snapshot),
+        "",
+        "The full verdict, with the paper's words, per damage and leaving one damage out: "
+        "[verdict.md](docs/results/verdict.md); every experiment: [summary.csv](docs/results/summary.csv).",
+        "",
+    ]
+    for name in sorted(p.stem for p in snapshot.glob("fig[34]_paths_*.png")):
+        lines.append(f"![{name}](docs/results/{name}.png)")
     for name in FIGURES:
         lines.append(f"![{name}](docs/results/{name}.png)")
     for name in ROBUSTNESS_FIGURES:
@@ -185,14 +209,23 @@ def main() -> None:
     for old in SNAPSHOT.iterdir():
         if old.is_file():
             old.unlink()
-    for name in ("statistics.csv", "verdict.md"):
+    for name in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md"):
         shutil.copy(args.results / name, SNAPSHOT / name)
     for name in FIGURES:
         shutil.copy(args.results / "figures" / f"{name}.png", SNAPSHOT / f"{name}.png")
+    for path in (args.results / "figures").glob("fig[34]_paths_*.png"):
+        shutil.copy(path, SNAPSHOT / path.name)
     (SNAPSHOT / "scale.txt").write_text(args.scale.strip() + "\n")
     if (robustness / "robustness" / "claims.csv").exists():
         shutil.copy(robustness / "robustness" / "claims.csv", SNAPSHOT / "claims.csv")
         shutil.copy(robustness / "robustness" / "verdict.md", SNAPSHOT / "robustness-verdict.md")
+        for name in ROBUSTNESS_TABLES:
+            shutil.copy(robustness / "robustness" / name, SNAPSHOT / name)
+        scenarios = SNAPSHOT / "scenarios"
+        shutil.rmtree(scenarios, ignore_errors=True)
+        for summary in sorted((robustness / "scenarios").glob("*/summary.csv")):
+            (scenarios / summary.parent.name).mkdir(parents=True)
+            shutil.copy(summary, scenarios / summary.parent.name / "summary.csv")
         for name in ROBUSTNESS_FIGURES:
             shutil.copy(robustness / "figures" / f"{name}.png", SNAPSHOT / f"{name}.png")
         (SNAPSHOT / "robustness-scale.txt").write_text((args.robustness_scale or "").strip() + "\n")

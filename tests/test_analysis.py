@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ite import analysis
+from ite import analysis, claims, verdict
 
 
 def write_results(tmp_path, values, map_seed=0):
@@ -59,6 +59,12 @@ def test_summary_has_one_sorted_row_per_result(four_times):
     ]
 
 
+def page(summary, resamples=500, **options):
+    """The verdict page of a summary, as the workflow's statistics job writes it."""
+    table = analysis.statistics_table(summary, resamples=resamples)
+    return verdict.verdict_markdown(table, summary, claims.assess(summary, table), **options)
+
+
 def test_statistics_by_hand(four_times):
     table = analysis.statistics_table(four_times, resamples=2000)
     assert list(table.columns) == list(analysis.STATISTICS_COLUMNS)
@@ -81,9 +87,10 @@ def test_statistics_are_seeded(four_times):
 
 
 def test_verdict_agrees_when_the_data_say_so(four_times):
-    table = analysis.statistics_table(four_times, resamples=2000)
-    text = analysis.verdict_markdown(table, four_times)
-    assert text.count("**Agrees.**") == 3
+    text = page(four_times, 2000)
+    # One map per variant: judged on the interval conditional on it, and said so.
+    assert text.count("**Agrees, conditional on one map per variant.**") == 3
+    assert "no map-level interval exists" in text
     assert "improved by four times" in text and "not significantly affected" in text
 
 
@@ -93,8 +100,7 @@ def test_verdict_disagrees_when_the_data_say_so(tmp_path):
         values[("original", "leg-3", seed)] = (5, 0.5 + 0.01 * seed, 0.010 + 0.001 * seed)
         values[("modified", "leg-3", seed)] = (20 + seed, 0.3, 0.011 + 0.001 * seed)
     summary = analysis.summary_table(write_results(tmp_path, values))
-    text = analysis.verdict_markdown(analysis.statistics_table(summary, resamples=500), summary)
-    assert text.count("**Does not agree.**") == 3
+    assert page(summary).count("**Does not agree, conditional on one map per variant.**") == 3
 
 
 def test_a_result_missing_keys_is_named(tmp_path):
@@ -119,57 +125,17 @@ def test_verdict_warns_when_too_few_pairs_to_decide(tmp_path):
             values[("original", damage, seed)] = (5, 0.5, 0.04)
             values[("modified", damage, seed)] = (5, 0.6, 0.01)
     summary = analysis.summary_table(write_results(tmp_path, values))
-    text = analysis.verdict_markdown(
-        analysis.statistics_table(summary, resamples=200), summary, map_evaluations=2500
-    )
+    text = page(summary, 200, map_evaluations=2500)
     assert "Too few pairs to decide" in text and "2,500 evaluations" in text
 
 
 def test_verdict_has_no_warning_with_enough_pairs(four_times):
-    text = analysis.verdict_markdown(analysis.statistics_table(four_times, resamples=200), four_times)
+    text = page(four_times, 200)
     assert "Too few pairs" not in text
-    assert text.count("- direction: ") == 3 and "equivalence: the ratio's interval lies" in text
+    assert text.count("- direction: ") == 3 and "not testable with one map per variant" in text
 
 
-# --- replicates: the two-level bootstrap, pairing, the replicate test, the rule -----------------
-
-
-def test_two_level_bootstrap_by_hand():
-    # Map A: every pair (2, 1); map B: every pair (4, 1). A resample draws two
-    # maps: AA gives a ratio of 2, AB or BA 3, BB 4, with probabilities 1/4,
-    # 1/2, 1/4; within a map every draw is the same. So the 2.5 and 97.5
-    # percentiles are 2 and 4 exactly, where resampling pairs alone would
-    # stay near 3.
-    original = np.array([2.0] * 5 + [4.0] * 5)
-    modified = np.ones(10)
-    replicate = np.array([0] * 5 + [7] * 5)
-    low, high = analysis.two_level_bootstrap_ratio(
-        original, modified, replicate, np.random.default_rng(1), 4000
-    )
-    assert (low, high) == (2.0, 4.0)
-    pair_low, pair_high = analysis.paired_bootstrap_ratio(original, modified, np.random.default_rng(1), 4000)
-    assert 2.0 < pair_low < 3.0 < pair_high < 4.0 and pair_high - pair_low < 1.5
-
-
-def test_two_level_bootstrap_pools_unequal_replicates():
-    # Map A holds 1 pair (2, 1), map B 3 pairs (4, 1): drawing B twice pools 6
-    # pairs, A and B 4 pairs with a pooled ratio (2 + 12) / 4 = 3.5.
-    original, modified = np.array([2.0, 4.0, 4.0, 4.0]), np.ones(4)
-    low, high = analysis.two_level_bootstrap_ratio(
-        original, modified, np.array([0, 1, 1, 1]), np.random.default_rng(0), 4000
-    )
-    assert (low, high) == (2.0, 4.0)
-    rng = np.random.default_rng(3)
-    draws = [analysis.two_level_bootstrap_ratio(original, modified, [0, 1, 1, 1], rng, 200) for _ in range(3)]
-    assert all(d[0] in (2.0, 3.5, 4.0) and d[1] in (2.0, 3.5, 4.0) for d in draws)
-
-
-def test_one_replicate_is_the_paired_bootstrap_draw_for_draw():
-    rng_values = np.random.default_rng(5)
-    original, modified = rng_values.uniform(1, 2, 30), rng_values.uniform(1, 2, 30)
-    one = analysis.two_level_bootstrap_ratio(original, modified, np.zeros(30), np.random.default_rng(9), 3000)
-    two = analysis.paired_bootstrap_ratio(original, modified, np.random.default_rng(9), 3000)
-    assert one == two
+# --- replicates: pairing and the rule ------------------------------------------------------------
 
 
 def test_pairs_are_matched_by_map_seed_damage_and_seed(tmp_path):
@@ -209,14 +175,3 @@ def test_one_rule_for_both_verdicts(metric, low, high, expected):
     assert analysis.agrees(metric, low, high) is expected
     row = pd.Series({"ratio_ci_low": low, "ratio_ci_high": high, "ratio": 1.0})
     assert analysis.judge(metric, row) is expected
-
-
-def test_the_replicate_test_has_the_map_as_its_unit():
-    ratios = np.array([1.8, 2.2, 2.0, 2.5, 1.9])
-    expected = __import__("scipy").stats.ttest_1samp(np.log(ratios), 0.0).pvalue
-    assert analysis.replicate_test(ratios) == pytest.approx(expected)
-    # Five replicates all in one direction: the exact Wilcoxon floor is 2 / 2^5 = 0.0625,
-    # the t-test goes below it.
-    assert analysis.smallest_wilcoxon_p(5) == 0.0625 and analysis.replicate_test(ratios) < 0.001
-    assert np.isnan(analysis.replicate_test(np.array([2.0])))
-    assert np.isnan(analysis.replicate_test(np.array([2.0, -1.0])))

@@ -48,6 +48,7 @@ def test_smaller_configs_load_as_settings():
         "robustness.yaml",
         "robustness-quick.yaml",
         "robustness-shared-maps.yaml",
+        "robustness-units.yaml",
     ):
         load_settings(ROOT / "config" / name)
 
@@ -60,3 +61,7 @@ def test_the_quick_robustness_config_has_the_full_ones_scenarios():
     shared = yaml.safe_load((ROOT / "config" / "robustness-shared-maps.yaml").read_text())
     for name, overrides in shared["scenarios"].items():
         assert full["scenarios"][name] == overrides and "fitness" not in overrides, name
+    units = yaml.safe_load((ROOT / "config" / "robustness-units.yaml").read_text())
+    assert sorted(units["scenarios"]) == ["paper", "unit-cm"] and units["map_seeds"] == 5
+    for name, overrides in units["scenarios"].items():
+        assert full["scenarios"][name] == overrides, name

@@ -58,14 +58,69 @@ def test_scenarios_layer_on_the_base_without_defaults(tiny):
 def test_maps_are_built_once_and_shared(tiny):
     maps = pd.read_csv(tiny / "robustness" / "maps.csv")
     assert list(maps.columns) == list(robustness.MAP_COLUMNS)
-    assert len(maps) == 8 and len(list((tiny / "maps").iterdir())) == 8
-    shared = maps[maps.length_unit == "m"]
-    assert set(shared.scenarios) == {"base;rho-0.4"} and set(maps[maps.length_unit == "cm"].scenarios) == {
-        "unit-cm"
-    }
+    # Original maps, stored in metres, serve every unit: 2 of them and 4 modified ones.
+    assert len(maps) == 6 and len(list((tiny / "maps").iterdir())) == 6
+    original = maps[maps.variant == "original"]
+    assert set(original.scenarios) == {"base;unit-cm;rho-0.4"} and set(original.length_unit) == {"m"}
+    modified = maps[maps.variant == "modified"]
+    assert set(modified[modified.length_unit == "m"].scenarios) == {"base;rho-0.4"}
+    assert set(modified[modified.length_unit == "cm"].scenarios) == {"unit-cm"}
     assert (maps.best_max_forward > 0).all() and (maps.coverage > 0).all()
     # A map of the base's settings and first map seed keeps its plain name.
     assert {"original", "modified"} <= set(maps["map"])
+
+
+def test_the_shipped_map_is_restored_not_built(tiny):
+    from ite import shipped
+
+    (entry,) = shipped.read_manifest(ROOT / "tests" / "data" / "shipped-maps").values()
+    assert (tiny / "logs" / "restore_map" / f"{entry.name}.log").exists()
+    assert not (tiny / "logs" / "build_map" / f"{entry.name}.log").exists()
+    assert (tiny / "maps" / entry.name / "map.csv").read_bytes() == __import__("gzip").decompress(
+        (ROOT / "tests" / "data" / "shipped-maps" / entry.map_archive).read_bytes()
+    )
+
+
+def checksums(root, variant):
+    """Map seed -> the checksum of the map each experiment of a study's variant adapted with."""
+    found = {}
+    for path in (root / "adaptation").rglob("*.json"):
+        document = json.loads(path.read_text())
+        if document["fitness"]["name"] == variant:
+            found.setdefault(document["map_seed"], set()).add(document["map_checksum"])
+    assert all(len(values) == 1 for values in found.values())
+    return {seed: values.pop() for seed, values in found.items()}
+
+
+def test_each_scenario_adapts_with_its_own_maps(tiny):
+    from ite.maps import load_map
+
+    maps = pd.read_csv(tiny / "robustness" / "maps.csv")
+    for scenario in SCENARIOS:
+        root = tiny / "scenarios" / scenario
+        for variant in ("original", "modified"):
+            for seed, checksum in checksums(root, variant).items():
+                (name,) = maps[
+                    (maps.variant == variant)
+                    & (maps.map_seed == seed)
+                    & maps.scenarios.str.split(";").apply(lambda users, s=scenario: s in users)
+                ]["map"]
+                assert load_map(tiny / "maps" / name).attrs["checksum"] == checksum, (scenario, variant, seed)
+    base, cm = tiny / "scenarios" / "base", tiny / "scenarios" / "unit-cm"
+    assert checksums(base, "modified") != checksums(cm, "modified")
+    assert checksums(base, "original") == checksums(cm, "original")
+    assert checksums(base, "modified") == checksums(tiny / "scenarios" / "rho-0.4", "modified")
+
+
+def test_the_original_map_read_in_centimetres_adapts_as_in_metres(tiny):
+    summary = {s: pd.read_csv(tiny / "scenarios" / s / "summary.csv") for s in ("base", "unit-cm")}
+    base, cm = (
+        summary[s][summary[s].variant == "original"].reset_index(drop=True) for s in ("base", "unit-cm")
+    )
+    same = ["map_seed", "damage", "seed", "iterations", "stopped_by", "max_forward", "lateral_variance"]
+    pd.testing.assert_frame_equal(base[same], cm[same])
+    # The performance is read in the study's unit: 100 times the metres.
+    assert np.allclose(cm.best_performance, 100 * base.best_performance)
 
 
 def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
@@ -76,14 +131,28 @@ def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
     ]
     assert (claims.n_maps == 2).all()
     assert claims.set_index("scenario").loc["rho-0.4", "n_experiments"].tolist() == [6, 6, 6]
-    for scenario, part in claims.groupby("scenario"):
-        stats = pd.read_csv(tiny / "scenarios" / scenario / "statistics.csv")
-        overall = stats[stats.damage == "all"].set_index("metric")
-        for row in part.itertuples():
-            assert row.ci_low == overall.loc[row.metric, "ratio_ci_low"]
-            assert row.agrees == analysis.agrees(row.metric, row.ci_low, row.ci_high)
     replicates = pd.read_csv(tiny / "robustness" / "replicates.csv")
     assert list(replicates.columns) == list(robustness.REPLICATE_COLUMNS) and len(replicates) == 3 * 3 * 2
+    for scenario, part in claims.groupby("scenario"):
+        stats = pd.read_csv(tiny / "scenarios" / scenario / "statistics.csv")
+        summary = pd.read_csv(tiny / "scenarios" / scenario / "summary.csv")
+        overall = stats[stats.damage == "all"].set_index("metric")
+        for row in part.itertuples():
+            assert row.ci_low_within == overall.loc[row.metric, "ratio_ci_low"]
+            assert row.pooled_ratio == overall.loc[row.metric, "ratio"]
+            assert row.agrees == analysis.agrees(row.metric, row.ci_low, row.ci_high)
+            # The map-level ratio by hand: per map seed, the ratio of the variants' means.
+            pair = analysis.paired(summary, row.metric)
+            means = pair.groupby("map_seed")[["original", "modified"]].mean()
+            logs = np.log(means.original / means.modified).to_numpy()
+            assert row.ratio == pytest.approx(np.exp(logs.mean()))
+            half = __import__("scipy").stats.t.ppf(0.975, 1) * logs.std(ddof=1) / np.sqrt(2)
+            if logs.std() > 0:
+                assert row.ci_low == pytest.approx(np.exp(logs.mean() - half))
+                assert row.ci_high == pytest.approx(np.exp(logs.mean() + half))
+            per_map = replicates[(replicates.scenario == scenario) & (replicates.metric == row.metric)]
+            assert per_map.ratio.to_numpy() == pytest.approx((means.original / means.modified).to_numpy())
+    assert (tiny / "robustness" / "damages.csv").stat().st_size > 0
     verdict = (tiny / "robustness" / "verdict.md").read_text()
     assert verdict.count("## ") == 3 and "improved by four times" in verdict and "Reproduced in" in verdict
 

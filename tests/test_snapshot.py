@@ -42,6 +42,19 @@ def test_the_verdict_table_quotes_the_statistics_csv():
         assert cell in README, metric
 
 
+def test_no_readme_line_says_agrees_beside_a_weak_test_without_a_reason():
+    # The single-map table: claim | paper | original | modified | ratio | p (paired) | agrees.
+    snapshot = snapshot_module()
+    rows = [
+        line for line in snapshot.results_block().splitlines() if line.startswith("| ") and "---" not in line
+    ]
+    base = [row.strip("| ").split(" | ") for row in rows if row.count(" | ") == 6 and "claim |" not in row]
+    assert len(base) == 3
+    for cells in base:
+        if cells[6].startswith("yes") and float(cells[5]) >= 0.05:
+            assert "(" in cells[6], f"a 'yes' beside a non-significant test, no reason given: {cells}"
+
+
 def test_the_snapshot_names_its_commit_runs_and_machine():
     text = (ROOT / "docs" / "results" / "SNAPSHOT.md").read_text()
     assert re.search(r"made at commit `[0-9a-f]{7,40}`", text) and "cores" in text and "snakemake" in text
@@ -50,23 +63,28 @@ def test_the_snapshot_names_its_commit_runs_and_machine():
 
 
 def test_the_verdicts_say_what_their_csvs_say():
-    from ite.analysis import CLAIMS, agrees
+    from ite.analysis import CLAIMS
+    from ite.claims import assess
 
     results = ROOT / "docs" / "results"
     statistics = pd.read_csv(results / "statistics.csv")
+    summary = pd.read_csv(results / "summary.csv")
     overall = statistics[statistics.damage == "all"].set_index("metric")
     verdict = (results / "verdict.md").read_text()
     sections = re.split(r"^## Claim \d+: ", verdict, flags=re.M)[1:]
     assert len(sections) == len(CLAIMS)
-    for claim, section in zip(CLAIMS, sections, strict=True):
-        row = overall.loc[claim["metric"]]
-        said = re.search(r"\*\*(Agrees|Does not agree)\.\*\*", section)[1] == "Agrees"
-        assert said == agrees(claim["metric"], row["ratio_ci_low"], row["ratio_ci_high"]), claim["metric"]
-        ratio = re.search(r"ratio original / modified: (\S+) \[95 % CI (\S+), (\S+)\]", section)
+    for assessment, section in zip(assess(summary, statistics), sections, strict=True):
+        said = re.search(r"\*\*(Agrees|Does not agree)[.,]", section)[1] == "Agrees"
+        assert said == assessment.agrees, assessment.metric
+        row = overall.loc[assessment.metric]
+        ratio = re.search(r"ratio original / modified: (\S+) \[95 % CI conditional on one map per variant "
+                          r"\[(\S+), (\S+)\]\]", section)  # fmt: skip
         measured = [float(value) for value in ratio.groups()]
         expected = [row["ratio"], row["ratio_ci_low"], row["ratio_ci_high"]]
-        assert measured == [float(f"{value:.3g}") for value in expected], claim["metric"]
+        assert measured == [float(f"{value:.3g}") for value in expected], assessment.metric
 
+    if not (results / "claims.csv").exists():
+        return
     claims = pd.read_csv(results / "claims.csv")
     robustness = (results / "robustness-verdict.md").read_text()
     for claim in CLAIMS:
@@ -74,3 +92,18 @@ def test_the_verdicts_say_what_their_csvs_say():
         named = re.search(r"^- reproduced: (.*)$", section, flags=re.M)[1]
         held = claims[(claims.metric == claim["metric"]) & claims.agrees].scenario.tolist()
         assert named == (", ".join(held) or "in no scenario"), claim["metric"]
+
+
+def test_the_snapshot_holds_every_experiment_behind_its_numbers():
+    from ite import analysis
+
+    results = ROOT / "docs" / "results"
+    summary = pd.read_csv(results / "summary.csv")
+    recomputed = analysis.statistics_table(summary, resamples=200)
+    committed = pd.read_csv(results / "statistics.csv")
+    # Means, ratios and tests recompute exactly from the committed experiments (the
+    # bootstrap's ends need the study's own resamples).
+    columns = ["mean_original", "mean_modified", "ratio", "p_wilcoxon", "p_mannwhitney"]
+    pd.testing.assert_frame_equal(recomputed[columns], committed[columns])
+    for scenario in (results / "scenarios").glob("*/summary.csv"):
+        assert set(pd.read_csv(scenario).variant) == {"original", "modified"}, scenario

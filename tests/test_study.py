@@ -79,22 +79,40 @@ def test_maps_are_shared_by_what_they_depend_on(base):
     # The original fitness ignores the eq 7 weights, the modified one does not.
     assert by_name["weights"].maps[("original", 0)] == paper[("original", 0)]
     assert by_name["weights"].maps[("modified", 0)] != paper[("modified", 0)]
-    assert by_name["cm"].maps[("original", 0)] != paper[("original", 0)]
-    assert len(plan.maps) == 2 + 1 + 2
+    # It scales with the length unit: its map, stored in metres, serves centimetres too.
+    assert by_name["cm"].maps[("original", 0)] == paper[("original", 0)]
+    assert by_name["cm"].maps[("modified", 0)] != paper[("modified", 0)]
+    assert len(plan.maps) == 2 + 1 + 1
     assert paper[("original", 0)] == "original"  # the base's settings keep the plain name
-    assert set(plan.maps["original"].studies) == {"paper", "rho", "gap", "legs", "weights", "budget"}
+    assert set(plan.maps["original"].studies) == {"paper", "rho", "gap", "legs", "weights", "cm", "budget"}
+    assert plan.maps["original"].sections["fitness"]["length_unit"] == "m"
     assert plan.maps[by_name["weights"].maps[("original", 0)]].sections["fitness"]["w_distance"] == 0.6
     assert by_name["legs"].root == "results/scenarios/legs" and by_name["legs"].seeds == [0, 1]
 
 
-def test_the_robustness_study_builds_35_maps():
+def test_the_robustness_study_builds_25_maps():
     config = read_config(ROOT / "config" / "config.yaml")
     overrides = read_config(ROOT / "config" / "robustness.yaml")
     config.update(overrides)
     plan = study.plan(config)
-    assert len(plan.studies) == 9 and len(plan.maps) == 35
+    # 5 map seeds x (1 original, modified in m, cm and mm, modified with other weights).
+    assert len(plan.studies) == 9 and len(plan.maps) == 25
     names = list(plan.maps)
-    assert len(set(names)) == 35 and not any(n.endswith(".checkpoint") or "/" in n for n in names)
+    assert len(set(names)) == 25 and not any(n.endswith(".checkpoint") or "/" in n for n in names)
+    assert sum(spec.variant == "original" for spec in plan.maps.values()) == 5
+
+
+def test_map_names_are_pinned():
+    # Shipped maps are found by these names: a change of the identity's hash would orphan them.
+    from ite.identity import MapIdentity
+    from ite.settings import FitnessSettings, Settings
+
+    assert MapIdentity.of(Settings(), "modified", 1).name() == "modified-seed1-d67268d6e1a04eb3"
+    assert MapIdentity.of(Settings(), "original", 0).name() == "original-seed0-5497c6cac210056e"
+    centimetres = Settings(fitness=FitnessSettings(length_unit="cm"))
+    assert MapIdentity.of(centimetres, "modified", 0).name() == "modified-seed0-bce9437eebdfdd3d"
+    assert MapIdentity.of(centimetres, "original", 3) == MapIdentity.of(Settings(), "original", 3)
+    assert MapIdentity.of(Settings(), "original", 0).name(plain=True) == "original"
 
 
 def test_map_names_are_deterministic_and_tell_identities_apart(base):

@@ -52,7 +52,11 @@ def test_statistics_rows_and_columns(smoke_run):
 def test_verdict_quotes_each_claim_and_decides(smoke_run):
     text = (smoke_run / "verdict.md").read_text()
     assert text.count("## Claim") == 3
-    assert text.count("**Agrees.**") + text.count("**Does not agree.**") == 3
+    # One map per variant: every verdict line says it is conditional on it.
+    assert (
+        len(re.findall(r"^\*\*(Agrees|Does not agree), conditional on one map per variant\.\*\*", text, re.M))
+        == 3
+    )
     assert "four times" in text
 
 
@@ -167,13 +171,14 @@ def test_quick_config_layers_on_the_main_one(tmp_path):
 def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
     config = ROOT / "config" / "robustness.yaml"
     counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(config)).stdout)
-    # 5 replicates of: 2 paper maps, 2 in cm, 2 in mm, 1 modified with other weights.
-    assert counts["build_map"] == 35
+    # 5 replicates of: 1 original map for every unit, modified in m, cm and mm and with
+    # other weights; the shipped ones restored, the rest built.
+    assert counts["build_map"] + counts.get("restore_map", 0) == 25
     assert counts["adapt"] == 9 * 2 * 5 and counts["baseline"] == 9 * 2 * 5 * 3
     assert counts["statistics"] == 9 and counts["robustness"] == 1
     quick = ROOT / "config" / "robustness-quick.yaml"
     counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(quick)).stdout)
-    assert counts["build_map"] == 7 * 3 and counts["adapt"] == 9 * 2 * 3
+    assert counts["build_map"] == 5 * 3 and counts["adapt"] == 9 * 2 * 3
 
 
 @pytest.mark.parametrize(

@@ -377,6 +377,61 @@ def _run_upgrade_map(args: argparse.Namespace) -> int:
     return 0
 
 
+# --- ship-map, check-maps ---------------------------------------------------------
+
+
+def _add_ship_map(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "ship-map",
+        help="compress finished maps into a shipped-map folder and record them in its manifest",
+    )
+    p.add_argument("maps", type=Path, nargs="+", metavar="DIR", help="map directories (map.csv and log.csv)")
+    p.add_argument("--folder", type=Path, default=Path("maps"), help="shipped-map folder (default: maps)")
+    p.add_argument("--built-by", default="", metavar="TEXT", help="where and how the maps were built")
+    p.set_defaults(run=_run_ship_map)
+
+
+def _run_ship_map(args: argparse.Namespace) -> int:
+    from ite.maps import MapError
+    from ite.shipped import ship
+
+    for directory in args.maps:
+        try:
+            entry = ship(directory, args.folder, args.built_by)
+        except MapError as error:
+            raise CliError(str(error)) from None
+        except OSError as error:
+            raise CliError(f"cannot write into {args.folder}: {error.strerror or error}") from None
+        size = (args.folder / entry.map_archive).stat().st_size
+        elites = entry.summary["elites"]
+        print(f"{directory} -> {args.folder / entry.map_archive} ({size / 1e6:.2f} MB, {elites} elites)")
+    return 0
+
+
+def _add_check_maps(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "check-maps", help="verify every map of a shipped-map folder (checksums and identities)"
+    )
+    p.add_argument("--folder", type=Path, default=Path("maps"), help="shipped-map folder (default: maps)")
+    p.set_defaults(run=_run_check_maps)
+
+
+def _run_check_maps(args: argparse.Namespace) -> int:
+    from ite.shipped import ShippedMapError, read_manifest, verify
+
+    try:
+        entries = read_manifest(args.folder)
+        if not entries:
+            raise CliError(f"{args.folder} has no {args.folder / 'manifest.json'}, or it lists no map")
+        for entry in entries.values():
+            verify(args.folder, entry)
+            print(f"ok {entry.name}")
+    except ShippedMapError as error:
+        raise CliError(str(error)) from None
+    print(f"{len(entries)} shipped maps verified")
+    return 0
+
+
 # --- video -------------------------------------------------------------------
 
 
@@ -544,6 +599,8 @@ COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_build_map,
     _add_adapt,
     _add_upgrade_map,
+    _add_ship_map,
+    _add_check_maps,
     _add_video,
 ]
 

@@ -51,7 +51,7 @@ import hashlib
 import io
 import json
 from collections.abc import Iterable, Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -499,6 +499,26 @@ class ElitesMap:
     def __len__(self) -> int:
         return len(self.performance)
 
+    def in_unit(self, length_unit: str) -> ElitesMap:
+        """The map with performance in ``length_unit``: only for the original fitness, which scales with it.
+
+        The modified fitness (eq 7) does not scale: its x^2 term grows with
+        the unit squared, so its map differs in each unit and is built in
+        its own.
+        """
+        if length_unit == self.fitness_settings.length_unit:
+            return self
+        if self.fitness != "original":
+            raise MapError(
+                f"a {self.fitness} map built in {self.fitness_settings.length_unit!r} cannot be read in "
+                f"{length_unit!r}: only the original fitness scales with the length unit"
+            )
+        target = FitnessSettings(
+            self.fitness_settings.w_distance, self.fitness_settings.w_variance, length_unit
+        )
+        factor = target.unit_scale / self.fitness_settings.unit_scale
+        return replace(self, performance=self.performance * factor, fitness_settings=target)
+
     @classmethod
     def from_frame(cls, frame: pd.DataFrame, n_params: int | None = None) -> ElitesMap:
         """The map of :func:`load_map`'s DataFrame.
@@ -571,14 +591,40 @@ def map_fitness(attrs: Mapping[str, Any]) -> tuple[str, FitnessSettings]:
     return name, settings
 
 
-def load_elites(map_path: str | Path, settings: Settings) -> ElitesMap:
+def load_elites(
+    map_path: str | Path, settings: Settings, fitness: FitnessSettings | None = None
+) -> ElitesMap:
     """The map in ``map_path`` as an :class:`ElitesMap`.
+
+    Parameters
+    ----------
+    map_path : str or Path
+    settings : Settings
+        The simulation settings the map must have been built with.
+    fitness : FitnessSettings, optional
+        The fitness settings of the study that adapts with the map. An
+        original map (stored in metres) is then read in their length unit:
+        its performance is scaled by the unit's factor, which is exactly
+        what the original fitness in that unit gives. A modified map must
+        have been built with these weights and this unit. Without it, the
+        map is read as it was built.
 
     Raises
     ------
     ValueError, OSError, KeyError
         A missing, damaged or foreign map (built with other simulation
-        settings), or one without fitness metadata.
+        settings, or a modified map of other fitness settings), or one
+        without fitness metadata.
     """
     frame = load_map(map_path, settings)
-    return ElitesMap.from_frame(frame, n_params(settings.simulation.layout))
+    elites = ElitesMap.from_frame(frame, n_params(settings.simulation.layout))
+    if fitness is None:
+        return elites
+    if elites.fitness == "original":
+        return elites.in_unit(fitness.length_unit)
+    if elites.fitness_settings != fitness:
+        raise MapError(
+            f"map {map_path} was built with the fitness settings {asdict(elites.fitness_settings)}, "
+            f"not the study's {asdict(fitness)}: a modified map serves only its own weights and unit"
+        )
+    return elites

@@ -98,9 +98,11 @@ def _minor_label(value: float, dense: bool) -> str:
 def plot_robustness(claims: pd.DataFrame) -> Figure:
     """Figure S4: a forest plot, one panel per claim, one row per scenario.
 
-    Each row is the ratio original / modified with its two-level 95 %
-    interval, filled when the interval agrees with the paper's claim, hollow
-    when not. The claim is drawn in each panel: the band 3-5 of "four times"
+    Each row is the map-level ratio original / modified with its 95 %
+    interval (the map as the unit), filled when the interval agrees with the
+    paper's claim, hollow when not; below it, in grey, the ratio of pooled
+    means with its interval conditional on the maps, which leaves out the
+    spread between maps. The claim is drawn in each panel: the band 3-5 of "four times"
     lower lateral variance; no effect on iterations (ratio 1); a farther
     walk with the modification (ratio below 1).
 
@@ -119,7 +121,11 @@ def plot_robustness(claims: pd.DataFrame) -> Figure:
         low, high = part["ci_low"].to_numpy(float), part["ci_high"].to_numpy(float)
         agrees = part["agrees"].fillna(False).to_numpy(bool)
         finite = np.isfinite(ratio)
-        span = np.concatenate([ratio[finite], low[np.isfinite(low)], high[np.isfinite(high)], [1.0]])
+        span = np.concatenate(
+            [ratio[finite], low[np.isfinite(low)], high[np.isfinite(high)], [1.0]]
+            + [part[c].to_numpy(float) for c in ("pooled_ratio", "ci_low_within", "ci_high_within")]
+        )
+        span = span[np.isfinite(span) & (span > 0)]
         left, right = 0.8 * span.min(), 1.25 * span.max()
         if claim["metric"] == "lateral_variance":
             band = FOUR_TIMES_BAND
@@ -131,6 +137,13 @@ def plot_robustness(claims: pd.DataFrame) -> Figure:
             ax.axvline(1.0, color=PAPER["color"], lw=6, alpha=0.5, label="paper: not affected (ratio 1)")
         ax.axvline(1.0, color="k", lw=0.8)
         ax.hlines(rows, low, high, color="k", lw=1.5)
+        pooled = part["pooled_ratio"].to_numpy(float)
+        within_low, within_high = (
+            part["ci_low_within"].to_numpy(float),
+            part["ci_high_within"].to_numpy(float),
+        )
+        ax.hlines(rows - 0.22, within_low, within_high, color="0.55", lw=1.0)
+        ax.plot(pooled, rows - 0.22, "|", color="0.55", ms=7, label="pooled means, conditional on the maps")
         ax.plot(ratio[agrees], rows[agrees], "o", color="k", ms=6, label="interval agrees")
         ax.plot(ratio[~agrees], rows[~agrees], "o", mfc="white", mec="k", ms=6, label="does not agree")
         ax.set_xscale("log")
@@ -146,5 +159,7 @@ def plot_robustness(claims: pd.DataFrame) -> Figure:
         # Below the panel, where it hides no interval.
         ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=1, frameon=False)
     axes[0].set_yticks(rows, scenarios)
-    fig.suptitle("Figure S4. The paper's claims per scenario (two-level bootstrap 95 % intervals)")
+    fig.suptitle(
+        "Figure S4. The paper's claims per scenario (map-level 95 % intervals; grey: conditional on the maps)"
+    )
     return fig

@@ -322,6 +322,7 @@ WORKFLOW_KEYS: tuple[str, ...] = (
     "scenarios",
     "statistics",
     "figures",
+    "shipped_maps",
 )
 
 

@@ -21,10 +21,11 @@ replicate r's others lie under ``{root}/adaptation/map-seed{r}/``.
 
 Maps
 ----
-A map depends on its variant, the fitness's length unit, the eq 7 weights
-(the modified variant only: the original fitness ignores them), the
-``simulation`` and ``map_elites`` sections (not ``checkpoint_every``) and
-its map seed: :func:`map_identity`. Each distinct map is built once and
+A map depends on its variant, the eq 7 weights and the length unit (the
+modified variant only: the original fitness ignores the weights and only
+scales with the unit, so its maps are stored in metres and read in any
+unit), the ``simulation`` and ``map_elites`` sections (not
+``checkpoint_every``) and its map seed: :class:`ite.identity.MapIdentity`. Each distinct map is built once and
 shared by every study that needs it, in ``results/maps/{name}/``:
 :func:`map_name` names the base's first-replicate maps by their variant
 alone (``results/maps/original``, as ever) and every other map
@@ -37,15 +38,14 @@ checkpoint directory) or lies inside another map's directory.
 from __future__ import annotations
 
 import copy
-import hashlib
-import json
 import re
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
+from ite.identity import MapIdentity
 from ite.robot import DamageError, parse_damage
-from ite.settings import ConfigError, FitnessSettings, Settings
+from ite.settings import ConfigError, Settings
 
 #: Top-level keys a scenario may set.
 SCENARIO_KEYS: tuple[str, ...] = (
@@ -129,48 +129,24 @@ def check_scenarios(scenarios: Any) -> dict[str, dict[str, Any]]:
 
 
 def map_identity(settings: Settings, variant: str, seed: int) -> dict[str, Any]:
-    """What a map depends on, and nothing else."""
-    fitness: dict[str, Any] = {"length_unit": settings.fitness.length_unit}
-    if variant == "modified":
-        fitness.update(w_distance=settings.fitness.w_distance, w_variance=settings.fitness.w_variance)
-    return {
-        "variant": variant,
-        "seed": int(seed),
-        "fitness": fitness,
-        "simulation": asdict(settings.simulation),
-        "map_elites": _map_elites(settings),
-    }
+    """What a map depends on, and nothing else, as data (:meth:`MapIdentity.as_dict`)."""
+    return MapIdentity.of(settings, variant, seed).as_dict()
 
 
 def map_sections(settings: Settings, variant: str) -> dict[str, Any]:
-    """The config sections a map's build job receives: those of :func:`map_identity`.
+    """The config sections a map's build job receives: those of its identity.
 
-    The original fitness ignores the eq 7 weights: its maps are built (and
-    record) the default weights whatever a scenario sets, so that one map
-    serves every scenario that differs only there.
+    The original fitness ignores the eq 7 weights and the length unit: its
+    maps are built (and record) the default weights in metres whatever a
+    scenario sets, so that one map serves every scenario that differs only
+    there.
     """
-    fitness = settings.fitness
-    if variant == "original":
-        fitness = FitnessSettings(length_unit=fitness.length_unit)
-    return {
-        "simulation": asdict(settings.simulation),
-        "fitness": asdict(fitness),
-        "map_elites": _map_elites(settings),
-    }
-
-
-def _map_elites(settings: Settings) -> dict[str, Any]:
-    options = asdict(settings.map_elites)
-    del options["checkpoint_every"]  # how often to checkpoint changes no map
-    return options
+    return MapIdentity.of(settings, variant, 0).sections()
 
 
 def map_name(identity: Mapping[str, Any], plain: bool) -> str:
     """The directory name of a map under ``results/maps``; ``plain`` for the base's first replicate."""
-    if plain:
-        return str(identity["variant"])
-    digest = hashlib.sha256(json.dumps(identity, sort_keys=True).encode()).hexdigest()[:16]
-    return f"{identity['variant']}-seed{identity['seed']}-{digest}"
+    return MapIdentity.from_dict(identity).name(plain)
 
 
 @dataclass(frozen=True)
@@ -182,6 +158,7 @@ class MapSpec:
     seed: int
     sections: dict[str, Any]
     studies: tuple[str, ...] = ()
+    identity: MapIdentity | None = None
 
     @property
     def directory(self) -> str:
@@ -294,7 +271,7 @@ def plan(config: Mapping[str, Any]) -> Plan:
     base = layer(config, None)
     base_settings = _study_settings(base, None)
     first = int(config["map_seed"])
-    plain = {v: map_identity(base_settings, v, first) for v in VARIANTS}
+    plain = {v: MapIdentity.of(base_settings, v, first) for v in VARIANTS}
     if scenarios:
         layered = [(name, f"{RESULTS}/scenarios/{name}", layer(config, o)) for name, o in scenarios.items()]
     else:
@@ -307,11 +284,11 @@ def plan(config: Mapping[str, Any]) -> Plan:
         names = {}
         for variant in config["variants"]:
             for seed in seeds:
-                identity = map_identity(settings, variant, seed)
-                key = map_name(identity, identity == plain[variant])
-                maps.setdefault(key, MapSpec(key, variant, seed, map_sections(settings, variant)))
+                identity = MapIdentity.of(settings, variant, seed)
+                key = identity.name(plain=identity == plain[variant])
+                maps.setdefault(key, MapSpec(key, variant, seed, identity.sections(), identity=identity))
                 users.setdefault(key, []).append(name or "base")
                 names[(variant, seed)] = key
         studies.append(Study(name, root, study_config, settings, seeds, names))
-    maps = {key: MapSpec(**{**asdict(spec), "studies": tuple(users[key])}) for key, spec in maps.items()}
+    maps = {key: replace(spec, studies=tuple(users[key])) for key, spec in maps.items()}
     return Plan(tuple(studies), maps, bool(scenarios))

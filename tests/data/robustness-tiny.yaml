@@ -17,3 +17,8 @@ scenarios:
   rho-0.4:
     adaptation: {length_scale: 0.4}
     seeds: 3
+# One of its maps is shipped (tests/data/shipped-maps, made by `ite ship-map`):
+# the study restores it instead of building it.
+shipped_maps:
+  restore: true
+  folder: tests/data/shipped-maps

@@ -19,7 +19,7 @@ rule adapt:
         mem_mb=experiments_mem_mb,
     params:
         settings=lambda wildcards: study_of(wildcards).sections(
-            "simulation", "reality_gap", "adaptation"
+            "simulation", "reality_gap", "fitness", "adaptation"
         ),
         damages=lambda wildcards: study_of(wildcards).damages,
         seeds=lambda wildcards: study_of(wildcards).seeds,
@@ -45,7 +45,7 @@ rule baseline:
         mem_mb=experiments_mem_mb,
     params:
         settings=lambda wildcards: study_of(wildcards).sections(
-            "simulation", "reality_gap", "adaptation"
+            "simulation", "reality_gap", "fitness", "adaptation"
         ),
         damages=lambda wildcards: study_of(wildcards).damages,
         seeds=lambda wildcards: study_of(wildcards).seeds,

@@ -8,6 +8,7 @@ from snakemake.utils import validate
 
 from ite import maps as ite_maps
 from ite import rendering as ite_rendering
+from ite import shipped as ite_shipped
 from ite import study as ite_study
 from ite.settings import ConfigError, read_config
 from ite.simulation import BackendUnavailable, check_backend
@@ -84,6 +85,46 @@ for _spec in PLAN.maps.values():
             f"{_spec.path} has map format {_format}, not {ite_maps.FORMAT_VERSION}: "
             f"{ite_maps.upgrade_advice(_spec.path)}"
         )
+
+# Map-level intervals need two maps per variant at least; with scenarios the
+# study's verdict is the map-level one.
+if PLAN.scenarios:
+    for _study in PLAN.studies:
+        if len(_study.map_seeds) < 2:
+            raise WorkflowError(
+                f"invalid config: scenario {_study.name!r} has map_seeds "
+                f"{len(_study.map_seeds)}, but statistics.map_interval "
+                f"{config['statistics']['map_interval']} needs at least 2 maps per variant "
+                "(the map is the unit of the robustness verdict): set map_seeds >= 2"
+            )
+
+
+def shipped_folder():
+    """The shipped-map folder; a relative one lies in the workflow's own folder."""
+    folder = config["shipped_maps"]["folder"]
+    return folder if os.path.isabs(folder) else os.path.join(workflow.basedir, folder)
+
+
+# Map name -> the shipped map that restores it. Where Snakemake was started,
+# every one is checked now: a damaged or mismatched archive stops the run
+# before any job, and is never used (a cluster job re-reads this file and
+# its restore job checks its own map again).
+SHIPPED = {}
+if config["shipped_maps"]["restore"]:
+    try:
+        _entries = ite_shipped.read_manifest(shipped_folder())
+        for _name, _spec in PLAN.maps.items():
+            _entry = ite_shipped.find(_entries, _spec.identity)
+            if _entry is None:
+                continue
+            if workflow.exec_mode == ExecMode.DEFAULT:
+                ite_shipped.verify(shipped_folder(), _entry)
+            SHIPPED[_name] = _entry
+    except ite_maps.MapError as error:
+        raise WorkflowError(
+            f"{error}; or set shipped_maps.restore: false to build every map"
+        ) from None
+
 
 if not PLAN.scenarios:
     if config["figures"]["video_seed"] >= config["seeds"]:
@@ -195,6 +236,15 @@ def damage_tag(damage):
 def map_spec(wildcards):
     """The map of a build_map job."""
     return PLAN.maps[f"{wildcards.variant}{wildcards.suffix}"]
+
+
+def shipped_files(wildcards):
+    """The two archives of a restore_map job's shipped map."""
+    entry = SHIPPED[wildcards.shipped]
+    return {
+        "map": os.path.join(shipped_folder(), entry.map_archive),
+        "log": os.path.join(shipped_folder(), entry.log_archive),
+    }
 
 
 def study_of(wildcards):

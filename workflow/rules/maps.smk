@@ -21,3 +21,30 @@ rule build_map:
         seed=lambda wildcards: map_spec(wildcards).seed,
     script:
         "../scripts/build_map.py"
+
+
+# With shipped_maps.restore, a map the project ships (whole identity equal,
+# archives checked when the workflow starts) is restored in place of a build.
+if SHIPPED:
+
+    ruleorder: restore_map > build_map
+
+    rule restore_map:
+        input:
+            unpack(shipped_files),
+        output:
+            map="results/maps/{shipped}/map.csv",
+            progress="results/maps/{shipped}/log.csv",
+        log:
+            "results/logs/restore_map/{shipped}.log",
+        wildcard_constraints:
+            shipped="|".join(re.escape(name) for name in SHIPPED),
+        localrule: True
+        conda:
+            "../envs/ite.yaml"
+        threads: 1
+        params:
+            folder=shipped_folder(),
+            shipped=lambda wildcards: SHIPPED[wildcards.shipped].name,
+        script:
+            "../scripts/restore_map.py"

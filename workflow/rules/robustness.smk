@@ -16,6 +16,11 @@ rule robustness:
             caption="../report/replicates.rst",
             category="Robustness",
         ),
+        damages=report(
+            "results/robustness/damages.csv",
+            caption="../report/damages.rst",
+            category="Robustness",
+        ),
         maps=report(
             "results/robustness/maps.csv",
             caption="../report/maps.rst",
@@ -37,6 +42,7 @@ rule robustness:
         map_names=list(PLAN.maps),
         map_studies=[list(spec.studies) for spec in PLAN.maps.values()],
         map_seeds=sorted({seed for s in PLAN.studies for seed in s.map_seeds}),
+        statistics=config["statistics"],
     script:
         "../scripts/robustness.py"
 

@@ -120,6 +120,30 @@ properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
       bootstrap: {type: integer, minimum: 100, default: 10000}
       seed: {type: integer, minimum: 0, default: 0}
+      map_interval:
+        description: >-
+          the map-level 95 % interval of the ratio original / modified, from the per-map log
+          ratios: t-paired (a one-sample t on the differences by map seed, R-1 degrees of
+          freedom) or t-unpaired (a two-sample t, 2R-2); either needs map_seeds >= 2 where
+          the study is the scenarios
+        type: string
+        enum: [t-paired, t-unpaired]
+        default: t-paired
+
+  shipped_maps:
+    description: >-
+      maps kept in the repository, compressed, with a manifest; restored instead of built
+      where a map's whole identity matches, refused if damaged
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      restore: {type: boolean, default: false}
+      folder:
+        description: the shipped-map folder, relative to the workflow's own folder (the repository)
+        type: string
+        minLength: 1
+        default: maps
 
   figures:
     type: object

@@ -14,7 +14,8 @@ from ite.settings import Settings
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     params = snakemake.params  # noqa: F821
     settings = Settings.from_mapping(params.settings)
-    elites = load_elites(snakemake.input.map, settings)  # noqa: F821
+    # An original map is stored in metres and read in the study's unit.
+    elites = load_elites(snakemake.input.map, settings, settings.fitness)  # noqa: F821
     out = Path(snakemake.output[0])  # noqa: F821
     runs = [(damage, seed) for damage in params.damages for seed in params.seeds]
     for damage, seed in tqdm(runs, desc=f"{params.method} {out}", unit="experiment", mininterval=5):

@@ -3,19 +3,21 @@
 import pandas as pd
 from _job import logged
 
-from ite import analysis
+from ite import analysis, claims, verdict
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     options = snakemake.params.statistics  # noqa: F821
     summary = pd.read_csv(snakemake.input.summary)  # noqa: F821
     table = analysis.statistics_table(summary, seed=options["seed"], resamples=options["bootstrap"])
     table.to_csv(snakemake.output.statistics, index=False)  # noqa: F821
-    verdict = analysis.verdict_markdown(
+    assessments = claims.assess(summary, table, options["map_interval"])
+    page = verdict.verdict_markdown(
         table,
         summary,
+        assessments,
         alpha=options["alpha"],
         map_evaluations=snakemake.params.map_evaluations,  # noqa: F821
     )
     with open(snakemake.output.verdict, "w") as out:  # noqa: F821
-        out.write(verdict)
+        out.write(page)
     print(f"{len(table)} rows of statistics")
