@@ -21,3 +21,17 @@ def test_ci_runs_exactly_the_readme_test_command():
     tests = readme_commands()[1]
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
     assert tests in ci
+
+
+def test_the_licence_and_the_citation_name_the_project_and_the_paper():
+    import yaml
+
+    assert (ROOT / "LICENSE").read_text().startswith("MIT License")
+    assert 'license = { text = "MIT" }' in (ROOT / "pyproject.toml").read_text()
+    citation = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert citation["cff-version"] == "1.2.0" and citation["license"] == "MIT"
+    paper = citation["preferred-citation"]
+    assert paper["doi"] == "10.4172/2229-371X.13.1.005" and str(paper["date-published"]) == "2022-01-17"
+    assert [a["family-names"] for a in paper["authors"]] == ["Albadin", "Albitar", "Jafar"]
+    readme = (ROOT / "README.md").read_text()
+    assert "10.4172/2229-371X.13.1.005" in readme and "CITATION.cff" in readme
