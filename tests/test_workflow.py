@@ -230,3 +230,48 @@ def test_lint_and_format_are_clean():
         [sys.executable, "-m", "snakefmt", "--check", *files], capture_output=True, text=True
     )
     assert fmt.returncode == 0, fmt.stderr
+
+
+DEPLOYED = """\
+configfile: "config/config.yaml"
+
+
+module modified_ite:
+    snakefile:
+        "{snakefile}"
+    config:
+        config
+
+
+use rule * from modified_ite
+"""
+
+
+def test_the_workflow_runs_as_a_module_of_another_project(smoke_run, tmp_path):
+    # What `snakedeploy deploy-workflow` writes, with a local path: a Snakefile and a
+    # config of the user's own, in a directory outside the repository.
+    project = tmp_path / "my-project"
+    (project / "config").mkdir(parents=True)
+    (project / "Snakefile").write_text(DEPLOYED.format(snakefile=ROOT / "Snakefile"))
+    (project / "config" / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text())
+    command = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--cores",
+        "2",
+        "--configfile",
+        "config/config.yaml",
+        str(SMOKE),
+    ]
+    run = subprocess.run(command, cwd=project, capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr[-3000:]
+    report = subprocess.run(
+        [*command, "--report", "results/report.html"], cwd=project, capture_output=True, text=True
+    )
+    assert report.returncode == 0, report.stderr[-3000:]
+    assert (project / "results" / "report.html").stat().st_size > 100_000
+    for name in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md"):
+        assert (project / "results" / name).read_bytes() == (smoke_run / name).read_bytes(), name
+    for name in ("fig2_map.png", "fig5_iterations.png"):
+        assert (project / "results" / "figures" / name).exists()

@@ -99,10 +99,16 @@ if PLAN.scenarios:
             )
 
 
+# The repository this workflow is part of: two levels above this rule file,
+# which is where it is whether the workflow runs here or as another
+# project's module (workflow.basedir is then the other project's folder).
+WORKFLOW_ROOT = os.path.abspath(os.path.join(str(workflow.current_basedir), "..", ".."))
+
+
 def shipped_folder():
-    """The shipped-map folder; a relative one lies in the workflow's own folder."""
+    """The shipped-map folder; a relative one lies in the workflow's own repository."""
     folder = config["shipped_maps"]["folder"]
-    return folder if os.path.isabs(folder) else os.path.join(workflow.basedir, folder)
+    return folder if os.path.isabs(folder) else os.path.join(WORKFLOW_ROOT, folder)
 
 
 # Map name -> the shipped map that restores it. Where Snakemake was started,
