@@ -35,3 +35,13 @@ def test_the_licence_and_the_citation_name_the_project_and_the_paper():
     assert [a["family-names"] for a in paper["authors"]] == ["Albadin", "Albitar", "Jafar"]
     readme = (ROOT / "README.md").read_text()
     assert "10.4172/2229-371X.13.1.005" in readme and "CITATION.cff" in readme
+
+
+def test_the_workflow_catalog_file_has_the_standardized_usage_keys():
+    import yaml
+
+    usage = yaml.safe_load((ROOT / ".snakemake-workflow-catalog.yml").read_text())["usage"]
+    assert set(usage) == {"mandatory-flags", "software-stack-deployment", "report"}
+    assert set(usage["mandatory-flags"]) == {"desc", "flags"} and usage["report"] is True
+    assert set(usage["software-stack-deployment"]) == {"conda", "apptainer", "apptainer+conda"}
+    assert (ROOT / "config" / "README.md").exists() and (ROOT / "workflow" / "envs" / "ite.yaml").exists()
