@@ -142,3 +142,34 @@ def test_the_slurm_profile_without_slurm_fails_at_once_naming_what_is_missing(tm
 
 def sys_snakemake(workdir: Path) -> list[str]:
     return [*SNAKEMAKE, "--directory", str(workdir), "--workflow-profile", str(PROFILE)]
+
+
+REAL_PROFILE = ROOT / "workflow" / "profiles" / "slurm"
+# The real profile's thread requests with the test profile's polling, so short jobs are seen at once.
+FAST_POLLING = ("--slurm-init-seconds-before-status-checks", "1", "--seconds-between-status-checks", "1")
+
+
+def test_the_real_profile_stops_at_once_where_its_map_jobs_cannot_fit(tmp_path):
+    # workflow/profiles/slurm asks 32 threads per map job; the test Slurm's node has 2 CPUs.
+    cpus = os.cpu_count()
+    started = time.monotonic()
+    result = snakemake(
+        tmp_path, "--workflow-profile", str(REAL_PROFILE), *FAST_POLLING, "--configfile", str(SMOKE),
+        check=False, timeout=300,
+    )  # fmt: skip
+    said = result.stdout + result.stderr
+    assert result.returncode != 0 and time.monotonic() - started < 120, said[-3000:]
+    assert "build_map asks for 32 threads" in said and f"has {cpus} CPUs" in said, said[-3000:]
+    assert f"--set-threads build_map={cpus}" in said and "no job was submitted" in said
+    assert not SUBMITTED.search(said) and not (tmp_path / "results" / "maps" / "original").exists()
+
+
+def test_the_real_profile_runs_once_sized_to_the_nodes(tmp_path):
+    target = f"results/maps/original/{MAP_FILE}"
+    result = snakemake(
+        tmp_path, "--workflow-profile", str(REAL_PROFILE), *FAST_POLLING, "--set-threads",
+        f"build_map={os.cpu_count()}", "--latency-wait", "5", "--configfile", str(SMOKE), "--", target,
+        check=False, timeout=600,
+    )  # fmt: skip
+    assert result.returncode == 0, (result.stdout + result.stderr)[-3000:]
+    assert SUBMITTED.search(result.stdout + result.stderr) and (tmp_path / target).exists()

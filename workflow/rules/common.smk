@@ -6,6 +6,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake_interface_executor_plugins.settings import ExecMode
 from snakemake.utils import validate
 
+from ite import cluster as ite_cluster
 from ite import maps as ite_maps
 from ite import rendering as ite_rendering
 from ite import shipped as ite_shipped
@@ -168,6 +169,30 @@ onstart:
                 f"{_verb} not on PATH: run on a Slurm login node, or drop "
                 "--workflow-profile workflow/profiles/slurm to run here"
             )
+        # A job asking for more CPUs than any node of its partition has would
+        # stay pending without a word: compare every request with Slurm's nodes.
+        _requests = {}
+        for _job in workflow.dag.needrun_jobs():
+            if _job.is_local:
+                continue
+            _partition = _job.resources.get("slurm_partition") or None
+            _rules = _requests.setdefault(_partition, {})
+            _rules[_job.rule.name] = max(
+                _rules.get(_job.rule.name, 0), _job.threads
+            )
+        try:
+            _found = ite_cluster.partitions()
+            for _name, _threads in _requests.items():
+                _partition = ite_cluster.partition_for(_found, _name)
+                _unfit = ite_cluster.unfit_requests(_threads, _partition)
+                if _unfit:
+                    raise WorkflowError(
+                        ite_cluster.unfit_message(_unfit, _partition)
+                    )
+        except ite_cluster.ClusterError as error:
+            raise WorkflowError(
+                f"{error}; the run stopped before submitting any job"
+            ) from None
 
 
 VARIANTS = list(config["variants"])
