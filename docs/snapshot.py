@@ -27,6 +27,7 @@ import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAPSHOT = ROOT / "docs" / "results"
+REPORT = ROOT / "docs" / "report.md"
 START, END = "<!-- results: start (docs/snapshot.py writes this block) -->", "<!-- results: end -->"
 FIGURES = ("fig5_iterations", "fig6_distance", "fig7_variance")
 #: The robustness study's tables copied as they are (claims.csv is copied too).
@@ -70,8 +71,12 @@ def base_rows(snapshot: Path) -> list[str]:
     return rows
 
 
-def results_block(snapshot: Path = SNAPSHOT) -> str:
-    """The README's Results section, made from the snapshot's own files only."""
+def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str:
+    """The README's Results section, made from the snapshot's own files only.
+
+    ``links`` is the snapshot folder as the page that holds the block sees it
+    (``results`` from docs/report.md).
+    """
     from ite.analysis import CLAIMS
     from ite.robustness import row_note
 
@@ -84,8 +89,8 @@ def results_block(snapshot: Path = SNAPSHOT) -> str:
         lines += [
             f"**The map as the unit.** {robustness_scale} Per scenario, the map-level ratio "
             "original / modified with its 95 % interval (a t interval on the per-map log ratios), "
-            "and whether that interval agrees with each claim ([claims.csv](docs/results/claims.csv), "
-            "[verdict](docs/results/robustness-verdict.md)):",
+            f"and whether that interval agrees with each claim ([claims.csv]({links}/claims.csv), "
+            f"[verdict]({links}/robustness-verdict.md)):",
             "",
             "| scenario | maps per fitness | " + " | ".join(CLAIM_NAMES[c["metric"]] for c in CLAIMS) + " |",
             "| --- | --- |" + " --- |" * len(CLAIMS),
@@ -103,7 +108,7 @@ def results_block(snapshot: Path = SNAPSHOT) -> str:
             lines.append(f"| {scenario} | {int(part['n_maps'].iloc[0])} | " + " | ".join(cells) + " |")
         lines.append("")
     lines += [
-        f"**One map per fitness.** From the committed snapshot in [docs/results/](docs/results/SNAPSHOT.md). "
+        f"**One map per fitness.** From the committed snapshot in [docs/results/]({links}/SNAPSHOT.md). "
         f"{scale} With one map per fitness no map-level interval exists: each interval below is "
         "conditional on these two maps (experiments resampled within each damage) and says nothing "
         "of another map seed.",
@@ -114,21 +119,21 @@ def results_block(snapshot: Path = SNAPSHOT) -> str:
         *base_rows(snapshot),
         "",
         "The full verdict, with the paper's words, per damage and leaving one damage out: "
-        "[verdict.md](docs/results/verdict.md); every experiment: [summary.csv](docs/results/summary.csv).",
+        f"[verdict.md]({links}/verdict.md); every experiment: [summary.csv]({links}/summary.csv).",
         "",
     ]
     for name in sorted(p.stem for p in snapshot.glob("fig[34]_paths_*.png")):
-        lines.append(f"![{name}](docs/results/{name}.png)")
+        lines.append(f"![{name}]({links}/{name}.png)")
     for name in FIGURES:
-        lines.append(f"![{name}](docs/results/{name}.png)")
+        lines.append(f"![{name}]({links}/{name}.png)")
     for name in ROBUSTNESS_FIGURES:
         if (snapshot / f"{name}.png").exists():
-            lines.append(f"![{name}](docs/results/{name}.png)")
+            lines.append(f"![{name}]({links}/{name}.png)")
     gifs = sorted(snapshot.glob("*.gif"))
     if gifs:
         lines += [
             "",
-            f"![{gifs[0].stem}](docs/results/{gifs[0].name})",
+            f"![{gifs[0].stem}]({links}/{gifs[0].name})",
             "",
             (snapshot / "gif.txt").read_text().strip(),
         ]
@@ -265,8 +270,8 @@ def main() -> None:
     lines += ["", "## Files", ""]
     lines += [f"- `{p.name}`" for p in sorted(SNAPSHOT.iterdir()) if p.is_file()]
     (SNAPSHOT / "SNAPSHOT.md").write_text("\n".join(lines) + "\n")
-    block = results_block()
-    args.readme.write_text(replace_block(args.readme.read_text(), block))
+    args.readme.write_text(replace_block(args.readme.read_text(), results_block()))
+    REPORT.write_text(replace_block(REPORT.read_text(), results_block(links="results")))
     print(f"wrote {SNAPSHOT} ({len(list(SNAPSHOT.iterdir()))} files) and the results block of {args.readme}")
 
 

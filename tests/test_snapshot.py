@@ -107,3 +107,17 @@ def test_the_snapshot_holds_every_experiment_behind_its_numbers():
     pd.testing.assert_frame_equal(recomputed[columns], committed[columns])
     for scenario in (results / "scenarios").glob("*/summary.csv"):
         assert set(pd.read_csv(scenario).variant) == {"original", "modified"}, scenario
+
+
+def test_the_report_quotes_the_snapshot_and_its_links_exist():
+    snapshot = snapshot_module()
+    report = (ROOT / "docs" / "report.md").read_text()
+    block = re.search(re.escape(snapshot.START) + ".*?" + re.escape(snapshot.END), report, flags=re.S)
+    assert block and block[0] == snapshot.results_block(links="results"), "run docs/snapshot.py"
+    links = [link for link in re.findall(r"\]\(([^)#\s]+)", report) if not link.startswith("http")]
+    missing = [link for link in links if not (ROOT / "docs" / link).exists()]
+    assert links and not missing, missing
+    for heading in ("## Abstract", "## Introduction", "## Methods", "## Results", "## Discussion"):
+        assert heading in report, heading
+    prose = re.sub(re.escape(snapshot.START) + ".*?" + re.escape(snapshot.END), "", report, flags=re.S)
+    assert len(prose.split()) < 3000  # about six pages of text
