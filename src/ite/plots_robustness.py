@@ -38,8 +38,9 @@ def _map_group(frame: pd.DataFrame) -> tuple[str, str, str]:
 def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
     """Figure S3: the elites' lateral variance and maximum forward distance, original against modified.
 
-    One column per length unit of the fitness, pooled over the map seeds of
-    each kind of map; the measures themselves are in metres (the map files'
+    One column per length unit of the modified fitness, pooled over the map
+    seeds of each kind of map; the original maps, stored in metres and the
+    same in every unit, are in every column; the measures themselves are in metres (the map files'
     ``lateral_variance`` and ``max_forward`` columns), so columns compare.
     Histograms are densities over each kind's elites; lateral variance on a
     log scale, since it spans orders of magnitude.
@@ -52,9 +53,21 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
     if not frames:
         raise ValueError("plot_map_measures needs at least one map")
     groups: dict[str, dict[tuple[str, str], list[pd.DataFrame]]] = {}
+    shared = []
     for frame in frames:
         unit, label, colour = _map_group(frame)
+        if frame.attrs["fitness"] == "original":
+            # Stored in metres, an original map serves every unit: it goes in every column.
+            shared.append(((label, colour), frame))
+            continue
         groups.setdefault(unit, {}).setdefault((label, colour), []).append(frame)
+    if not groups:
+        groups["m"] = {}
+    for unit in groups:
+        originals: dict[tuple[str, str], list[pd.DataFrame]] = {}
+        for key, frame in shared:
+            originals.setdefault(key, []).append(frame)
+        groups[unit] = {**originals, **groups[unit]}
     units = sorted(groups, key=lambda u: _UNIT_ORDER.index(u) if u in _UNIT_ORDER else len(_UNIT_ORDER))
     fig = Figure(figsize=(4.6 * len(units), 7.2), layout="constrained")
     axes = fig.subplots(2, len(units), squeeze=False)
