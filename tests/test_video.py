@@ -180,10 +180,56 @@ def test_ite_video_bad_input(tmp_path, short_map, short_config, capsys, case, st
 
 
 def test_the_html_page_embeds_the_video(tmp_path):
+    import base64
+    import re
+
     mp4 = tmp_path / "v.mp4"
     video.write_mp4(np.zeros((3, 64, 96, 3), np.uint8), mp4, fps=25)
     page = video.html_page(mp4, "A <title>", "caption & more")
     assert "data:video/mp4;base64," in page and "A &lt;title&gt;" in page and "caption &amp; more" in page
+    embedded = re.search(r'src="data:video/mp4;base64,([A-Za-z0-9+/=]+)"', page)[1]
+    assert base64.b64decode(embedded) == mp4.read_bytes()
+
+
+@pytest.fixture(scope="module")
+def walking_clips():
+    """The tripod and a random gait walking 1 s on the intact robot, 10 frames a second."""
+    params = [tripod(), random_gaits(np.random.default_rng(8), 1)[0]]
+    with make_evaluator("none", SHORT) as evaluator:
+        return [video.render_clip(evaluator, p, "test", "original", fps=10, size=(160, 120)) for p in params]
+
+
+def test_a_clip_shows_a_scene_that_changes_as_the_robot_walks(walking_clips):
+    frames = walking_clips[0].frames.astype(int)
+    # Not a uniform or black picture: many colours, in every frame.
+    assert all(len(np.unique(frame.reshape(-1, 3), axis=0)) > 50 for frame in frames)
+    # The picture changes from frame to frame as the robot moves (and its path is drawn).
+    differences = [np.abs(frames[k + 1] - frames[k]).mean() for k in range(len(frames) - 1)]
+    assert min(differences) > 0.05 and np.abs(frames[-1] - frames[0]).mean() > 1.0
+
+
+def test_the_path_is_traced_on_the_floor():
+    # The same 2 s walk with two path colours: only the trace differs, and it grows with
+    # the walk (the body hides part of it), so the pictures match at the start and not later.
+    with make_evaluator("none", SimulationSettings(duration=2.0)) as evaluator:
+        clips = [
+            video.render_clip(evaluator, tripod(), "t", v, fps=10, size=(320, 240))
+            for v in ("original", None)
+        ]
+    difference = np.abs(clips[0].frames.astype(int) - clips[1].frames.astype(int)).sum(axis=-1)
+    changed = (difference > 30).sum(axis=(1, 2))
+    assert changed[0] <= 2 and np.mean(changed[-5:]) > 15, changed
+    assert np.linalg.norm(clips[0].body_xy[-1] - clips[0].body_xy[0]) > 0.1  # the body moved
+
+
+def test_side_by_side_puts_the_first_walk_on_the_left(walking_clips):
+    left, right = walking_clips
+    frames = video.side_by_side(left, right)
+    assert frames.shape == (len(left.frames), 120, 320, 3)
+    assert np.array_equal(frames[:, :, :160], left.frames) and np.array_equal(
+        frames[:, :, 160:], right.frames
+    )
+    assert not np.array_equal(left.frames, right.frames)  # two different walks
 
 
 def test_a_walk_of_another_backend_is_not_drawn_as_if_it_were_the_c_librarys():
