@@ -165,3 +165,34 @@ def test_the_physics_backend_is_part_of_a_maps_identity(short_map):
     settings = Settings(simulation=replace(SHORT, backend="warp"))
     with pytest.raises(maps.MapError, match=r"simulation\.backend = 'mujoco', not 'warp'"):
         maps.load_map(short_map[0], settings)
+
+
+def test_an_original_map_is_read_in_the_unit_a_study_asks_for(short_map):
+    from ite.settings import FitnessSettings
+
+    out, _ = short_map
+    settings = quick()
+    metres = maps.load_elites(out, settings)
+    centimetres = maps.load_elites(out, settings, FitnessSettings(length_unit="cm"))
+    millimetres = maps.load_elites(out, settings, FitnessSettings(w_distance=0.9, length_unit="mm"))
+    np.testing.assert_array_equal(centimetres.performance, metres.performance * 100.0)
+    np.testing.assert_array_equal(millimetres.performance, metres.performance * 1000.0)
+    assert centimetres.fitness_settings.length_unit == "cm" and centimetres.checksum == metres.checksum
+    np.testing.assert_array_equal(centimetres.params, metres.params)
+    same = maps.load_elites(out, settings, FitnessSettings())
+    assert same.performance.tolist() == metres.performance.tolist()
+
+
+def test_a_modified_map_serves_only_its_own_weights_and_unit(short_map, tmp_path):
+    from ite.settings import FitnessSettings
+
+    _, built = short_map
+    frame = built.copy()
+    frame.attrs = {**built.attrs, "fitness": "modified"}
+    maps.save_map(frame, tmp_path / "modified" / maps.MAP_FILE)
+    settings = quick()
+    assert len(maps.load_elites(tmp_path / "modified", settings, FitnessSettings())) == len(built)
+    with pytest.raises(maps.MapError, match="a modified map serves only its own weights and unit"):
+        maps.load_elites(tmp_path / "modified", settings, FitnessSettings(length_unit="cm"))
+    with pytest.raises(maps.MapError, match="only the original fitness scales"):
+        maps.load_elites(tmp_path / "modified", settings).in_unit("cm")
