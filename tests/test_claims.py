@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy import stats
 
@@ -181,3 +182,27 @@ def test_a_single_map_verdict_explains_a_non_significant_test():
     page = verdict.verdict_markdown(table, summary, claims.assess(summary, table))
     verdict_line = next(line for line in page.splitlines() if line.startswith("**Agrees"))
     assert "conditional on one map per variant" in verdict_line and "Wilcoxon" in verdict_line
+
+
+def test_the_maps_table_by_hand():
+    def frame(variant, seed, unit="m", weights=(0.6, 0.4), forward=(0.2, 0.5)):
+        table = pd.DataFrame({"max_forward": list(forward)})
+        table.attrs.update(
+            fitness=variant, seed=seed, length_unit=unit, evaluations=300,
+            fitness_weights={"w_distance": weights[0], "w_variance": weights[1]},
+            elites=2, coverage=2 / 15625, qd_score=3.5, best_fitness=0.5,
+        )  # fmt: skip
+        return table
+
+    records = [
+        robustness.MapRecord("modified-seed0-b", ["unit-cm"], frame("modified", 0, "cm", forward=(0.1, 0.3))),
+        robustness.MapRecord("original", ["paper", "unit-cm"], frame("original", 0)),
+        robustness.MapRecord("modified", ["paper"], frame("modified", 0)),
+    ]
+    table = robustness.maps_table(records)
+    assert list(table.columns) == list(robustness.MAP_COLUMNS)
+    # Sorted by variant, unit, weights, seed: modified (cm, then m), then original.
+    assert table["map"].tolist() == ["modified-seed0-b", "modified", "original"]
+    assert table["best_max_forward"].tolist() == [0.3, 0.5, 0.5]
+    assert table.set_index("map").loc["original", "scenarios"] == "paper;unit-cm"
+    assert table["w_distance"].tolist() == [0.6, 0.6, 0.6] and (table.evaluations == 300).all()

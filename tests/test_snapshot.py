@@ -121,3 +121,44 @@ def test_the_report_quotes_the_snapshot_and_its_links_exist():
         assert heading in report, heading
     prose = re.sub(re.escape(snapshot.START) + ".*?" + re.escape(snapshot.END), "", report, flags=re.S)
     assert len(prose.split()) < 3000  # about six pages of text
+
+
+def test_replace_block_swaps_the_block_or_adds_it_after_the_first_section():
+    snapshot = snapshot_module()
+    block = f"{snapshot.START}\nnew\n{snapshot.END}"
+    old = f"# T\n\nintro\n\n{snapshot.START}\nold\n{snapshot.END}\n\n## Next\n"
+    assert snapshot.replace_block(old, block) == f"# T\n\nintro\n\n{block}\n\n## Next\n"
+    assert (
+        snapshot.replace_block("# T\n\nintro\n\n## Next\nrest\n", block)
+        == f"# T\n\nintro\n\n{block}\n\n## Next\nrest\n"
+    )
+    assert snapshot.replace_block("# T only\n", block) == f"# T only\n\n{block}\n"
+
+
+def test_run_record_reads_a_snakemake_log(tmp_path):
+    log = tmp_path / "run.snakemake.log"
+    log.write_text(
+        "Config file(s): ['config/config.yaml']\nDate: 2026-12-15 21:00:00\n"
+        "Command: snakemake --cores 2\n3 of 7 steps (43%) done\n7 of 7 steps (100%) done\n"
+        "Elapsed time: 0:10:00.5\n"
+    )
+    record = snapshot_module().run_record(log)
+    assert record["command"] == "snakemake --cores 2" and record["elapsed"] == "0:10:00.5"
+    assert record["done"] == ["7 of 7 steps (100%) done"] and record["date"] == "2026-12-15 21:00:00"
+    assert record["configs"] == "['config/config.yaml']"
+
+
+def test_make_gif_keeps_ten_frames_a_second_at_its_width(tmp_path):
+    import numpy as np
+    from PIL import Image
+
+    from ite.video import write_mp4
+
+    frames = np.zeros((25, 64, 96, 3), np.uint8)
+    frames[:, :, :, 0] = np.arange(25)[:, None, None] * 10  # each frame its own red
+    write_mp4(frames, tmp_path / "v.mp4", fps=25)
+    snapshot = snapshot_module()
+    count, size = snapshot.make_gif(tmp_path / "v.mp4", tmp_path / "v.gif")
+    gif = Image.open(tmp_path / "v.gif")
+    assert count == 13 and gif.n_frames == 13 and size == (tmp_path / "v.gif").stat().st_size
+    assert gif.size == (snapshot.GIF_WIDTH, round(64 * snapshot.GIF_WIDTH / 96))
