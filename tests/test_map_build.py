@@ -1,5 +1,8 @@
 """Building a map (ite.map_build): determinism, the log, and `ite build-map`'s refusals."""
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -154,3 +157,34 @@ def test_upgrade_map_refuses_a_map_it_cannot_reproduce(short_map, tmp_path, caps
     assert (old / maps.MAP_FILE).read_bytes() == data
     assert main(["upgrade-map", str(tmp_path / "nowhere")]) == 1
     assert "cannot read map file" in capsys.readouterr().err
+
+
+FORMAT_1 = Path(__file__).parent / "data" / "format1-map" / "modified-cm"
+
+
+def test_a_format_1_map_of_the_old_version_upgrades_in_place_of_a_rebuild(tmp_path, capsys):
+    # tests/data/format1-map: the tiny robustness study's modified map in centimetres
+    # (map seed 0), written by the version before format 2 (commit e20e9ad).
+    from conftest import ROOT, SMOKE, snakemake
+
+    tiny = ROOT / "tests" / "data" / "robustness-tiny.yaml"
+    name = "modified-seed0-244f5a4fe5fc69f8"
+    target = tmp_path / "results" / "maps" / name
+    shutil.copytree(FORMAT_1, target)
+    assert maps.map_format(target) == 1
+    refused = snakemake(tmp_path, "--configfile", str(SMOKE), str(tiny), "-n", check=False)
+    assert (
+        refused.returncode != 0 and f"ite upgrade-map results/maps/{name}" in refused.stdout + refused.stderr
+    )
+
+    assert main(["upgrade-map", str(target), "--threads", "2"]) == 0
+    assert "format 1 -> 2, 339 elites re-evaluated" in capsys.readouterr().out
+    upgraded = maps.load_map(target)
+    old = pd.read_csv(FORMAT_1 / maps.MAP_FILE, comment="#")
+    pd.testing.assert_frame_equal(upgraded[old.columns], old)  # same elites, same numbers
+    assert upgraded.attrs["length_unit"] == "cm" and np.all(upgraded["lateral_variance"] >= 0)
+
+    planned = snakemake(tmp_path, "--configfile", str(SMOKE), str(tiny), "-n", check=False)
+    assert planned.returncode == 0, planned.stdout[-3000:]
+    assert f"output: results/maps/{name}/map.csv" not in planned.stdout  # upgraded, not rebuilt
+    assert planned.stdout.count("rule build_map:") == 4  # the study's other maps (one is shipped)
