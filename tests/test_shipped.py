@@ -150,3 +150,19 @@ def test_the_robustness_configs_plan_each_distinct_map_once(tmp_path, config, ma
     off.write_text("shipped_maps: {restore: false}\n")
     built = snakemake(tmp_path, "--configfile", path, str(off), "-n", check=False)
     assert built.stdout.count("rule build_map:") == maps and "restore_map" not in built.stdout
+
+
+def test_a_map_built_with_another_mujoco_is_refused(folder, tmp_path):
+    entry = only_entry(folder)
+    other = shipped.ShippedMap(
+        entry.identity,
+        entry.map_sha256,
+        entry.archive_sha256,
+        entry.log_sha256,
+        {**entry.summary, "mujoco": "4.1.0"},
+    )
+    with pytest.raises(
+        shipped.ShippedMapError, match=r"built with MuJoCo 4\.1\.0, and this is MuJoCo 4\.0\.1"
+    ):
+        shipped.restore(folder, other, tmp_path / "restored")
+    assert not (tmp_path / "restored").exists()

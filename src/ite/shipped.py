@@ -13,8 +13,10 @@ same bytes) and one ``manifest.json``::
 whatever name a study gives the map. A map is restored only when its identity
 equals the one asked for, its archives' checksums match the manifest, and the
 map file inside checks out (:func:`verify`): its own checksum, the identity
-its metadata records, and the robot model it was built for. Anything else is
-refused with the reason, and nothing is written.
+its metadata records, the robot model it was built for, and the MuJoCo
+release it was built with (the manifest records it: another release walks
+differently). Anything else is refused with the reason, and nothing is
+written.
 """
 
 from __future__ import annotations
@@ -175,6 +177,13 @@ def verify(folder: str | Path, entry: ShippedMap) -> tuple[bytes, bytes]:
         robot model.
     """
     folder = Path(folder)
+    built_with = entry.summary.get("mujoco")
+    if built_with != mujoco_version():
+        raise ShippedMapError(
+            f"shipped map {entry.name} was built with MuJoCo {built_with}, and this is MuJoCo "
+            f"{mujoco_version()}, whose walks differ: install the version pyproject.toml pins, or "
+            "set shipped_maps.restore: false to build the map"
+        )
     map_bytes = _read(folder, entry.map_archive, entry.archive_sha256, "archive")
     log_bytes = _read(folder, entry.log_archive, entry.log_sha256, "build log")
     # load_map checks the file's own checksum and content; it reads a path.
@@ -254,6 +263,7 @@ def ship(directory: str | Path, folder: str | Path, built_by: str = "") -> Shipp
         "qd_score": float(frame.attrs["qd_score"]),
         "build_seconds": seconds,
         "built_by": built_by,
+        "mujoco": mujoco_version(),
     }
     entry = ShippedMap(identity, frame.attrs["checksum"], _sha256(archive), _sha256(log), summary)
     folder.mkdir(parents=True, exist_ok=True)
@@ -263,6 +273,13 @@ def ship(directory: str | Path, folder: str | Path, built_by: str = "") -> Shipp
     entries[entry.name] = entry
     write_manifest(folder, entries)
     return entry
+
+
+def mujoco_version() -> str:
+    """The running MuJoCo's version: a shipped map is used only with the one it was built with."""
+    import mujoco
+
+    return mujoco.__version__
 
 
 def _build_seconds(log_bytes: bytes) -> float:

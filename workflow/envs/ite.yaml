@@ -18,7 +18,7 @@ dependencies:
   - pillow>=10.1
   - pip
   - pip:
-      - mujoco>=4.0,<5
+      - mujoco==4.0.1
       - ribs>=0.12,<0.13
       # Its wheel ships the ffmpeg the videos are encoded with.
       - imageio-ffmpeg>=0.5,<1
