@@ -206,3 +206,15 @@ def test_the_maps_table_by_hand():
     assert table["best_max_forward"].tolist() == [0.3, 0.5, 0.5]
     assert table.set_index("map").loc["original", "scenarios"] == "paper;unit-cm"
     assert table["w_distance"].tolist() == [0.6, 0.6, 0.6] and (table.evaluations == 300).all()
+
+
+def test_a_lateral_variance_far_beyond_four_times_says_so():
+    # Both maps: the modified variant's lateral variance a tenth of the original's.
+    summaries = {"a": summary_of(lateral={k: 0.1 for k in LATERAL})}
+    statistics = {"a": analysis.statistics_table(summaries["a"], resamples=300)}
+    table, _, _ = robustness.claims_table(summaries, statistics)
+    row = table[table.metric == "lateral_variance"].iloc[0]
+    assert row.ratio == pytest.approx(10.0) and not row.agrees
+    assert "more than about four times" in robustness.row_note(row)
+    lateral = claims.assess(summaries["a"], statistics["a"])[0]
+    assert "more than about four times" in claims.conflict_note(lateral, 0.05)

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from ite.analysis import ALL, CLAIMS, EQUIVALENCE_BAND, agrees, paired
+from ite.analysis import ALL, CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, agrees, paired
 from ite.inference import geometric_ratio, map_interval, per_map_means
 
 
@@ -190,6 +190,12 @@ def conflict_note(assessment: Assessment, alpha: float) -> str:
             f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
         )
     if not assessment.agrees:
+        low = assessment.within_low if assessment.conditional else assessment.ci_low
+        if assessment.metric == "lateral_variance" and low > FOUR_TIMES_BAND[1]:
+            return (
+                "lower with the modification by more than about four times: the whole interval lies above "
+                f"{FOUR_TIMES_BAND[0]:g}-{FOUR_TIMES_BAND[1]:g}"
+            )
         return ""
     notes = []
     if not assessment.conditional and np.isfinite(p_maps) and p_maps >= alpha:

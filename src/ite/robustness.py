@@ -246,6 +246,11 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
                 f"the experiment-level Wilcoxon test is not significant (p {_p(row['p_experiments'])}): "
                 "it tests paired differences' ranks, the interval a ratio of means"
             )
+    if row["metric"] == "lateral_variance" and not row["agrees"] and row["ci_low"] > FOUR_TIMES_BAND[1]:
+        notes.append(
+            f"lower with the modification by more than about four times: the whole interval lies above "
+            f"{FOUR_TIMES_BAND[0]:g}-{FOUR_TIMES_BAND[1]:g}"
+        )
     if isinstance(row["carried_by"], str) and row["carried_by"]:
         notes.append(f"carried by {row['carried_by'].replace(';', ', ')}: without it the estimate turns")
     return "; ".join(notes)
