@@ -76,17 +76,20 @@ class MapIdentity:
         fitness = settings.fitness if variant == "modified" else None
         return cls(variant, seed, settings.simulation, settings.map_elites, fitness)
 
-    def as_dict(self) -> dict[str, Any]:
-        """The identity as JSON-ready data (what :attr:`digest` hashes)."""
+    def _map_elites(self) -> dict[str, Any]:
         options = asdict(self.map_elites)
         del options["checkpoint_every"]
+        return options
+
+    def as_dict(self) -> dict[str, Any]:
+        """The identity as JSON-ready data (what :attr:`digest` hashes)."""
         fitness = {} if self.fitness is None else asdict(self.fitness)
         return {
             "variant": self.variant,
             "seed": self.seed,
             "fitness": fitness,
             "simulation": asdict(self.simulation),
-            "map_elites": options,
+            "map_elites": self._map_elites(),
         }
 
     @classmethod
@@ -126,12 +129,10 @@ class MapIdentity:
 
     def sections(self) -> dict[str, Any]:
         """The config sections the map's build job receives (its Snakemake params)."""
-        options = asdict(self.map_elites)
-        del options["checkpoint_every"]
         return {
             "simulation": asdict(self.simulation),
             "fitness": asdict(self.fitness_settings()),
-            "map_elites": options,
+            "map_elites": self._map_elites(),
         }
 
     @classmethod

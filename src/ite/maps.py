@@ -513,9 +513,7 @@ class ElitesMap:
                 f"a {self.fitness} map built in {self.fitness_settings.length_unit!r} cannot be read in "
                 f"{length_unit!r}: only the original fitness scales with the length unit"
             )
-        target = FitnessSettings(
-            self.fitness_settings.w_distance, self.fitness_settings.w_variance, length_unit
-        )
+        target = replace(self.fitness_settings, length_unit=length_unit)
         factor = target.unit_scale / self.fitness_settings.unit_scale
         return replace(self, performance=self.performance * factor, fitness_settings=target)
 

@@ -151,14 +151,24 @@ def map_name(identity: Mapping[str, Any], plain: bool) -> str:
 
 @dataclass(frozen=True)
 class MapSpec:
-    """One distinct map: its name, what builds it, and the studies that use it."""
+    """One distinct map: its name, its identity (what builds it), and the studies that use it."""
 
     name: str
-    variant: str
-    seed: int
-    sections: dict[str, Any]
+    identity: MapIdentity
     studies: tuple[str, ...] = ()
-    identity: MapIdentity | None = None
+
+    @property
+    def variant(self) -> str:
+        return self.identity.variant
+
+    @property
+    def seed(self) -> int:
+        return self.identity.seed
+
+    @property
+    def sections(self) -> dict[str, Any]:
+        """The config sections its build job receives."""
+        return self.identity.sections()
 
     @property
     def directory(self) -> str:
@@ -286,7 +296,7 @@ def plan(config: Mapping[str, Any]) -> Plan:
             for seed in seeds:
                 identity = MapIdentity.of(settings, variant, seed)
                 key = identity.name(plain=identity == plain[variant])
-                maps.setdefault(key, MapSpec(key, variant, seed, identity.sections(), identity=identity))
+                maps.setdefault(key, MapSpec(key, identity))
                 users.setdefault(key, []).append(name or "base")
                 names[(variant, seed)] = key
         studies.append(Study(name, root, study_config, settings, seeds, names))
