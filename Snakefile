@@ -2,6 +2,10 @@
 # Run from the repository root:  snakemake --cores all
 # The rules live in workflow/rules; this file names the final targets only.
 
+from snakemake.utils import min_version
+
+min_version("9.0")
+
 
 configfile: os.path.join(workflow.basedir, "config", "config.yaml")
 

@@ -12,7 +12,7 @@ standard deviation that damage had with map seed 0 (the committed
 the expected per-map means, exp(E[log E(o | map) - log E(m | map)]).
 
 For each R and metric the script prints the share of simulated studies
-whose reported 95 % interval (:func:`ite.inference.map_interval`, the one
+whose reported 95 % interval (:func:`ite.study.inference.map_interval`, the one
 ``claims.csv`` gives) contains the true ratio; nominal is 0.95, and with
 ``--studies 4000`` the Monte Carlo standard error is 0.003.
 
@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ite.inference import MAP_INTERVALS, map_interval
+from ite.study.inference import MAP_INTERVALS, map_interval
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Per-map ratios original / modified measured at the paper's scale (map seeds 0 and 1).

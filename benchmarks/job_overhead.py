@@ -25,14 +25,16 @@ ROOT = Path(__file__).resolve().parents[1]
 PREAMBLE = "import pickle, snakemake.logging, snakemake.iocontainers"
 #: rule -> the imports its job script needs before it does any work.
 IMPORTS: dict[str, str] = {
-    "build_map": "import ite.map_build, ite.settings, ite.simulation, ribs",
-    "adapt": "import ite.experiments, ite.maps, ite.settings, ite.simulation",
-    "baseline": "import ite.experiments, ite.maps, ite.settings, ite.simulation",
-    "summarize": "import pandas, ite.analysis",
-    "statistics": "import pandas, ite.analysis",
-    "robustness": "import pandas, ite.robustness, ite.maps",
-    "figure": "import numpy, pandas, ite.plots, ite.plots_robustness, ite.maps, ite.robot",
-    "video": "import ite.video, ite.settings, ite.controller, imageio.v2",
+    "build_map": "import ite.qd.map_build, ite.settings, ite.sim.simulation, ribs",
+    "adapt": "import ite.adapt.experiments, ite.qd.maps, ite.settings, ite.sim.simulation",
+    "baseline": "import ite.adapt.experiments, ite.qd.maps, ite.settings, ite.sim.simulation",
+    "summarize": "import pandas, ite.study.analysis",
+    "statistics": "import pandas, ite.study.analysis",
+    "robustness": "import pandas, ite.study.robustness, ite.qd.maps",
+    "figure": (
+        "import numpy, pandas, ite.figures.plots, ite.figures.plots_robustness, ite.qd.maps, ite.sim.robot"
+    ),
+    "video": "import ite.figures.video, ite.settings, ite.sim.controller, imageio.v2",
 }
 
 

@@ -2,7 +2,7 @@
 
 At the same timestep, threads and batch size, ``--repeats`` rounds of:
 
-1. :func:`ite.map_build.build_map` with the budget, recording the batches
+1. :func:`ite.qd.map_build.build_map` with the budget, recording the batches
    of controllers it hands to the evaluator; its per-batch log separates the
    evaluator's time from everything else (selection, mutation, archive
    insertion, statistics, log and checkpoint writes);
@@ -34,12 +34,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ite import maps
-from ite.controller import random_gaits
-from ite.map_build import build_map
-from ite.map_elites import MapElites
+from ite.qd import maps
+from ite.qd.map_build import build_map
+from ite.qd.map_elites import MapElites
 from ite.settings import MapElitesSettings, Settings, SimulationSettings
-from ite.simulation import Evaluation, Evaluator, make_evaluator
+from ite.sim.controller import random_gaits
+from ite.sim.simulation import Evaluation, Evaluator, make_evaluator
 
 PAPER_EVALUATIONS = 300_000
 

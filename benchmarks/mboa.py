@@ -5,7 +5,7 @@ observation to the Gaussian process (incremental Cholesky update of eq 2-3
 at every elite) and take the UCB argmax (eq 6). The map is synthetic: one
 elite per cell of the 5^6 grid, its descriptor jittered around the cell
 centre, its performance random; neither changes the cost. The from-scratch
-posterior (:func:`ite.gp.gp_posterior`) after 30 trials is timed too, and
+posterior (:func:`ite.adapt.gp.gp_posterior`) after 30 trials is timed too, and
 so is one trial's 5 s simulation on the damaged robot, for scale.
 
     python benchmarks/mboa.py --runs 20
@@ -18,11 +18,11 @@ import time
 
 import numpy as np
 
-from ite import mboa
-from ite.controller import tripod
-from ite.gp import GaussianProcess, MapPrior, Matern52, gp_posterior
+from ite.adapt import mboa
+from ite.adapt.gp import GaussianProcess, MapPrior, Matern52, gp_posterior
 from ite.settings import Settings
-from ite.simulation import make_evaluator
+from ite.sim.controller import tripod
+from ite.sim.simulation import make_evaluator
 
 N_CELLS = 5**6
 

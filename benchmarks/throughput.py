@@ -5,7 +5,7 @@
 2. a raw ``mujoco.rollout`` of the same model and controls (nothing else:
    no controller, no measures), with preallocated outputs and no state
    recording;
-3. the project's :class:`ite.simulation.Evaluator` (controller, rollout,
+3. the project's :class:`ite.sim.simulation.Evaluator` (controller, rollout,
    descriptor, validity) on 1 and on ``--threads`` threads.
 
 Prints evaluations per second (and per core) and the ratios the project
@@ -32,10 +32,10 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from ite.controller import random_gaits
-from ite.robot import build_model
 from ite.settings import SimulationSettings
-from ite.simulation import Evaluator
+from ite.sim.controller import random_gaits
+from ite.sim.robot import build_model
+from ite.sim.simulation import Evaluator
 
 
 def best_of(repeats: int, fn) -> float:
@@ -55,7 +55,7 @@ MAP_EVALUATIONS = 300_000
 
 def warp(args: argparse.Namespace) -> None:
     """Evaluations per second of MuJoCo Warp against the number of worlds, and what they project."""
-    from ite.warp_backend import WarpEvaluator, device_name, largest_batch, world_bytes
+    from ite.sim.warp_backend import WarpEvaluator, device_name, largest_batch, world_bytes
 
     settings = SimulationSettings(timestep=args.timestep, backend="warp")
     model = build_model(timestep=settings.timestep)

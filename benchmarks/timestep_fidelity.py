@@ -17,10 +17,10 @@ import time
 
 import numpy as np
 
-from ite.controller import random_gaits
-from ite.maps import cell_index
+from ite.qd.maps import cell_index
 from ite.settings import SimulationSettings
-from ite.simulation import make_evaluator
+from ite.sim.controller import random_gaits
+from ite.sim.simulation import make_evaluator
 
 REFERENCE_DT = 0.002
 CANDIDATES = (0.01, 0.005, 0.0025)

@@ -16,10 +16,10 @@ import time
 
 import numpy as np
 
-from ite.controller import random_gaits, tripod
-from ite.maps import cell_index
+from ite.qd.maps import cell_index
 from ite.settings import RealityGap, SimulationSettings
-from ite.simulation import make_evaluator
+from ite.sim.controller import random_gaits, tripod
+from ite.sim.simulation import make_evaluator
 
 ROBOTS = (("none", None), ("leg-1", 3), ("short-4,blocked-2-knee", 7))
 

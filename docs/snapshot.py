@@ -9,7 +9,7 @@ first video of Figures 3-4's damages
 into a small animated GIF, writes docs/results/SNAPSHOT.md (the commit, the
 runs with their commands, configs and times, the machine) and rewrites the
 block of README.md between the two ``results`` markers from those files.
-tests/test_snapshot.py checks that the README's block is what this script
+tests/system/test_snapshot.py checks that the README's block is what this script
 makes of the committed CSVs, and that every file it links exists.
 """
 
@@ -54,7 +54,7 @@ def _ratio(ratio: float, low: float, high: float) -> str:
 
 def base_rows(snapshot: Path) -> list[str]:
     """The base study's table: one map per fitness, so every interval is conditional on it."""
-    from ite.claims import assess, conflict_note
+    from ite.study.claims import assess, conflict_note
 
     statistics = pd.read_csv(snapshot / "statistics.csv")
     summary = pd.read_csv(snapshot / "summary.csv")
@@ -77,8 +77,8 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
     ``links`` is the snapshot folder as the page that holds the block sees it
     (``results`` from docs/report.md).
     """
-    from ite.analysis import CLAIMS
-    from ite.robustness import row_note
+    from ite.study.analysis import CLAIMS
+    from ite.study.robustness import row_note
 
     scale = (snapshot / "scale.txt").read_text().strip()
     lines = [START, "## Results", ""]

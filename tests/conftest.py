@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 from helpers import quick
 
-from ite.map_build import build_map
-from ite.maps import LOG_FILE, MAP_FILE
+from ite.qd.map_build import build_map
+from ite.qd.maps import LOG_FILE, MAP_FILE
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]

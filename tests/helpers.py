@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ite import mboa
+from ite.adapt import mboa
 from ite.cli import main
-from ite.controller import GRID, tripod
-from ite.map_elites import MapElites
-from ite.maps import ElitesMap
+from ite.qd.elites import ElitesMap
+from ite.qd.map_elites import MapElites
 from ite.settings import MapElitesSettings, Settings, SimulationSettings
-from ite.simulation import VALID, Evaluation, make_evaluator
+from ite.sim.controller import GRID, tripod
+from ite.sim.simulation import VALID, Evaluation, make_evaluator
 
 # 1 s walks (100 samples: never a rounding tie) keep every build here short;
 # the rules under test do not depend on the duration.
@@ -136,3 +136,40 @@ class Scripted:
 def made_trial(index: int, performance: float, valid: bool = True) -> mboa.Trial:
     measurement = mboa.Measurement(performance, valid, np.zeros(6), np.zeros((1, 2)), 0.0, 0.0, 0.0)
     return mboa.Trial(index, 0, 0, np.zeros(6), 0.0, 1.0, measurement)
+
+
+def result_document(**change) -> dict:
+    """A complete adaptation result document (the tripod after losing leg 1), with ``change`` applied.
+
+    ``drop`` names keys to leave out: ``result_document(drop=("max_forward",))``.
+    """
+    drop = change.pop("drop", ())
+    document = {
+        "method": "mboa",
+        "damage": "leg-1",
+        "seed": 0,
+        "fitness": {"name": "modified", "w_distance": 0.6, "w_variance": 0.4, "length_unit": "m"},
+        "adaptation": {},
+        "simulation": {"duration": 1.0},
+        "reality_gap": {},
+        "map_seed": 0,
+        "map_checksum": None,
+        "map_size": 1,
+        "map_best_performance": 0.1,
+        "trials": [],
+        "iterations": 1,
+        "stopped_by": "single",
+        "best_trial": 1,
+        "best_cell": None,
+        "best_performance": 0.1,
+        "best_valid": True,
+        "best_params": tripod().tolist(),
+        "forward_distance": 0.1,
+        "max_forward": 0.1,
+        "lateral_variance": 0.0,
+        "path": [[0.0, 0.0]],
+        **change,
+    }
+    for key in drop:
+        del document[key]
+    return document

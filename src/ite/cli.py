@@ -72,7 +72,7 @@ def _settings(args: argparse.Namespace):
 
 def _check_scenarios(data: dict) -> None:
     from ite.settings import ConfigError, Settings
-    from ite.study import check_scenarios, layer
+    from ite.study.design import check_scenarios, layer
 
     for name, overrides in check_scenarios(data.get("scenarios")).items():
         try:
@@ -92,7 +92,7 @@ def _add_backend(parser: argparse.ArgumentParser) -> None:
 
 
 def _check_damage(name: str) -> str:
-    from ite.robot import parse_damage
+    from ite.sim.robot import parse_damage
 
     parse_damage(name)
     return name
@@ -129,7 +129,7 @@ def _add_export_model(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_export_model(args: argparse.Namespace) -> int:
-    from ite.robot import export_xml
+    from ite.sim.robot import export_xml
 
     settings = _settings(args)
     xml = export_xml(_check_damage(args.damage), settings.simulation.timestep)
@@ -197,8 +197,8 @@ RANDOM_GAIT_STREAM = 0x6A17
 
 
 def _run_evaluate(args: argparse.Namespace) -> int:
-    from ite.controller import check_params, random_gaits, tripod
-    from ite.simulation import STATUS_NAMES, make_evaluator
+    from ite.sim.controller import check_params, random_gaits, tripod
+    from ite.sim.simulation import STATUS_NAMES, make_evaluator
 
     settings = _settings(args)
     layout = settings.simulation.layout
@@ -246,7 +246,7 @@ def _run_evaluate(args: argparse.Namespace) -> int:
 
 # --- adapt -------------------------------------------------------------------
 
-#: Methods of ``ite adapt``; kept in step with :data:`ite.experiments.METHODS` (a test checks).
+#: Methods of ``ite adapt``; kept in step with :data:`ite.adapt.experiments.METHODS` (a test checks).
 ADAPT_METHODS: tuple[str, ...] = ("mboa", "none", "map-best", "random-map")
 
 
@@ -267,8 +267,8 @@ def _add_adapt(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_adapt(args: argparse.Namespace) -> int:
-    from ite.experiments import experiment_document
-    from ite.maps import load_elites
+    from ite.adapt.experiments import experiment_result
+    from ite.qd.elites import load_elites
 
     settings = _settings(args)
     damage = _check_damage(args.damage)
@@ -276,8 +276,8 @@ def _run_adapt(args: argparse.Namespace) -> int:
         elites = load_elites(args.map, settings)
     except (ValueError, OSError, KeyError) as error:
         raise CliError(f"cannot use map {args.map}: {error}") from None
-    document = experiment_document(elites, damage, args.seed, settings, args.method)
-    write_output(args.out, json.dumps(document, indent=1, allow_nan=False) + "\n")
+    result = experiment_result(elites, damage, args.seed, settings, args.method)
+    write_output(args.out, result.to_json())
     return 0
 
 
@@ -285,7 +285,7 @@ def _run_adapt(args: argparse.Namespace) -> int:
 
 
 def _add_build_map(sub: argparse._SubParsersAction) -> None:
-    from ite.fitness import NAMES
+    from ite.sim.fitness import NAMES
 
     p = sub.add_parser("build-map", help="build a behaviour-performance map with MAP-Elites (phase 1)")
     p.add_argument("--fitness", required=True, choices=NAMES, help="fitness the elites compete on")
@@ -317,8 +317,8 @@ def _add_build_map(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_build_map(args: argparse.Namespace) -> int:
-    from ite.map_build import build_map
-    from ite.maps import MapError
+    from ite.qd.map_build import build_map
+    from ite.qd.maps import MapError
 
     settings = _settings(args)
     try:
@@ -358,8 +358,8 @@ def _add_upgrade_map(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_upgrade_map(args: argparse.Namespace) -> int:
-    from ite.map_build import upgrade_map
-    from ite.maps import FORMAT_VERSION, MapError
+    from ite.qd.map_build import upgrade_map
+    from ite.qd.maps import FORMAT_VERSION, MapError
 
     try:
         found, elites = upgrade_map(args.map, threads=args.threads)
@@ -392,8 +392,8 @@ def _add_ship_map(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_ship_map(args: argparse.Namespace) -> int:
-    from ite.maps import MapError
-    from ite.shipped import ship
+    from ite.qd.maps import MapError
+    from ite.qd.shipped import ship
 
     for directory in args.maps:
         try:
@@ -417,7 +417,7 @@ def _add_check_maps(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_check_maps(args: argparse.Namespace) -> int:
-    from ite.shipped import ShippedMapError, read_manifest, verify
+    from ite.qd.shipped import ShippedMapError, read_manifest, verify
 
     try:
         entries = read_manifest(args.folder)
@@ -499,27 +499,26 @@ def _check_writable(path: Path) -> None:
 
 def _video_subject(args: argparse.Namespace):
     """What ``ite video`` shows, from its arguments."""
-    from ite.controller import check_params, tripod
-    from ite.video import Subject, result_subject
+    from ite.adapt.result import AdaptationResult, ResultError
+    from ite.figures.video import Subject, result_subject
+    from ite.sim.controller import check_params, tripod
 
     if args.result is not None:
         for flag in ("cell", "row", "damage", "seed"):
             if getattr(args, flag) is not None:
                 raise CliError(f"--{flag} does not go with --result: the result fixes what it shows")
         try:
-            document = json.loads(args.result.read_text())
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
-            raise CliError(
-                f"{args.result} is not an adaptation result (ite adapt writes JSON): {error}"
-            ) from None
+            result = AdaptationResult.read(args.result)
+        except ResultError as error:
+            raise CliError(f"{error} (ite adapt writes them)") from None
         try:
-            subject = result_subject(document)
+            subject = result_subject(result)
         except ValueError as error:
             raise CliError(
                 f"{args.result} is not an adaptation result that can be replayed: {error}"
             ) from None
         _check_damage(subject.damage)
-        return subject, document
+        return subject, result
     if args.cell is not None and args.map is None:
         raise CliError("--cell goes with --map")
     if args.row is not None and args.params is None:
@@ -528,7 +527,7 @@ def _video_subject(args: argparse.Namespace):
     damage = _check_damage(args.damage or "none")
     shown = f"{damage}, " + (f"seed {args.seed}'s robot" if args.seed is not None else "nominal robot")
     if args.map is not None:
-        from ite.maps import load_map
+        from ite.qd.maps import load_map
 
         if args.cell is None:
             raise CliError("--map needs --cell: the cell whose elite walks")
@@ -559,22 +558,22 @@ def _video_subject(args: argparse.Namespace):
 
 
 def _run_video(args: argparse.Namespace) -> int:
-    from ite.rendering import RenderingError
-    from ite.video import check_fps, check_size, replays, write_mp4
+    from ite.figures.rendering import RenderingError
+    from ite.figures.video import check_fps, check_size, replays, write_mp4
 
     try:
         check_fps(args.fps)
         check_size(args.size)
     except ValueError as error:
         raise CliError(str(error)) from None
-    subject, document = _video_subject(args)
+    subject, result = _video_subject(args)
     _check_writable(args.out)
     started = time.process_time()
     try:
         clip = subject.clip(args.fps, args.size)
     except (RenderingError, ValueError) as error:
         raise CliError(str(error)) from None
-    if document is not None and not replays(document, clip):
+    if result is not None and not replays(result, clip):
         raise CliError(
             f"replaying {args.result} does not reproduce the walk it measured: it was made by another "
             "version of the robot or of MuJoCo"
@@ -622,9 +621,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    from ite.robot import DamageError
     from ite.settings import ConfigError
-    from ite.simulation import BackendUnavailable
+    from ite.sim.robot import DamageError
+    from ite.sim.simulation import BackendUnavailable
 
     try:
         return int(args.run(args) or 0)

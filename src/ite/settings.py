@@ -1,8 +1,16 @@
-"""Typed settings built from a config mapping: the one place defaults live.
+"""Typed settings built from a config mapping, with the package's defaults.
 
 Each section of the config file (``simulation``, ``reality_gap``,
 ``fitness``, ...) maps onto a frozen dataclass below. Unknown keys, wrong
 types and out-of-range values raise :class:`ConfigError` naming the key.
+
+The dataclass defaults are the source of every default of these sections.
+Snakemake fills a config's missing keys from
+``workflow/schemas/config.schema.yaml`` before any package code runs, so the
+schema repeats them, and ``config/config.yaml`` (the paper's study) states
+them again; ``tests/system/test_config.py`` fails when the three differ.
+Keys only the workflow reads (``damages``, ``seeds``, ``figures``, ...)
+have their defaults in the schema alone.
 """
 
 from __future__ import annotations
@@ -14,8 +22,6 @@ from typing import Any, get_type_hints
 
 import yaml
 
-from ite.controller import LAYOUTS, SAMPLE_INTERVAL
-
 
 class ConfigError(ValueError):
     """A config value or file that cannot be used, with the offending key named."""
@@ -25,6 +31,13 @@ def _positive(section: str, name: str, value: float) -> None:
     if not (math.isfinite(value) and value > 0):
         raise ConfigError(f"{section}.{name} must be a finite number > 0, got {value!r}")
 
+
+#: Parameter layouts of the controller (``ite.sim.controller`` documents each):
+#: defined here because the settings check them and the package's phases
+#: import the settings, never the other way round.
+LAYOUTS: tuple[str, ...] = ("36", "54")
+#: The controller's and the recorder's interval (s): 100 samples a second.
+SAMPLE_INTERVAL = 0.01
 
 #: Physics engines an evaluation can run on.
 BACKENDS: tuple[str, ...] = ("mujoco", "warp")

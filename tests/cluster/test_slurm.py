@@ -20,8 +20,8 @@ from pathlib import Path
 import pytest
 from conftest import ROOT, SMOKE, SNAKEMAKE, snakemake
 
-from ite.checkpoint import CHECKPOINT_FILE, checkpoint_dir
-from ite.maps import MAP_FILE
+from ite.qd.checkpoint import CHECKPOINT_FILE, checkpoint_dir
+from ite.qd.maps import MAP_FILE
 
 pytestmark = pytest.mark.cluster
 

@@ -7,12 +7,12 @@ from snakemake_interface_executor_plugins.settings import ExecMode
 from snakemake.utils import validate
 
 from ite import cluster as ite_cluster
-from ite import maps as ite_maps
-from ite import rendering as ite_rendering
-from ite import shipped as ite_shipped
-from ite import study as ite_study
+from ite.qd import maps as ite_maps
+from ite.figures import rendering as ite_rendering
+from ite.qd import shipped as ite_shipped
+from ite.study import design as ite_study
 from ite.settings import ConfigError, read_config
-from ite.simulation import BackendUnavailable, check_backend
+from ite.sim.simulation import BackendUnavailable, check_backend
 
 validate(config, schema="../schemas/config.schema.yaml")
 
@@ -262,6 +262,21 @@ def experiments_mem_mb(wildcards, attempt):
 def damage_tag(damage):
     """A damage name as it appears in a figure file name (leg-1 -> leg1)."""
     return re.sub(r"[^a-z0-9]+", "", damage)
+
+
+# The figure rules' tags: one per damage of figures.paths, none matching another file.
+DAMAGE_TAG_PATTERN = "|".join(damage_tag(d) for d in PATH_FIGURES.values()) or "(?!)"
+
+
+def path_figure_damage(wildcards):
+    """The damage whose paths Figure {number} shows, checked against the file's tag."""
+    damage = PATH_FIGURES[int(wildcards.number)]
+    if damage_tag(damage) != wildcards.tag:
+        raise WorkflowError(
+            f"fig{wildcards.number}_paths_{wildcards.tag} is no figure of this config: "
+            f"Figure {wildcards.number} shows {damage} (fig{wildcards.number}_paths_{damage_tag(damage)})"
+        )
+    return damage
 
 
 def map_spec(wildcards):

@@ -45,34 +45,34 @@ rule figure_map:
         "../scripts/figure.py"
 
 
-for _number, _damage in PATH_FIGURES.items():
-
-    rule:
-        name:
-            f"figure_paths_{_number}"
-        input:
-            results=adaptation_dirs(BASE, [BASE.map_seeds[0]]),
-        output:
-            png=report(
-                f"results/figures/fig{_number}_paths_{damage_tag(_damage)}.png",
-                caption=f"../report/fig{_number}_paths.rst",
-                category="Figures",
-            ),
-            pdf=f"results/figures/fig{_number}_paths_{damage_tag(_damage)}.pdf",
-        log:
-            f"results/logs/figures/fig{_number}_paths.log",
-        localrule: True
-        conda:
-            "../envs/ite.yaml"
-        threads: 1
-        params:
-            figure=f"fig{_number}_paths",
-            number=_number,
-            damage=_damage,
-            variants=VARIANTS,
-            seeds=BASE.seeds,
-        script:
-            "../scripts/figure.py"
+# Figures 3 and 4: the paths after each damage of figures.paths.
+rule figure_paths:
+    input:
+        results=lambda wildcards: adaptation_dirs(BASE, [BASE.map_seeds[0]]),
+    output:
+        png=report(
+            "results/figures/fig{number}_paths_{tag}.png",
+            caption="../report/fig_paths.rst",
+            category="Figures",
+        ),
+        pdf="results/figures/fig{number}_paths_{tag}.pdf",
+    log:
+        "results/logs/figures/fig{number}_paths_{tag}.log",
+    wildcard_constraints:
+        number="[34]",
+        tag=DAMAGE_TAG_PATTERN,
+    localrule: True
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    params:
+        number=lambda wildcards: int(wildcards.number),
+        damage=lambda wildcards: path_figure_damage(wildcards),
+        ordinal=lambda wildcards: ("first", "second")[int(wildcards.number) - 3],
+        variants=VARIANTS,
+        seeds=lambda wildcards: BASE.seeds,
+    script:
+        "../scripts/figure.py"
 
 
 # Figures 5-7 of a study in one job: three figures of one table.

@@ -1,4 +1,4 @@
-# One job per distinct map (ite.study names them): a map shared by several
+# One job per distinct map (ite.study.design names them): a map shared by several
 # scenarios or replicates is built once.
 rule build_map:
     output:

@@ -4,7 +4,7 @@ from pathlib import Path
 
 from _job import logged
 
-from ite.map_build import build_map
+from ite.qd.map_build import build_map
 from ite.settings import Settings
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake

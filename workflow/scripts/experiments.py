@@ -1,14 +1,12 @@
 """Snakemake job: one method on one map, every damage and seed; a JSON document per experiment."""
 
-import json
 from pathlib import Path
 
 from _job import logged
 from tqdm import tqdm
 
-from ite.experiments import experiment_document
-from ite.files import write_atomic
-from ite.maps import load_elites
+from ite.adapt.experiments import experiment_result
+from ite.qd.elites import load_elites
 from ite.settings import Settings
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
@@ -19,9 +17,8 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     out = Path(snakemake.output[0])  # noqa: F821
     runs = [(damage, seed) for damage in params.damages for seed in params.seeds]
     for damage, seed in tqdm(runs, desc=f"{params.method} {out}", unit="experiment", mininterval=5):
-        document = experiment_document(elites, damage, seed, settings, params.method)
+        result = experiment_result(elites, damage, seed, settings, params.method)
         path = out / damage / f"seed{seed}.json"
         path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, json.dumps(document, indent=1, allow_nan=False) + "\n")
-        trials, stop = document["iterations"], document["stopped_by"]
-        tqdm.write(f"{damage} seed {seed}: {trials} trials, stopped by {stop}")
+        result.write(path)
+        tqdm.write(f"{damage} seed {seed}: {result.iterations} trials, stopped by {result.stopped_by}")

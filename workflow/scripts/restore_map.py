@@ -4,7 +4,7 @@ from pathlib import Path
 
 from _job import logged
 
-from ite import shipped
+from ite.qd import shipped
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     params = snakemake.params  # noqa: F821

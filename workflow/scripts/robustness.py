@@ -3,8 +3,8 @@
 import pandas as pd
 from _job import logged
 
-from ite import robustness
-from ite.maps import load_map
+from ite.qd.maps import load_map
+from ite.study import robustness
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     inputs, params = snakemake.input, snakemake.params  # noqa: F821

@@ -3,7 +3,7 @@
 import pandas as pd
 from _job import logged
 
-from ite import analysis, claims, verdict
+from ite.study import analysis, claims, verdict
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     options = snakemake.params.statistics  # noqa: F821

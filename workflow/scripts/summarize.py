@@ -3,17 +3,13 @@
 import pandas as pd
 from _job import logged
 
-from ite import analysis
+from ite.study import analysis
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     by_method: dict = {}
     for path in snakemake.params.files:  # noqa: F821
-        document = analysis.read_result(path)
-        try:
-            row = analysis.summary_row(document)
-        except ValueError as error:
-            raise ValueError(f"{path}: {error}") from None
-        by_method.setdefault(document.get("method"), []).append(row)
+        result = analysis.read_result(path)
+        by_method.setdefault(result.method, []).append(analysis.summary_row(result))
     tables = []
     for method, rows in sorted(by_method.items()):
         table = analysis.summary_frame(rows)

@@ -1,13 +1,13 @@
 """Snakemake job: a video of the base study, as MP4 and as an HTML page that plays it."""
 
-import json
 from pathlib import Path
 
 from _job import logged
 
-from ite import video
-from ite.controller import tripod
+from ite.adapt.result import AdaptationResult
+from ite.figures import video
 from ite.settings import Settings
+from ite.sim.controller import tripod
 
 with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     output, params = snakemake.output, snakemake.params  # noqa: F821
@@ -15,9 +15,9 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
         clips = []
         for variant, directory in zip(params.variants, snakemake.input.results, strict=True):  # noqa: F821
             path = Path(directory) / params.damage / f"seed{params.seed}.json"
-            document = json.loads(path.read_text())
-            clip = video.result_subject(document).clip()
-            if not video.replays(document, clip):
+            result = AdaptationResult.read(path)
+            clip = video.result_subject(result).clip()
+            if not video.replays(result, clip):
                 raise RuntimeError(f"replaying {path} does not reproduce the walk it measured")
             clips.append(clip)
             print(f"{variant}: {len(clip.frames)} frames of {path}")

@@ -1,0 +1,291 @@
+"""Shipped maps: expensive maps kept, compressed, in a folder of the repository.
+
+A paper-scale map costs about 18 minutes of a 2-core machine; a shipped one
+lets anyone rerun every adaptation experiment, table and figure from it. The
+folder holds, per map, ``{name}.map.csv.gz`` and ``{name}.log.csv.gz`` (the
+map file and its build log, gzip with no timestamp, so the same map gives the
+same bytes) and one ``manifest.json``::
+
+    {"format": 1, "maps": [{"name": ..., "identity": {...}, "map_sha256": ...,
+      "archive_sha256": ..., "log_sha256": ..., "elites": ..., ...}, ...]}
+
+``name`` is the identity's hashed name (:meth:`ite.qd.identity.MapIdentity.name`),
+whatever name a study gives the map. A map is restored only when its identity
+equals the one asked for, its archives' checksums match the manifest, and the
+map file inside checks out (:func:`verify`): its own checksum, the identity
+its metadata records, the robot model it was built for, and the MuJoCo
+release it was built with (the manifest records it: another release walks
+differently). Anything else is refused with the reason, and nothing is
+written.
+"""
+
+from __future__ import annotations
+
+import gzip
+import hashlib
+import json
+import tempfile
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from ite.files import write_atomic
+from ite.qd.identity import IdentityError, MapIdentity
+from ite.qd.maps import LOG_FILE, MAP_FILE, MapError, load_map
+
+MANIFEST = "manifest.json"
+MANIFEST_FORMAT = 1
+MAP_SUFFIX = ".map.csv.gz"
+LOG_SUFFIX = ".log.csv.gz"
+
+
+class ShippedMapError(MapError):
+    """A shipped map that cannot be used: damaged, of another identity, or missing."""
+
+
+@dataclass(frozen=True)
+class ShippedMap:
+    """One entry of a manifest.
+
+    Attributes
+    ----------
+    identity : MapIdentity
+    map_sha256 : str
+        The map file's own checksum (its ``# sha256`` line).
+    archive_sha256, log_sha256 : str
+        SHA-256 of the two compressed files.
+    summary : dict
+        Elites, coverage, best fitness, QD-score and the build's time, for a
+        reader of the manifest; not checked.
+    """
+
+    identity: MapIdentity
+    map_sha256: str
+    archive_sha256: str
+    log_sha256: str
+    summary: Mapping[str, Any]
+
+    @property
+    def name(self) -> str:
+        return self.identity.name()
+
+    @property
+    def map_archive(self) -> str:
+        return self.name + MAP_SUFFIX
+
+    @property
+    def log_archive(self) -> str:
+        return self.name + LOG_SUFFIX
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "identity": self.identity.as_dict(),
+            "map_sha256": self.map_sha256,
+            "archive_sha256": self.archive_sha256,
+            "log_sha256": self.log_sha256,
+            **self.summary,
+        }
+
+
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _compress(data: bytes) -> bytes:
+    # mtime=0 and no file name in the header: the same map always gives the same archive.
+    return gzip.compress(data, compresslevel=9, mtime=0)
+
+
+def read_manifest(folder: str | Path) -> dict[str, ShippedMap]:
+    """The entries of ``folder/manifest.json`` by name; an empty dict where there is no manifest.
+
+    Raises
+    ------
+    ShippedMapError
+        A manifest that is not valid JSON of this format, or an entry whose
+        name is not its identity's.
+    """
+    path = Path(folder) / MANIFEST
+    if not path.exists():
+        return {}
+    try:
+        document = json.loads(path.read_text())
+        if document.get("format") != MANIFEST_FORMAT:
+            raise ValueError(f"format {document.get('format')!r}, expected {MANIFEST_FORMAT}")
+        entries = {}
+        for item in document["maps"]:
+            fixed = {"name", "identity", "map_sha256", "archive_sha256", "log_sha256"}
+            entry = ShippedMap(
+                identity=MapIdentity.from_dict(item["identity"]),
+                map_sha256=str(item["map_sha256"]),
+                archive_sha256=str(item["archive_sha256"]),
+                log_sha256=str(item["log_sha256"]),
+                summary={k: v for k, v in item.items() if k not in fixed},
+            )
+            if entry.name != item["name"]:
+                raise ValueError(f"entry {item['name']!r} has the identity of {entry.name!r}")
+            entries[entry.name] = entry
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, IdentityError) as error:
+        raise ShippedMapError(f"shipped-map manifest {path} is unusable: {error}") from None
+    return entries
+
+
+def write_manifest(folder: str | Path, entries: Mapping[str, ShippedMap]) -> None:
+    document = {
+        "format": MANIFEST_FORMAT,
+        "maps": [entries[name].as_dict() for name in sorted(entries)],
+    }
+    write_atomic(Path(folder) / MANIFEST, json.dumps(document, indent=1, sort_keys=True) + "\n")
+
+
+def find(entries: Mapping[str, ShippedMap], identity: MapIdentity) -> ShippedMap | None:
+    """The entry whose identity equals ``identity`` (the whole identity, not only its digest)."""
+    entry = entries.get(identity.name())
+    return entry if entry is not None and entry.identity == identity else None
+
+
+def _read(folder: Path, file: str, expected: str, what: str) -> bytes:
+    path = folder / file
+    try:
+        data = path.read_bytes()
+    except OSError as error:
+        raise ShippedMapError(
+            f"shipped map {what} {path} cannot be read: {error.strerror or error}"
+        ) from None
+    if _sha256(data) != expected:
+        raise ShippedMapError(
+            f"shipped map {what} {path} is damaged: its SHA-256 does not match the manifest's "
+            "(restore the file from git, or set shipped_maps.restore: false to build the map)"
+        )
+    try:
+        return gzip.decompress(data)
+    except (OSError, EOFError) as error:
+        raise ShippedMapError(f"shipped map {what} {path} is damaged: {error}") from None
+
+
+def verify(folder: str | Path, entry: ShippedMap) -> tuple[bytes, bytes]:
+    """Check a shipped map through and through; return its map file's and build log's bytes.
+
+    Raises
+    ------
+    ShippedMapError
+        An archive that is missing or whose checksum differs from the
+        manifest's; a map file that is damaged, whose metadata records
+        another identity than the manifest's, or that was built for another
+        robot model.
+    """
+    folder = Path(folder)
+    built_with = entry.summary.get("mujoco")
+    if built_with != mujoco_version():
+        raise ShippedMapError(
+            f"shipped map {entry.name} was built with MuJoCo {built_with}, and this is MuJoCo "
+            f"{mujoco_version()}, whose walks differ: install the version pyproject.toml pins, or "
+            "set shipped_maps.restore: false to build the map"
+        )
+    map_bytes = _read(folder, entry.map_archive, entry.archive_sha256, "archive")
+    log_bytes = _read(folder, entry.log_archive, entry.log_sha256, "build log")
+    # load_map checks the file's own checksum and content; it reads a path.
+    with tempfile.TemporaryDirectory() as scratch:
+        path = Path(scratch) / MAP_FILE
+        path.write_bytes(map_bytes)
+        try:
+            frame = load_map(path, entry.identity.simulation)
+        except MapError as error:
+            raise ShippedMapError(
+                f"shipped map {entry.name}: {error}".replace(str(path), "its map file")
+            ) from None
+    if frame.attrs["checksum"] != entry.map_sha256:
+        raise ShippedMapError(f"shipped map {entry.name}: its map file is not the one the manifest records")
+    try:
+        recorded = MapIdentity.from_metadata(frame.attrs)
+    except IdentityError as error:
+        raise ShippedMapError(f"shipped map {entry.name}: {error}") from None
+    if recorded != entry.identity:
+        raise ShippedMapError(
+            f"shipped map {entry.name}: its file was built as {recorded.name()}, not as the manifest's "
+            f"identity: it is refused"
+        )
+    return map_bytes, log_bytes
+
+
+def restore(folder: str | Path, entry: ShippedMap, directory: str | Path) -> Path:
+    """Write a verified shipped map into the map directory ``directory``; returns the map file.
+
+    Nothing is written unless :func:`verify` passes; the log is written
+    first, so that a kill between the two leaves no map without its log.
+    """
+    map_bytes, log_bytes = verify(folder, entry)
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    write_atomic(directory / LOG_FILE, log_bytes)
+    write_atomic(directory / MAP_FILE, map_bytes)
+    return directory / MAP_FILE
+
+
+def ship(directory: str | Path, folder: str | Path, built_by: str = "") -> ShippedMap:
+    """Compress the map in ``directory`` into ``folder`` and add it to the manifest.
+
+    Parameters
+    ----------
+    directory : str or Path
+        A map directory (``map.csv`` and ``log.csv``) written by
+        :func:`ite.qd.map_build.build_map`.
+    folder : str or Path
+        The shipped-map folder; created if missing.
+    built_by : str
+        Where and how it was built (commit, machine), kept in the manifest.
+
+    Raises
+    ------
+    MapError
+        A map that cannot be read or identified, or a log that is missing.
+    """
+    directory, folder = Path(directory), Path(folder)
+    frame = load_map(directory)
+    try:
+        identity = MapIdentity.from_metadata(frame.attrs)
+    except IdentityError as error:
+        raise MapError(f"map {directory} cannot be shipped: {error}") from None
+    try:
+        map_bytes = (directory / MAP_FILE).read_bytes()
+        log_bytes = (directory / LOG_FILE).read_bytes()
+    except OSError as error:
+        raise MapError(f"map {directory} cannot be shipped: {error.strerror or error}") from None
+    archive, log = _compress(map_bytes), _compress(log_bytes)
+    seconds = _build_seconds(log_bytes)
+    summary = {
+        "evaluations": int(frame.attrs["evaluations"]),
+        "elites": int(frame.attrs["elites"]),
+        "coverage": float(frame.attrs["coverage"]),
+        "best_fitness": float(frame.attrs["best_fitness"]),
+        "qd_score": float(frame.attrs["qd_score"]),
+        "build_seconds": seconds,
+        "built_by": built_by,
+        "mujoco": mujoco_version(),
+    }
+    entry = ShippedMap(identity, frame.attrs["checksum"], _sha256(archive), _sha256(log), summary)
+    folder.mkdir(parents=True, exist_ok=True)
+    entries = read_manifest(folder)
+    write_atomic(folder / entry.log_archive, log)
+    write_atomic(folder / entry.map_archive, archive)
+    entries[entry.name] = entry
+    write_manifest(folder, entries)
+    return entry
+
+
+def mujoco_version() -> str:
+    """The running MuJoCo's version: a shipped map is used only with the one it was built with."""
+    import mujoco
+
+    return mujoco.__version__
+
+
+def _build_seconds(log_bytes: bytes) -> float:
+    """The build's time: the sum of its batches' ``batch_s`` (0 for a log without batches)."""
+    lines = log_bytes.decode().splitlines()
+    if len(lines) < 2:
+        return 0.0
+    column = lines[0].split(",").index("batch_s")
+    return round(sum(float(line.split(",")[column]) for line in lines[1:]), 1)

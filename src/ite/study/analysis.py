@@ -1,0 +1,282 @@
+"""Tables and the verdict: from adaptation results to the paper's claims.
+
+``summary``  one row per variant x map seed x damage x seed (from the
+adaptation JSON files);
+``statistics``  per damage (and ``all``) x metric, original against modified:
+means, standard deviations, the ratio of pooled means original / modified
+with a 95 % interval conditional on the maps at hand (pairs resampled within
+each map seed and damage, :func:`ite.study.inference.within_map_interval`), and two
+experiment-level tests (Mann-Whitney U, unpaired; Wilcoxon signed-rank,
+paired by map seed, damage and seed, since a seed is the same perturbed
+robot for both variants and a map seed the same MAP-Elites run);
+:data:`CLAIMS`  the paper's claims in its own words, and :func:`agrees`, the
+one rule every verdict (:mod:`ite.study.verdict`, :mod:`ite.study.robustness`) judges
+them by. Map-level inference lives in :mod:`ite.study.inference` and
+:mod:`ite.study.claims`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import stats as scipy_stats
+
+from ite.adapt.result import AdaptationResult
+from ite.study.inference import within_map_interval
+
+SUMMARY_COLUMNS: tuple[str, ...] = (
+    "variant",
+    "map_seed",
+    "damage",
+    "seed",
+    "iterations",
+    "stopped_by",
+    "best_performance",
+    "forward_distance",
+    "max_forward",
+    "lateral_variance",
+    "valid",
+)
+METRICS: tuple[str, ...] = ("iterations", "max_forward", "forward_distance", "lateral_variance")
+STATISTICS_COLUMNS: tuple[str, ...] = (
+    "damage",
+    "metric",
+    "mean_original",
+    "std_original",
+    "mean_modified",
+    "std_modified",
+    "ratio",
+    "ratio_ci_low",
+    "ratio_ci_high",
+    "p_mannwhitney",
+    "p_wilcoxon",
+)
+ALL = "all"
+#: What pairs an original experiment with a modified one.
+PAIRING: tuple[str, ...] = ("map_seed", "damage", "seed")
+
+
+def read_result(path: str | Path) -> AdaptationResult:
+    """One adaptation result (the JSON written by ``ite adapt``); :class:`ResultError` if it is none."""
+    return AdaptationResult.read(path)
+
+
+def summary_row(result: AdaptationResult) -> dict:
+    """The summary columns of one result; variant, map seed, damage and seed come from the result itself."""
+    return {
+        "variant": result.variant,
+        "map_seed": result.map_seed,
+        "damage": result.damage,
+        "seed": result.seed,
+        "iterations": result.iterations,
+        "stopped_by": result.stopped_by,
+        "best_performance": result.best_performance,
+        "forward_distance": result.forward_distance,
+        "max_forward": result.max_forward,
+        "lateral_variance": result.lateral_variance,
+        # Whether the answer's gait stayed on its feet (false only when every trial fell).
+        "valid": result.best_valid,
+    }
+
+
+def summary_table(paths: Iterable[str | Path]) -> pd.DataFrame:
+    """The summary table of the adaptation results in ``paths`` (:func:`summary_frame`)."""
+    return summary_frame(summary_row(read_result(path)) for path in paths)
+
+
+def summary_frame(rows: Iterable[dict]) -> pd.DataFrame:
+    """Summary rows as a table, sorted by variant, map seed, damage and seed.
+
+    The sort makes the table's bytes independent of the order the results
+    were listed in.
+    """
+    table = pd.DataFrame(list(rows), columns=list(SUMMARY_COLUMNS))
+    return table.sort_values(["variant", *PAIRING], kind="stable").reset_index(drop=True)
+
+
+def _ratio(original: np.ndarray, modified: np.ndarray) -> float:
+    denominator = float(np.mean(modified))
+    if denominator == 0:
+        return math.nan
+    return float(np.mean(original)) / denominator
+
+
+def replicate_ratios(
+    original: np.ndarray, modified: np.ndarray, replicate: np.ndarray
+) -> dict[int, tuple[float, float, float, int]]:
+    """Per replicate: mean original, mean modified, their ratio and the number of pairs."""
+    out = {}
+    replicate = np.asarray(replicate)
+    for label in np.unique(replicate):
+        rows = replicate == label
+        out[int(label)] = (
+            float(np.mean(original[rows])),
+            float(np.mean(modified[rows])),
+            _ratio(original[rows], modified[rows]),
+            int(rows.sum()),
+        )
+    return out
+
+
+def _mannwhitney(original: np.ndarray, modified: np.ndarray) -> float:
+    if len(original) == 0 or len(modified) == 0:
+        return math.nan
+    if np.all(original == original[0]) and np.all(modified == original[0]):
+        return 1.0
+    return float(scipy_stats.mannwhitneyu(original, modified, alternative="two-sided").pvalue)
+
+
+def _wilcoxon(original: np.ndarray, modified: np.ndarray) -> float:
+    difference = original - modified
+    if len(difference) == 0:
+        return math.nan
+    if np.all(difference == 0):
+        return 1.0  # no pair differs: no evidence of any effect
+    return float(scipy_stats.wilcoxon(original, modified, alternative="two-sided").pvalue)
+
+
+def paired(summary: pd.DataFrame, metric: str) -> pd.DataFrame:
+    """Original and modified ``metric`` side by side, one row per (map seed, damage, seed) with both."""
+    for variant in ("original", "modified"):
+        if variant not in summary["variant"].unique():
+            raise ValueError(f"the summary has no rows of the {variant!r} variant")
+    wide = summary.pivot_table(index=list(PAIRING), columns="variant", values=metric)
+    return wide[["original", "modified"]].dropna().reset_index()
+
+
+def statistics_table(summary: pd.DataFrame, seed: int = 0, resamples: int = 10_000) -> pd.DataFrame:
+    """Original against modified, per damage and over all damages, for each metric.
+
+    Observations are paired on (map seed, damage, seed); a pair with either
+    side missing is left out of every column, so both variants are compared
+    on the same robots and the same MAP-Elites runs. The interval
+    (``ratio_ci_low``, ``ratio_ci_high``) is conditional on the study's
+    maps: it says how well the experiments pin down these maps' ratio, not
+    what another map seed would give (:mod:`ite.study.claims` has the map-level
+    one).
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        :func:`summary_table`'s output with both variants.
+    seed : int
+        Seed of the bootstrap's Generator.
+    resamples : int
+        Bootstrap resamples.
+    """
+    rng = np.random.default_rng(seed)
+    pairs = {metric: paired(summary, metric) for metric in METRICS}
+    damages = sorted(summary["damage"].unique())
+    rows = []
+    for damage in [*damages, ALL]:
+        for metric in METRICS:
+            pair = pairs[metric]
+            if damage != ALL:
+                pair = pair[pair["damage"] == damage]
+            original = pair["original"].to_numpy(float)
+            modified = pair["modified"].to_numpy(float)
+            strata = pair["map_seed"].astype(str) + "/" + pair["damage"]
+            low, high = within_map_interval(original, modified, strata.to_numpy(), rng, resamples)
+            rows.append(
+                {
+                    "damage": damage,
+                    "metric": metric,
+                    "mean_original": float(np.mean(original)) if len(original) else math.nan,
+                    "std_original": float(np.std(original, ddof=1)) if len(original) > 1 else math.nan,
+                    "mean_modified": float(np.mean(modified)) if len(modified) else math.nan,
+                    "std_modified": float(np.std(modified, ddof=1)) if len(modified) > 1 else math.nan,
+                    "ratio": _ratio(original, modified),
+                    "ratio_ci_low": low,
+                    "ratio_ci_high": high,
+                    "p_mannwhitney": _mannwhitney(original, modified),
+                    "p_wilcoxon": _wilcoxon(original, modified),
+                }
+            )
+    return pd.DataFrame(rows, columns=list(STATISTICS_COLUMNS))
+
+
+#: The paper's claims, quoted, with the metric each one is about and the rule of :func:`agrees`.
+CLAIMS: tuple[dict[str, str], ...] = (
+    {
+        "claim": "lateral-variance",
+        "metric": "lateral_variance",
+        "quote": (
+            "if we compare the mean variance (for all cases) before and after the modification, "
+            "we will notice that the algorithm was improved by four times"
+        ),
+        "rule": (
+            "agrees when the 95 % interval of the ratio original / modified lies above 1 (lower "
+            "lateral variance with the modification) and reaches the band 3 to 5 (about four times)"
+        ),
+    },
+    {
+        "claim": "iterations",
+        "metric": "iterations",
+        "quote": (
+            "the number of iterations was not significantly affected by the modification "
+            "despite additional restrictions"
+        ),
+        "rule": (
+            "agrees when the 95 % interval of the ratio original / modified contains 1; this is "
+            "the absence of a detected effect, the paper's own criterion, not a test of "
+            "equivalence (the equivalence line says whether the interval also lies within "
+            "0.8 to 1.25)"
+        ),
+    },
+    {
+        "claim": "max-forward",
+        "metric": "max_forward",
+        "quote": (
+            "we can say that the adaptation algorithm after adding the modification gave better "
+            "results than the previous one"
+        ),
+        "rule": (
+            "about the maximum distance travelled forward (the paper's Figure 6); agrees when the "
+            "95 % interval of the ratio original / modified lies below 1 (farther with the "
+            "modification)"
+        ),
+    },
+)
+
+#: Ratios within this band count as equivalent (a common +-20 % margin).
+EQUIVALENCE_BAND = (0.8, 1.25)
+#: "About four times": the band the lateral-variance ratio's interval must reach.
+FOUR_TIMES_BAND = (3.0, 5.0)
+
+
+def smallest_wilcoxon_p(n_pairs: int) -> float:
+    """Smallest two-sided p-value the exact signed-rank test can give with ``n_pairs`` pairs.
+
+    Reached when every pair differs in the same direction: 2 / 2^n.
+    """
+    return min(1.0, 2.0 / 2.0**n_pairs) if n_pairs > 0 else 1.0
+
+
+def agrees(metric: str, ci_low: float, ci_high: float) -> bool:
+    """Whether the 95 % interval of the ratio original / modified agrees with the paper's claim on ``metric``.
+
+    - ``lateral_variance``: the interval lies above 1 and reaches the band 3-5;
+    - ``iterations``: the interval contains 1;
+    - ``max_forward``: the interval lies below 1 (higher with the modification).
+
+    An interval with a NaN end agrees with nothing.
+    """
+    if not (np.isfinite(ci_low) and np.isfinite(ci_high)):
+        return False
+    if metric == "lateral_variance":
+        low, high = FOUR_TIMES_BAND
+        return bool(ci_low > 1.0 and ci_high >= low and ci_low <= high)
+    if metric == "iterations":
+        return bool(ci_low <= 1.0 <= ci_high)
+    if metric == "max_forward":
+        return bool(ci_high < 1.0)
+    raise ValueError(f"no claim about {metric!r}")
+
+
+def judge(metric: str, row: pd.Series) -> bool:
+    """Whether a statistics row (damage ``all``) agrees with the claim on ``metric`` (:func:`agrees`)."""
+    return agrees(metric, row["ratio_ci_low"], row["ratio_ci_high"])

@@ -1,0 +1,284 @@
+"""The study a config describes: its scenarios, map replicates, distinct maps and result paths.
+
+Base and scenarios
+------------------
+A config without ``scenarios`` is one study, the base, with its results in
+``results/``. With ``scenarios``, the study is the scenarios: each maps a
+name (:data:`NAME`) to a partial config over :data:`SCENARIO_KEYS`, layered
+on the base by :func:`layer` (a section's keys replace the base's one by
+one; ``damages``, ``seeds`` and ``map_seeds`` replace the base's value), and
+is a complete study of its own in ``results/scenarios/{name}/``. A scenario
+may have no overrides at all.
+
+Replicates
+----------
+``map_seeds`` = R builds R independent maps per variant, with map seeds
+``map_seed .. map_seed + R - 1``. Every experiment of replicate r adapts
+with replicate r's maps; experiments are paired across the variants by
+(map seed, damage, seed). The first replicate's experiments keep the
+historical paths (``{root}/adaptation/{variant}/{damage}/seed{S}.json``);
+replicate r's others lie under ``{root}/adaptation/map-seed{r}/``.
+
+Maps
+----
+A map depends on its variant, the eq 7 weights and the length unit (the
+modified variant only: the original fitness ignores the weights and only
+scales with the unit, so its maps are stored in metres and read in any
+unit), the ``simulation`` and ``map_elites`` sections (not
+``checkpoint_every``) and its map seed:
+:class:`ite.qd.identity.MapIdentity`. Each distinct map is built once and
+shared by every study that needs it, in ``results/maps/{name}/``:
+:meth:`~ite.qd.identity.MapIdentity.name` names the base's first-replicate maps by their variant
+alone (``results/maps/original``, as ever) and every other map
+``{variant}-seed{S}-{h}``, with ``h`` the first 16 hex digits of the
+SHA-256 of its identity. Distinct maps sharing a name would need a 64-bit
+hash collision, and no name ends in ``.checkpoint`` (the build's
+checkpoint directory) or lies inside another map's directory.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any
+
+from ite.qd.identity import MapIdentity
+from ite.settings import ConfigError, Settings
+from ite.sim.robot import DamageError, parse_damage
+
+#: Top-level keys a scenario may set.
+SCENARIO_KEYS: tuple[str, ...] = (
+    "simulation",
+    "reality_gap",
+    "fitness",
+    "map_elites",
+    "adaptation",
+    "damages",
+    "seeds",
+    "map_seeds",
+)
+#: Keys whose value is a section of settings, layered key by key.
+SECTIONS: tuple[str, ...] = ("simulation", "reality_gap", "fitness", "map_elites", "adaptation")
+#: What a scenario's name must look like: it becomes a directory name.
+NAME = re.compile(r"^[a-z0-9][a-z0-9.-]*$")
+RESULTS = "results"
+VARIANTS: tuple[str, ...] = ("original", "modified")
+
+
+def layer(base: Mapping[str, Any], overrides: Mapping[str, Any] | None) -> dict[str, Any]:
+    """The base config with a scenario's overrides on top (neither is changed).
+
+    A section (:data:`SECTIONS`) is merged key by key, so a scenario that
+    sets ``adaptation.length_scale`` keeps the base's other ``adaptation``
+    keys; any other key replaces the base's value. The result has no
+    ``scenarios`` of its own.
+    """
+    merged = copy.deepcopy(dict(base))
+    merged.pop("scenarios", None)
+    for key, value in (overrides or {}).items():
+        if key in SECTIONS:
+            merged[key] = {**merged.get(key, {}), **copy.deepcopy(value)}
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def check_scenarios(scenarios: Any) -> dict[str, dict[str, Any]]:
+    """The scenarios of a config as name -> overrides, or an error naming the first bad one.
+
+    Checks the names (:data:`NAME`) and the keys (:data:`SCENARIO_KEYS`);
+    a scenario of no overrides may be written ``name: {}`` or ``name:``.
+
+    Raises
+    ------
+    ConfigError
+        A name that does not match, a scenario that is not a mapping, a key
+        no scenario may set (``variants`` among them), naming the scenario.
+    """
+    if scenarios is None:
+        return {}
+    if not isinstance(scenarios, Mapping):
+        raise ConfigError(f"scenarios must map scenario names to partial configs, got {scenarios!r}")
+    checked = {}
+    for name, overrides in scenarios.items():
+        if not isinstance(name, str) or not NAME.match(name):
+            raise ConfigError(
+                f"scenario name {name!r} must match {NAME.pattern} (lower-case letters, digits, "
+                "'.' and '-', starting with a letter or digit)"
+            )
+        overrides = {} if overrides is None else overrides
+        if not isinstance(overrides, Mapping):
+            raise ConfigError(f"scenario {name!r} must be a mapping of config keys, got {overrides!r}")
+        for key in overrides:
+            if key == "variants":
+                raise ConfigError(
+                    f"scenario {name!r} changes variants: every scenario compares both variants "
+                    "(original and modified); remove the key"
+                )
+            if key not in SCENARIO_KEYS:
+                raise ConfigError(
+                    f"scenario {name!r} sets {key!r}, which a scenario cannot set; it may set "
+                    f"{', '.join(SCENARIO_KEYS)}"
+                )
+        for section in SECTIONS:
+            if section in overrides and not isinstance(overrides[section], Mapping):
+                raise ConfigError(f"scenario {name!r}: {section} must be a mapping of keys to values")
+        checked[name] = dict(overrides)
+    return checked
+
+
+@dataclass(frozen=True)
+class MapSpec:
+    """One distinct map: its name, its identity (what builds it), and the studies that use it."""
+
+    name: str
+    identity: MapIdentity
+    studies: tuple[str, ...] = ()
+
+    @property
+    def variant(self) -> str:
+        return self.identity.variant
+
+    @property
+    def seed(self) -> int:
+        return self.identity.seed
+
+    @property
+    def sections(self) -> dict[str, Any]:
+        """The config sections its build job receives."""
+        return self.identity.sections()
+
+    @property
+    def directory(self) -> str:
+        return f"{RESULTS}/maps/{self.name}"
+
+    @property
+    def path(self) -> str:
+        return f"{self.directory}/map.csv"
+
+
+@dataclass(frozen=True)
+class Study:
+    """One complete study: the base, or a scenario layered on it.
+
+    Attributes
+    ----------
+    name : str
+        The scenario's name; ``""`` for the base.
+    root : str
+        Where its results go: ``results`` or ``results/scenarios/{name}``.
+    config : dict
+        The layered config.
+    settings : Settings
+        Its package settings.
+    map_seeds : tuple of int
+        The map seeds of its replicates, the first first.
+    maps : dict
+        ``(variant, map seed) -> map name``.
+    """
+
+    name: str
+    root: str
+    config: dict[str, Any]
+    settings: Settings
+    map_seeds: tuple[int, ...]
+    maps: dict[tuple[str, int], str] = field(default_factory=dict)
+
+    @property
+    def label(self) -> str:
+        """How a person names it: the scenario's name, or ``base``."""
+        return self.name or "base"
+
+    @property
+    def damages(self) -> list[str]:
+        return list(self.config["damages"])
+
+    @property
+    def seeds(self) -> list[int]:
+        return list(range(self.config["seeds"]))
+
+    def sections(self, *names: str) -> dict[str, Any]:
+        """The config sections a job reads, as its params (so that a change reruns it)."""
+        return {name: asdict(getattr(self.settings, name)) for name in names}
+
+    def replicate(self, map_seed: int) -> str:
+        """The path part of replicate ``map_seed``: empty for the first, ``map-seed{r}/`` for others."""
+        return "" if map_seed == self.map_seeds[0] else f"map-seed{map_seed}/"
+
+    def adaptation_dir(self, variant: str, map_seed: int) -> str:
+        return f"{self.root}/adaptation/{self.replicate(map_seed)}{variant}"
+
+    def baseline_dir(self, method: str, variant: str, map_seed: int) -> str:
+        return f"{self.root}/baselines/{self.replicate(map_seed)}{method}/{variant}"
+
+    def result_files(self, directory: str) -> list[str]:
+        """The experiment files of one job's directory: ``{damage}/seed{S}.json`` for each damage and seed."""
+        return [f"{directory}/{damage}/seed{seed}.json" for damage in self.damages for seed in self.seeds]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Every study of a config and the distinct maps they need."""
+
+    studies: tuple[Study, ...]
+    maps: dict[str, MapSpec]
+    scenarios: bool
+
+    def study(self, root: str) -> Study:
+        for study in self.studies:
+            if study.root == root:
+                return study
+        raise KeyError(f"no study has its results in {root}")
+
+
+def _study_settings(config: Mapping[str, Any], label: str | None) -> Settings:
+    """The settings of one study's layered config; errors name the scenario (``label``) if any."""
+    prefix = f"{label}: " if label else ""
+    try:
+        settings = Settings.from_mapping(dict(config), strict=True)
+        for damage in config["damages"]:
+            parse_damage(damage)
+    except (ConfigError, DamageError) as error:
+        raise ConfigError(f"{prefix}{error}") from None
+    for key in ("seeds", "map_seeds"):
+        value = config[key]
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ConfigError(f"{prefix}{key} must be an integer >= 1, got {value!r}")
+    return settings
+
+
+def plan(config: Mapping[str, Any]) -> Plan:
+    """The studies of a (schema-checked, defaults filled) config and their distinct maps.
+
+    Raises
+    ------
+    ConfigError
+        A bad scenario or a value the settings refuse, naming the scenario.
+    """
+    scenarios = check_scenarios(config.get("scenarios"))
+    base = layer(config, None)
+    base_settings = _study_settings(base, None)
+    first = int(config["map_seed"])
+    plain = {v: MapIdentity.of(base_settings, v, first) for v in VARIANTS}
+    if scenarios:
+        layered = [(name, f"{RESULTS}/scenarios/{name}", layer(config, o)) for name, o in scenarios.items()]
+    else:
+        layered = [("", RESULTS, base)]
+    studies, maps = [], {}
+    users: dict[str, list[str]] = {}
+    for name, root, study_config in layered:
+        settings = base_settings if not name else _study_settings(study_config, f"scenario {name!r}")
+        seeds = tuple(range(first, first + study_config["map_seeds"]))
+        names = {}
+        for variant in config["variants"]:
+            for seed in seeds:
+                identity = MapIdentity.of(settings, variant, seed)
+                key = identity.name(plain=identity == plain[variant])
+                maps.setdefault(key, MapSpec(key, identity))
+                users.setdefault(key, []).append(name or "base")
+                names[(variant, seed)] = key
+        studies.append(Study(name, root, study_config, settings, seeds, names))
+    maps = {key: replace(spec, studies=tuple(users[key])) for key, spec in maps.items()}
+    return Plan(tuple(studies), maps, bool(scenarios))

@@ -1,0 +1,168 @@
+"""Shipped maps: restored only when whole, of the identity asked for; rebuilt, the same bytes."""
+
+import gzip
+import json
+import shutil
+
+import pytest
+from conftest import ROOT, SMOKE, snakemake
+
+from ite.qd import shipped
+from ite.qd.identity import MapIdentity
+from ite.qd.map_build import build_map
+from ite.qd.maps import MAP_FILE, MapError, load_map
+from ite.settings import Settings
+
+FOLDER = ROOT / "tests" / "data" / "shipped-maps"
+TINY = ROOT / "tests" / "data" / "robustness-tiny.yaml"
+
+
+@pytest.fixture
+def folder(tmp_path):
+    copy = tmp_path / "shipped"
+    shutil.copytree(FOLDER, copy)
+    return copy
+
+
+def only_entry(folder):
+    (entry,) = shipped.read_manifest(folder).values()
+    return entry
+
+
+def test_a_small_shipped_map_rebuilds_byte_for_byte(tmp_path):
+    entry = only_entry(FOLDER)
+    identity = entry.identity
+    settings = Settings(
+        simulation=identity.simulation, fitness=identity.fitness_settings(), map_elites=identity.map_elites
+    )
+    out = tmp_path / "rebuilt"
+    build_map(identity.variant, identity.map_elites.evaluations, identity.seed, out, settings, progress=False)
+    shipped_bytes = gzip.decompress((FOLDER / entry.map_archive).read_bytes())
+    assert (out / MAP_FILE).read_bytes() == shipped_bytes
+    assert load_map(out).attrs["checksum"] == entry.map_sha256
+
+
+def test_restore_writes_the_map_and_its_log(folder, tmp_path):
+    entry = only_entry(folder)
+    path = shipped.restore(folder, entry, tmp_path / "maps" / "m")
+    assert load_map(path).attrs["checksum"] == entry.map_sha256
+    assert (path.parent / "log.csv").read_text().startswith("batch,evaluations,")
+
+
+def test_a_damaged_archive_is_refused_and_nothing_written(folder, tmp_path):
+    entry = only_entry(folder)
+    archive = folder / entry.map_archive
+    data = bytearray(archive.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    archive.write_bytes(bytes(data))
+    target = tmp_path / "restored"
+    with pytest.raises(shipped.ShippedMapError, match=r"archive .* is damaged: its SHA-256 does not match"):
+        shipped.restore(folder, entry, target)
+    assert not target.exists()
+
+
+def test_a_map_file_of_another_identity_is_refused(folder, tmp_path):
+    # The manifest says seed 7 (its name and checksums consistent), the file inside is the seed-1 map.
+    entry = only_entry(folder)
+    other = MapIdentity.from_dict({**entry.identity.as_dict(), "seed": 7})
+    for suffix in (shipped.MAP_SUFFIX, shipped.LOG_SUFFIX):
+        shutil.copy(folder / (entry.name + suffix), folder / (other.name() + suffix))
+    forged = shipped.ShippedMap(
+        other, entry.map_sha256, entry.archive_sha256, entry.log_sha256, entry.summary
+    )
+    shipped.write_manifest(folder, {forged.name: forged})
+    with pytest.raises(shipped.ShippedMapError, match=r"was built as original-seed1-.*not as the manifest's"):
+        shipped.restore(folder, forged, tmp_path / "restored")
+    assert not (tmp_path / "restored").exists()
+
+
+def test_a_manifest_entry_named_for_another_identity_is_refused(folder):
+    manifest = json.loads((folder / shipped.MANIFEST).read_text())
+    manifest["maps"][0]["identity"]["seed"] = 3
+    (folder / shipped.MANIFEST).write_text(json.dumps(manifest))
+    with pytest.raises(shipped.ShippedMapError, match="has the identity of 'original-seed3-"):
+        shipped.read_manifest(folder)
+
+
+def test_only_the_whole_identity_finds_a_map():
+    entries = shipped.read_manifest(FOLDER)
+    entry = only_entry(FOLDER)
+    assert shipped.find(entries, entry.identity) == entry
+    identity = entry.identity.as_dict()
+    longer = MapIdentity.from_dict({**identity, "simulation": {**identity["simulation"], "duration": 4.0}})
+    assert shipped.find(entries, longer) is None
+
+
+def test_shipping_a_map_twice_gives_the_same_bytes(tmp_path):
+    entry = only_entry(FOLDER)
+    restored = shipped.restore(FOLDER, entry, tmp_path / "map").parent
+    shipped.ship(restored, tmp_path / "again", entry.summary["built_by"])
+    for name in (entry.map_archive, entry.log_archive, shipped.MANIFEST):
+        assert (tmp_path / "again" / name).read_bytes() == (FOLDER / name).read_bytes(), name
+
+
+def test_a_map_that_is_no_map_cannot_be_shipped(tmp_path):
+    (tmp_path / "m").mkdir()
+    (tmp_path / "m" / MAP_FILE).write_text("cell,d1\n")
+    with pytest.raises(MapError, match="not an ite map file"):
+        shipped.ship(tmp_path / "m", tmp_path / "out")
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_workflow_refuses_a_damaged_shipped_map_before_any_job(folder, tmp_path):
+    entry = only_entry(folder)
+    (folder / entry.log_archive).write_bytes(b"not gzip")
+    config = tmp_path / "restore.yaml"
+    config.write_text(f"shipped_maps: {{restore: true, folder: {folder}}}\n")
+    result = snakemake(tmp_path, "--configfile", str(SMOKE), str(TINY), str(config), "-n", check=False)
+    said = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert "build log" in said and "is damaged" in said and "shipped_maps.restore: false" in said
+    assert not (tmp_path / "results").exists()
+
+
+def test_the_workflow_restores_instead_of_building_only_when_asked(tmp_path):
+    on = snakemake(tmp_path, "--configfile", str(SMOKE), str(TINY), "-n", check=False)
+    assert on.returncode == 0, on.stderr[-3000:]
+    name = only_entry(FOLDER).name
+    assert f"results/maps/{name}/map.csv" in on.stdout and on.stdout.count("rule restore_map:") == 1
+    assert on.stdout.count("rule build_map:") == 5
+    off = tmp_path / "off.yaml"
+    off.write_text("shipped_maps: {restore: false}\n")
+    built = snakemake(tmp_path, "--configfile", str(SMOKE), str(TINY), str(off), "-n", check=False)
+    assert built.stdout.count("rule build_map:") == 6 and "restore_map" not in built.stdout
+
+
+@pytest.mark.parametrize(
+    ("config", "maps"),
+    [("robustness.yaml", 25), ("robustness-quick.yaml", 15), ("robustness-shared-maps.yaml", 4)],
+)
+def test_the_robustness_configs_plan_each_distinct_map_once(tmp_path, config, maps):
+    # Original maps serve every length unit: 5 original and 20 modified maps at R = 5.
+    path = str(ROOT / "config" / config)
+    planned = snakemake(tmp_path, "--configfile", path, "-n", check=False)
+    assert planned.returncode == 0, planned.stdout[-3000:]
+    restored = planned.stdout.count("rule restore_map:")
+    assert planned.stdout.count("rule build_map:") + restored == maps
+    if config == "robustness.yaml":  # every map the project ships belongs to the whole study
+        assert restored == len(shipped.read_manifest(ROOT / "maps"))
+    off = tmp_path / "off.yaml"
+    off.write_text("shipped_maps: {restore: false}\n")
+    built = snakemake(tmp_path, "--configfile", path, str(off), "-n", check=False)
+    assert built.stdout.count("rule build_map:") == maps and "restore_map" not in built.stdout
+
+
+def test_a_map_built_with_another_mujoco_is_refused(folder, tmp_path):
+    entry = only_entry(folder)
+    other = shipped.ShippedMap(
+        entry.identity,
+        entry.map_sha256,
+        entry.archive_sha256,
+        entry.log_sha256,
+        {**entry.summary, "mujoco": "4.1.0"},
+    )
+    with pytest.raises(
+        shipped.ShippedMapError, match=r"built with MuJoCo 4\.1\.0, and this is MuJoCo 4\.0\.1"
+    ):
+        shipped.restore(folder, other, tmp_path / "restored")
+    assert not (tmp_path / "restored").exists()

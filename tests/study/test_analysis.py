@@ -1,0 +1,178 @@
+"""Summary, statistics and verdict on constructed adaptation results."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from helpers import result_document
+
+from ite.study import analysis, claims, verdict
+
+
+def write_results(tmp_path, values, map_seed=0):
+    """values[(variant, damage, seed)] = (iterations, max_forward, lateral_variance); returns the paths."""
+    paths = []
+    for (variant, damage, seed), (iterations, max_forward, lateral) in values.items():
+        path = tmp_path / f"{variant}-{map_seed}-{damage}-{seed}.json"
+        path.write_text(
+            json.dumps(
+                result_document(
+                    fitness={"name": variant},
+                    map_seed=map_seed,
+                    damage=damage,
+                    seed=seed,
+                    iterations=iterations,
+                    stopped_by="ratio",
+                    best_performance=max_forward,
+                    forward_distance=max_forward * 0.9,
+                    max_forward=max_forward,
+                    lateral_variance=lateral,
+                    best_valid=True,
+                )
+            )
+        )
+        paths.append(path)
+    return paths
+
+
+@pytest.fixture
+def four_times(tmp_path):
+    rng = np.random.default_rng(0)
+    values = {}
+    for damage in ("leg-1", "leg-2"):
+        for seed in range(10):
+            lateral = rng.uniform(0.01, 0.02)
+            iterations = int(rng.integers(3, 10))
+            values[("original", damage, seed)] = (iterations, 0.4 + 0.01 * seed, 4 * lateral)
+            values[("modified", damage, seed)] = (iterations, 0.5 + 0.01 * seed, lateral)
+    return analysis.summary_table(write_results(tmp_path, values))
+
+
+def test_summary_has_one_sorted_row_per_result(four_times):
+    assert list(four_times.columns) == list(analysis.SUMMARY_COLUMNS)
+    assert len(four_times) == 40
+    assert four_times.iloc[0][["variant", "map_seed", "damage", "seed"]].tolist() == [
+        "modified",
+        0,
+        "leg-1",
+        0,
+    ]
+
+
+def page(summary, resamples=500, **options):
+    """The verdict page of a summary, as the workflow's statistics job writes it."""
+    table = analysis.statistics_table(summary, resamples=resamples)
+    return verdict.verdict_markdown(table, summary, claims.assess(summary, table), **options)
+
+
+def test_statistics_by_hand(four_times):
+    table = analysis.statistics_table(four_times, resamples=2000)
+    assert list(table.columns) == list(analysis.STATISTICS_COLUMNS)
+    assert len(table) == 3 * 4  # (2 damages + all) x 4 metrics
+    lateral = table[(table.damage == "all") & (table.metric == "lateral_variance")].iloc[0]
+    assert lateral.ratio == pytest.approx(4.0)
+    assert lateral.ratio_ci_low == pytest.approx(4.0) and lateral.ratio_ci_high == pytest.approx(4.0)
+    assert lateral.p_wilcoxon < 1e-4
+    iterations = table[(table.damage == "leg-1") & (table.metric == "iterations")].iloc[0]
+    assert iterations.p_wilcoxon == 1.0 and iterations.ratio == 1.0
+    forward = table[(table.damage == "leg-2") & (table.metric == "max_forward")].iloc[0]
+    assert forward.mean_original == pytest.approx(0.445)
+    assert forward.std_modified == pytest.approx(np.std(0.5 + 0.01 * np.arange(10), ddof=1))
+
+
+def test_statistics_are_seeded(four_times):
+    a = analysis.statistics_table(four_times, seed=1, resamples=500)
+    b = analysis.statistics_table(four_times, seed=1, resamples=500)
+    pd.testing.assert_frame_equal(a, b)
+
+
+def test_verdict_agrees_when_the_data_say_so(four_times):
+    text = page(four_times, 2000)
+    # One map per variant: judged on the interval conditional on it, and said so.
+    assert text.count("**Agrees, conditional on one map per variant.**") == 3
+    assert "no map-level interval exists" in text
+    assert "improved by four times" in text and "not significantly affected" in text
+
+
+def test_verdict_disagrees_when_the_data_say_so(tmp_path):
+    values = {}
+    for seed in range(10):
+        values[("original", "leg-3", seed)] = (5, 0.5 + 0.01 * seed, 0.010 + 0.001 * seed)
+        values[("modified", "leg-3", seed)] = (20 + seed, 0.3, 0.011 + 0.001 * seed)
+    summary = analysis.summary_table(write_results(tmp_path, values))
+    assert page(summary).count("**Does not agree, conditional on one map per variant.**") == 3
+
+
+def test_a_result_missing_keys_is_named(tmp_path):
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(result_document(drop=("fitness", "map_seed"))))
+    with pytest.raises(ValueError, match=r"r\.json is not an adaptation result: it lacks fitness, map_seed$"):
+        analysis.summary_table([path])
+    path.write_text("{not json")
+    with pytest.raises(ValueError, match=r"r\.json is not an adaptation result: it is not JSON"):
+        analysis.summary_table([path])
+
+
+def test_smallest_wilcoxon_p_by_hand():
+    assert analysis.smallest_wilcoxon_p(4) == 0.125
+    assert analysis.smallest_wilcoxon_p(6) == pytest.approx(0.03125)
+
+
+def test_verdict_warns_when_too_few_pairs_to_decide(tmp_path):
+    values = {}
+    for seed in range(2):
+        for damage in ("leg-1", "leg-3"):
+            values[("original", damage, seed)] = (5, 0.5, 0.04)
+            values[("modified", damage, seed)] = (5, 0.6, 0.01)
+    summary = analysis.summary_table(write_results(tmp_path, values))
+    text = page(summary, 200, map_evaluations=2500)
+    assert "Too few pairs to decide" in text and "2,500 evaluations" in text
+
+
+def test_verdict_has_no_warning_with_enough_pairs(four_times):
+    text = page(four_times, 200)
+    assert "Too few pairs" not in text
+    assert text.count("- direction: ") == 3 and "not testable with one map per variant" in text
+
+
+# --- replicates: pairing and the rule ------------------------------------------------------------
+
+
+def test_pairs_are_matched_by_map_seed_damage_and_seed(tmp_path):
+    # The same (damage, seed) under two map seeds are two experiments; a pair
+    # missing in one map seed drops that pair only.
+    values0 = {("original", "leg-1", 0): (5, 0.5, 0.02), ("modified", "leg-1", 0): (5, 0.5, 0.01)}
+    values1 = {("original", "leg-1", 0): (9, 0.7, 0.08), ("modified", "leg-1", 0): (9, 0.6, 0.02)}
+    values1[("original", "leg-1", 1)] = (4, 0.4, 0.05)  # its modified twin is missing
+    paths = write_results(tmp_path, values0, map_seed=0) + write_results(tmp_path, values1, map_seed=1)
+    summary = analysis.summary_table(paths)
+    assert summary["map_seed"].tolist() == [0, 1, 0, 1, 1]
+    pairs = analysis.paired(summary, "lateral_variance")
+    assert pairs[["map_seed", "damage", "seed"]].values.tolist() == [[0, "leg-1", 0], [1, "leg-1", 0]]
+    assert pairs["original"].tolist() == [0.02, 0.08] and pairs["modified"].tolist() == [0.01, 0.02]
+    table = analysis.statistics_table(summary, resamples=500)
+    lateral = table[(table.damage == "all") & (table.metric == "lateral_variance")].iloc[0]
+    assert lateral.ratio == pytest.approx((0.02 + 0.08) / (0.01 + 0.02))
+
+
+@pytest.mark.parametrize(
+    ("metric", "low", "high", "expected"),
+    [
+        ("lateral_variance", 1.5, 3.6, True),  # above 1, reaches 3
+        ("lateral_variance", 1.5, 2.9, False),  # stops short of the band
+        ("lateral_variance", 0.9, 4.0, False),  # not above 1
+        ("lateral_variance", 5.5, 8.0, False),  # beyond the band
+        ("lateral_variance", 4.9, 8.0, True),
+        ("iterations", 0.8, 1.1, True),
+        ("iterations", 0.75, 0.92, False),
+        ("max_forward", 0.8, 0.99, True),
+        ("max_forward", 0.9, 1.0, False),
+        ("max_forward", 1.11, 1.15, False),
+        ("max_forward", np.nan, 0.9, False),
+    ],
+)
+def test_one_rule_for_both_verdicts(metric, low, high, expected):
+    assert analysis.agrees(metric, low, high) is expected
+    row = pd.Series({"ratio_ci_low": low, "ratio_ci_high": high, "ratio": 1.0})
+    assert analysis.judge(metric, row) is expected

@@ -1,0 +1,172 @@
+"""A tiny robustness study end to end: scenarios, map replicates, shared maps, the claims and S3/S4."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import ROOT, SMOKE, snakemake
+
+from ite.study import analysis, robustness
+
+TINY = ROOT / "tests" / "data" / "robustness-tiny.yaml"
+SCENARIOS = ["base", "unit-cm", "rho-0.4"]
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    """tests/data/robustness-tiny.yaml on the smoke config, run once; returns its results/ folder."""
+    work = tmp_path_factory.mktemp("robustness")
+    result = snakemake(work, "--configfile", str(SMOKE), str(TINY), "--cores", "2", check=False)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return work / "results"
+
+
+def test_each_scenario_is_a_complete_study(tiny):
+    for name in SCENARIOS:
+        root = tiny / "scenarios" / name
+        for table in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md"):
+            assert (root / table).stat().st_size > 0, (name, table)
+        for figure in ("fig5_iterations", "fig6_distance", "fig7_variance"):
+            assert (root / "figures" / f"{figure}.png").exists()
+    assert not (tiny / "summary.csv").exists()  # with scenarios, the base is not a study of its own
+
+
+def test_replicates_are_paired_and_kept_apart(tiny):
+    summary = pd.read_csv(tiny / "scenarios" / "rho-0.4" / "summary.csv")
+    assert list(summary.columns) == list(analysis.SUMMARY_COLUMNS)
+    assert len(summary) == 2 * 2 * 1 * 3  # variants x map seeds x damages x seeds
+    assert sorted(set(summary.map_seed)) == [0, 1]
+    assert len(analysis.paired(summary, "iterations")) == 2 * 3
+    baselines = pd.read_csv(tiny / "scenarios" / "rho-0.4" / "baselines.csv")
+    assert set(baselines.method) == {"map-best"} and sorted(set(baselines.map_seed)) == [0, 1]
+
+
+def test_scenarios_layer_on_the_base_without_defaults(tiny):
+    # The base (smoke + tiny) sets max_trials 5 and kappa 0.07; rho-0.4 sets only the length scale.
+    path = tiny / "scenarios" / "rho-0.4" / "adaptation" / "map-seed1" / "modified" / "leg-1" / "seed2.json"
+    document = json.loads(path.read_text())
+    assert document["adaptation"]["length_scale"] == 0.4
+    assert (document["adaptation"]["kappa"], document["adaptation"]["max_trials"]) == (0.07, 5)
+    assert document["map_seed"] == 1 and len(document["map_checksum"]) == 64
+    base = json.loads(
+        (tiny / "scenarios" / "base" / "adaptation" / "modified" / "leg-1" / "seed0.json").read_text()
+    )
+    assert base["adaptation"]["length_scale"] == 0.1 and base["map_seed"] == 0
+
+
+def test_maps_are_built_once_and_shared(tiny):
+    maps = pd.read_csv(tiny / "robustness" / "maps.csv")
+    assert list(maps.columns) == list(robustness.MAP_COLUMNS)
+    # Original maps, stored in metres, serve every unit: 2 of them and 4 modified ones.
+    assert len(maps) == 6 and len(list((tiny / "maps").iterdir())) == 6
+    original = maps[maps.variant == "original"]
+    assert set(original.scenarios) == {"base;unit-cm;rho-0.4"} and set(original.length_unit) == {"m"}
+    modified = maps[maps.variant == "modified"]
+    assert set(modified[modified.length_unit == "m"].scenarios) == {"base;rho-0.4"}
+    assert set(modified[modified.length_unit == "cm"].scenarios) == {"unit-cm"}
+    assert (maps.best_max_forward > 0).all() and (maps.coverage > 0).all()
+    # A map of the base's settings and first map seed keeps its plain name.
+    assert {"original", "modified"} <= set(maps["map"])
+
+
+def test_the_shipped_map_is_restored_not_built(tiny):
+    from ite.qd import shipped
+
+    (entry,) = shipped.read_manifest(ROOT / "tests" / "data" / "shipped-maps").values()
+    assert (tiny / "logs" / "restore_map" / f"{entry.name}.log").exists()
+    assert not (tiny / "logs" / "build_map" / f"{entry.name}.log").exists()
+    assert (tiny / "maps" / entry.name / "map.csv").read_bytes() == __import__("gzip").decompress(
+        (ROOT / "tests" / "data" / "shipped-maps" / entry.map_archive).read_bytes()
+    )
+
+
+def checksums(root, variant):
+    """Map seed -> the checksum of the map each experiment of a study's variant adapted with."""
+    found = {}
+    for path in (root / "adaptation").rglob("*.json"):
+        document = json.loads(path.read_text())
+        if document["fitness"]["name"] == variant:
+            found.setdefault(document["map_seed"], set()).add(document["map_checksum"])
+    assert all(len(values) == 1 for values in found.values())
+    return {seed: values.pop() for seed, values in found.items()}
+
+
+def test_each_scenario_adapts_with_its_own_maps(tiny):
+    from ite.qd.maps import load_map
+
+    maps = pd.read_csv(tiny / "robustness" / "maps.csv")
+    for scenario in SCENARIOS:
+        root = tiny / "scenarios" / scenario
+        for variant in ("original", "modified"):
+            for seed, checksum in checksums(root, variant).items():
+                (name,) = maps[
+                    (maps.variant == variant)
+                    & (maps.map_seed == seed)
+                    & maps.scenarios.str.split(";").apply(lambda users, s=scenario: s in users)
+                ]["map"]
+                assert load_map(tiny / "maps" / name).attrs["checksum"] == checksum, (scenario, variant, seed)
+    base, cm = tiny / "scenarios" / "base", tiny / "scenarios" / "unit-cm"
+    assert checksums(base, "modified") != checksums(cm, "modified")
+    assert checksums(base, "original") == checksums(cm, "original")
+    assert checksums(base, "modified") == checksums(tiny / "scenarios" / "rho-0.4", "modified")
+
+
+def test_the_original_map_read_in_centimetres_adapts_as_in_metres(tiny):
+    summary = {s: pd.read_csv(tiny / "scenarios" / s / "summary.csv") for s in ("base", "unit-cm")}
+    base, cm = (
+        summary[s][summary[s].variant == "original"].reset_index(drop=True) for s in ("base", "unit-cm")
+    )
+    same = ["map_seed", "damage", "seed", "iterations", "stopped_by", "max_forward", "lateral_variance"]
+    pd.testing.assert_frame_equal(base[same], cm[same])
+    # The performance is read in the study's unit: 100 times the metres.
+    assert np.allclose(cm.best_performance, 100 * base.best_performance)
+
+
+def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
+    claims = pd.read_csv(tiny / "robustness" / "claims.csv")
+    assert list(claims.columns) == list(robustness.CLAIM_COLUMNS)
+    assert claims[["scenario", "claim"]].values.tolist() == [
+        [s, c["claim"]] for s in SCENARIOS for c in analysis.CLAIMS
+    ]
+    assert (claims.n_maps == 2).all()
+    assert claims.set_index("scenario").loc["rho-0.4", "n_experiments"].tolist() == [6, 6, 6]
+    replicates = pd.read_csv(tiny / "robustness" / "replicates.csv")
+    assert list(replicates.columns) == list(robustness.REPLICATE_COLUMNS) and len(replicates) == 3 * 3 * 2
+    for scenario, part in claims.groupby("scenario"):
+        stats = pd.read_csv(tiny / "scenarios" / scenario / "statistics.csv")
+        summary = pd.read_csv(tiny / "scenarios" / scenario / "summary.csv")
+        overall = stats[stats.damage == "all"].set_index("metric")
+        for row in part.itertuples():
+            assert row.ci_low_within == overall.loc[row.metric, "ratio_ci_low"]
+            assert row.pooled_ratio == overall.loc[row.metric, "ratio"]
+            assert row.agrees == analysis.agrees(row.metric, row.ci_low, row.ci_high)
+            # The map-level ratio by hand: per map seed, the ratio of the variants' means.
+            pair = analysis.paired(summary, row.metric)
+            means = pair.groupby("map_seed")[["original", "modified"]].mean()
+            logs = np.log(means.original / means.modified).to_numpy()
+            assert row.ratio == pytest.approx(np.exp(logs.mean()))
+            half = __import__("scipy").stats.t.ppf(0.975, 1) * logs.std(ddof=1) / np.sqrt(2)
+            if logs.std() > 0:
+                assert row.ci_low == pytest.approx(np.exp(logs.mean() - half))
+                assert row.ci_high == pytest.approx(np.exp(logs.mean() + half))
+            per_map = replicates[(replicates.scenario == scenario) & (replicates.metric == row.metric)]
+            assert per_map.ratio.to_numpy() == pytest.approx((means.original / means.modified).to_numpy())
+    assert (tiny / "robustness" / "damages.csv").stat().st_size > 0
+    verdict = (tiny / "robustness" / "verdict.md").read_text()
+    assert verdict.count("## ") == 3 and "improved by four times" in verdict and "Reproduced in" in verdict
+
+
+def test_figures_s3_and_s4(tiny):
+    for name in ("figS3_map_measures", "figS4_robustness"):
+        png = tiny / "figures" / f"{name}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
+        assert (tiny / "figures" / f"{name}.pdf").read_bytes()[:5] == b"%PDF-"
+
+
+def test_the_new_map_columns_are_in_every_map(tiny):
+    from ite.qd.maps import MEASURE_COLUMNS, load_map
+
+    for directory in (tiny / "maps").iterdir():
+        frame = load_map(directory)
+        assert all(np.isfinite(frame[c]).all() for c in MEASURE_COLUMNS)

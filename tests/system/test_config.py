@@ -1,0 +1,67 @@
+"""The config files, the schema and the settings module agree on every default."""
+
+from dataclasses import asdict
+from pathlib import Path
+
+import yaml
+
+from ite.settings import Settings, load_settings
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def schema_defaults(node):
+    if node.get("type") == "object" and "properties" in node:
+        return {key: schema_defaults(child) for key, child in node["properties"].items()}
+    return node.get("default")
+
+
+def test_schema_defaults_equal_the_settings_defaults():
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    defaults = schema_defaults(schema)
+    for section, values in asdict(Settings()).items():
+        assert defaults[section] == values, section
+
+
+def test_main_config_is_the_papers_and_the_defaults():
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    assert config == schema_defaults(schema)
+    assert load_settings(ROOT / "config" / "config.yaml") == Settings()
+    assert config["map_elites"]["evaluations"] == 300_000 and config["seeds"] == 10
+
+
+def test_every_key_is_explained_in_the_config_readme():
+    readme = (ROOT / "config" / "README.md").read_text()
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    for key, value in config.items():
+        assert f"`{key}`" in readme, key
+        if isinstance(value, dict):
+            for inner in value:
+                assert f"`{inner}`" in readme, f"{key}.{inner}"
+
+
+def test_smaller_configs_load_as_settings():
+    for name in (
+        "quick.yaml",
+        "smoke.yaml",
+        "robustness.yaml",
+        "robustness-quick.yaml",
+        "robustness-shared-maps.yaml",
+        "robustness-units.yaml",
+    ):
+        load_settings(ROOT / "config" / name)
+
+
+def test_the_quick_robustness_config_has_the_full_ones_scenarios():
+    full = yaml.safe_load((ROOT / "config" / "robustness.yaml").read_text())
+    quick = yaml.safe_load((ROOT / "config" / "robustness-quick.yaml").read_text())
+    assert quick["scenarios"] == full["scenarios"]
+    assert full["map_seeds"] == 5 and "map_elites" not in full  # the paper's 300,000 evaluations
+    shared = yaml.safe_load((ROOT / "config" / "robustness-shared-maps.yaml").read_text())
+    for name, overrides in shared["scenarios"].items():
+        assert full["scenarios"][name] == overrides and "fitness" not in overrides, name
+    units = yaml.safe_load((ROOT / "config" / "robustness-units.yaml").read_text())
+    assert sorted(units["scenarios"]) == ["paper", "unit-cm"] and units["map_seeds"] == 5
+    for name, overrides in units["scenarios"].items():
+        assert full["scenarios"][name] == overrides, name
