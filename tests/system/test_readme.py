@@ -21,6 +21,10 @@ def test_ci_runs_exactly_the_readme_test_command():
     tests = readme_commands()[1]
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
     assert tests in ci
+    # Alone in a subshell: under set -e a failed install or ruff inside the && list would
+    # otherwise be ignored, and CI would go on without running the tests.
+    at = ci.index(tests)
+    assert (ci[at - 1], ci[at + 1]) == ("(", ")")
 
 
 def test_the_licence_and_the_citation_name_the_project_and_the_paper():

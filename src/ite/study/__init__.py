@@ -14,7 +14,6 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-
 #: What the former module ``ite.study`` offered, now in ``ite.study.design``.
 _DESIGN = (
     "NAME",
