@@ -176,7 +176,8 @@ def test_load_map_refuses_a_map_that_is_not_the_identity_asked_for(short_map):
     # An original map serves every unit: the unit is no part of its identity.
     in_cm = replace(built, fitness=FitnessSettings(length_unit="cm"))
     maps.load_map(short_map[0], identity=MapIdentity.of(in_cm, "original", 4))
-    with pytest.raises(maps.MapError, match=r"is original-seed4-.*not the map asked for.*seed is 4, not 5"):
+    other_seed = r"was built as original-seed4-.*not as the map asked for.*seed is 4, not 5"
+    with pytest.raises(maps.MapError, match=other_seed):
         maps.load_map(short_map[0], identity=replace(identity, seed=5))
     longer = replace(built, map_elites=replace(built.map_elites, evaluations=600))
     with pytest.raises(maps.MapError, match=r"its map_elites\.evaluations is 300, not 600"):

@@ -439,8 +439,13 @@ def check_compatible(
         )
 
 
-def check_identity(metadata: Mapping[str, Any], identity: MapIdentity, path: str | Path = "map") -> None:
-    """Refuse a map that is not the map ``identity``.
+def check_identity(
+    metadata: Mapping[str, Any],
+    identity: MapIdentity,
+    path: str | Path = "map",
+    asked: str = "the map asked for",
+) -> None:
+    """Refuse a map whose metadata records another identity than ``identity`` (``asked`` says whose).
 
     Raises
     ------
@@ -453,8 +458,8 @@ def check_identity(metadata: Mapping[str, Any], identity: MapIdentity, path: str
         raise MapError(f"map {path}: {error}") from None
     if found == identity:
         return
-    built, asked = found.as_dict(), identity.as_dict()
-    for key, value in asked.items():
+    built, wanted = found.as_dict(), identity.as_dict()
+    for key, value in wanted.items():
         if built[key] != value:
             if isinstance(value, dict):
                 item = next(k for k in sorted({*value, *built[key]}) if built[key].get(k) != value.get(k))
@@ -462,7 +467,7 @@ def check_identity(metadata: Mapping[str, Any], identity: MapIdentity, path: str
             else:
                 built_value = built[key]
             raise MapError(
-                f"map {path} is {found.name()}, not the map asked for ({identity.name()}): "
+                f"map {path} was built as {found.name()}, not as {asked} ({identity.name()}): "
                 f"its {key} is {built_value!r}, not {value!r}"
             )
 

@@ -32,7 +32,7 @@ from typing import Any
 
 from ite.files import write_atomic
 from ite.qd.identity import IdentityError, MapIdentity
-from ite.qd.maps import LOG_FILE, MAP_FILE, MapError, load_map
+from ite.qd.maps import LOG_FILE, MAP_FILE, MapError, check_identity, load_map
 
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = 1
@@ -199,14 +199,9 @@ def verify(folder: str | Path, entry: ShippedMap) -> tuple[bytes, bytes]:
     if frame.attrs["checksum"] != entry.map_sha256:
         raise ShippedMapError(f"shipped map {entry.name}: its map file is not the one the manifest records")
     try:
-        recorded = MapIdentity.from_metadata(frame.attrs)
-    except IdentityError as error:
+        check_identity(frame.attrs, entry.identity, "file", asked="the manifest's identity")
+    except MapError as error:
         raise ShippedMapError(f"shipped map {entry.name}: {error}") from None
-    if recorded != entry.identity:
-        raise ShippedMapError(
-            f"shipped map {entry.name}: its file was built as {recorded.name()}, not as the manifest's "
-            f"identity: it is refused"
-        )
     return map_bytes, log_bytes
 
 
