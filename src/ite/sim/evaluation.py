@@ -37,21 +37,15 @@ class Status(IntEnum):
     FLIPPED = 2
     DIVERGED = 3
 
-    @property
-    def description(self) -> str:
-        """The status as a person reads it (``ite evaluate`` prints it)."""
-        return _DESCRIPTIONS[self]
 
-
-_DESCRIPTIONS = {
+VALID, BODY_CONTACT, FLIPPED, DIVERGED = Status
+#: Status -> how a person reads it (``ite evaluate`` prints it).
+STATUS_NAMES: dict[int, str] = {
     Status.VALID: "valid",
     Status.BODY_CONTACT: "body touched the ground",
     Status.FLIPPED: "flipped over",
     Status.DIVERGED: "simulation diverged",
 }
-VALID, BODY_CONTACT, FLIPPED, DIVERGED = Status
-#: Status code -> its description.
-STATUS_NAMES: dict[int, str] = {status: status.description for status in Status}
 
 
 @dataclass
