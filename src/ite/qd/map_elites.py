@@ -64,6 +64,7 @@ if TYPE_CHECKING:
 
     from ite.sim.simulation import Evaluation
 
+
 class Origin(IntEnum):
     """Where a controller of a batch comes from; :attr:`MapElites.last_origins` holds them as ``int8``."""
 

@@ -105,23 +105,6 @@ def _ratio(original: np.ndarray, modified: np.ndarray) -> float:
     return float(np.mean(original)) / denominator
 
 
-def replicate_ratios(
-    original: np.ndarray, modified: np.ndarray, replicate: np.ndarray
-) -> dict[int, tuple[float, float, float, int]]:
-    """Per replicate: mean original, mean modified, their ratio and the number of pairs."""
-    out = {}
-    replicate = np.asarray(replicate)
-    for label in np.unique(replicate):
-        rows = replicate == label
-        out[int(label)] = (
-            float(np.mean(original[rows])),
-            float(np.mean(modified[rows])),
-            _ratio(original[rows], modified[rows]),
-            int(rows.sum()),
-        )
-    return out
-
-
 def _mannwhitney(original: np.ndarray, modified: np.ndarray) -> float:
     if len(original) == 0 or len(modified) == 0:
         return math.nan

@@ -50,9 +50,7 @@ def damage_lines(assessment: Assessment) -> list[str]:
         lines.append(f"- leaving one damage out, the ratio ranges over {_interval(low, high)}")
     carriers = assessment.carried_by
     if carriers:
-        lines.append(
-            f"- **carried by {', '.join(carriers)}**: without it the estimate turns"
-        )
+        lines.append(f"- **carried by {', '.join(carriers)}**: without it the estimate turns")
     return lines
 
 
