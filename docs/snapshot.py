@@ -30,6 +30,8 @@ SNAPSHOT = ROOT / "docs" / "results"
 REPORT = ROOT / "docs" / "report.md"
 START, END = "<!-- results: start (docs/snapshot.py writes this block) -->", "<!-- results: end -->"
 FIGURES = ("fig5_iterations", "fig6_distance", "fig7_variance")
+#: The base study's figures that exist only where it ran the baselines.
+BASELINE_FIGURES = ("figS2_baselines",)
 #: The robustness study's tables copied as they are (claims.csv is copied too).
 ROBUSTNESS_TABLES = ("replicates.csv", "damages.csv", "maps.csv")
 ROBUSTNESS_FIGURES = ("figS4_robustness", "figS3_map_measures")
@@ -126,7 +128,7 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
         lines.append(f"![{name}]({links}/{name}.png)")
     for name in FIGURES:
         lines.append(f"![{name}]({links}/{name}.png)")
-    for name in ROBUSTNESS_FIGURES:
+    for name in BASELINE_FIGURES + ROBUSTNESS_FIGURES:
         if (snapshot / f"{name}.png").exists():
             lines.append(f"![{name}]({links}/{name}.png)")
     gifs = sorted(snapshot.glob("*.gif"))
@@ -218,6 +220,9 @@ def main() -> None:
         shutil.copy(args.results / name, SNAPSHOT / name)
     for name in FIGURES:
         shutil.copy(args.results / "figures" / f"{name}.png", SNAPSHOT / f"{name}.png")
+    for name in BASELINE_FIGURES:
+        if (args.results / "figures" / f"{name}.png").exists():
+            shutil.copy(args.results / "figures" / f"{name}.png", SNAPSHOT / f"{name}.png")
     for path in (args.results / "figures").glob("fig[34]_paths_*.png"):
         shutil.copy(path, SNAPSHOT / path.name)
     (SNAPSHOT / "scale.txt").write_text(args.scale.strip() + "\n")
