@@ -5,6 +5,7 @@ import json
 import shutil
 
 import pytest
+import yaml
 from conftest import ROOT, SMOKE, snakemake
 
 from ite.qd import shipped
@@ -15,6 +16,8 @@ from ite.settings import Settings
 
 FOLDER = ROOT / "tests" / "data" / "shipped-maps"
 TINY = ROOT / "tests" / "data" / "robustness-tiny.yaml"
+#: The configs behind the committed snapshot's robustness study, in their order.
+SNAPSHOT_CONFIGS = ("robustness-shared-maps.yaml", "robustness-units.yaml", "robustness-snapshot.yaml")
 
 
 @pytest.fixture
@@ -150,6 +153,18 @@ def test_the_robustness_configs_plan_each_distinct_map_once(tmp_path, config, ma
     off.write_text("shipped_maps: {restore: false}\n")
     built = snakemake(tmp_path, "--configfile", path, str(off), "-n", check=False)
     assert built.stdout.count("rule build_map:") == maps and "restore_map" not in built.stdout
+
+
+def test_the_snapshot_config_needs_no_map_beyond_the_shipped_ones(tmp_path):
+    layered = [str(ROOT / "config" / name) for name in SNAPSHOT_CONFIGS]
+    planned = snakemake(tmp_path, "--configfile", *layered, "-n", check=False)
+    assert planned.returncode == 0, planned.stdout[-3000:]
+    assert "rule build_map:" not in planned.stdout
+    snapshot = yaml.safe_load((ROOT / "config" / SNAPSHOT_CONFIGS[-1]).read_text())
+    # The original maps, stored in metres, serve both readings.
+    metres, centimetres = snapshot["map_seeds"], snapshot["scenarios"]["unit-cm"]["map_seeds"]
+    originals = max(metres, centimetres)
+    assert planned.stdout.count("rule restore_map:") == originals + metres + centimetres
 
 
 def test_a_map_built_with_another_mujoco_is_refused(folder, tmp_path):

@@ -49,6 +49,7 @@ def test_smaller_configs_load_as_settings():
         "robustness-quick.yaml",
         "robustness-shared-maps.yaml",
         "robustness-units.yaml",
+        "robustness-snapshot.yaml",
     ):
         load_settings(ROOT / "config" / name)
 

@@ -162,3 +162,14 @@ def test_make_gif_keeps_ten_frames_a_second_at_its_width(tmp_path):
     gif = Image.open(tmp_path / "v.gif")
     assert count == 13 and gif.n_frames == 13 and size == (tmp_path / "v.gif").stat().st_size
     assert gif.size == (snapshot.GIF_WIDTH, round(64 * snapshot.GIF_WIDTH / 96))
+
+
+def test_the_snapshot_config_names_the_maps_behind_the_claims():
+    import yaml
+
+    config = yaml.safe_load((ROOT / "config" / "robustness-snapshot.yaml").read_text())
+    claims = pd.read_csv(ROOT / "docs" / "results" / "claims.csv")
+    maps = claims.groupby("scenario")["n_maps"].unique()
+    for scenario, counts in maps.items():
+        wanted = (config["scenarios"].get(scenario) or {}).get("map_seeds", config["map_seeds"])
+        assert list(counts) == [wanted], scenario
