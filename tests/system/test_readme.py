@@ -34,7 +34,9 @@ def test_the_licence_and_the_citation_name_the_project_and_the_paper():
     assert 'license = { text = "MIT" }' in (ROOT / "pyproject.toml").read_text()
     citation = yaml.safe_load((ROOT / "CITATION.cff").read_text())
     assert citation["cff-version"] == "1.2.0" and citation["license"] == "MIT"
-    paper = citation["preferred-citation"]
+    # The file cites the project itself; the paper is a reference, not a replacement for it.
+    assert citation["type"] == "software" and "preferred-citation" not in citation
+    (paper,) = [ref for ref in citation["references"] if ref["type"] == "article"]
     assert paper["doi"] == "10.4172/2229-371X.13.1.005" and str(paper["date-published"]) == "2022-01-17"
     assert [a["family-names"] for a in paper["authors"]] == ["Albadin", "Albitar", "Jafar"]
     readme = (ROOT / "README.md").read_text()
