@@ -1,6 +1,7 @@
 """Shipped maps: restored only when whole, of the identity asked for; rebuilt, the same bytes."""
 
 import gzip
+import hashlib
 import json
 import shutil
 
@@ -61,6 +62,21 @@ def test_a_damaged_archive_is_refused_and_nothing_written(folder, tmp_path):
     target = tmp_path / "restored"
     with pytest.raises(shipped.ShippedMapError, match=r"archive .* is damaged: its SHA-256 does not match"):
         shipped.restore(folder, entry, target)
+    assert not target.exists()
+
+
+def test_a_damaged_map_inside_a_matching_archive_is_refused_and_named(folder, tmp_path):
+    # The archive's SHA-256 was recomputed after its map file was edited: the file's own checksum catches it.
+    entry = only_entry(folder)
+    text = gzip.decompress((folder / entry.map_archive).read_bytes())
+    edited = gzip.compress(text.rstrip(b"\n") + b"1\n", mtime=0)  # one more digit in the last elite
+    (folder / entry.map_archive).write_bytes(edited)
+    forged = shipped.ShippedMap(
+        entry.identity, entry.map_sha256, hashlib.sha256(edited).hexdigest(), entry.log_sha256, entry.summary
+    )
+    target = tmp_path / "restored"
+    with pytest.raises(shipped.ShippedMapError, match=f"map file of shipped map {entry.name} is damaged"):
+        shipped.restore(folder, forged, target)
     assert not target.exists()
 
 

@@ -316,18 +316,34 @@ def load_map(
         built with other simulation settings, or not the map ``identity``.
     """
     path = map_path(path)
-    version, frame, metadata, digest = read_map_file(path)
+    return map_from_bytes(_read_bytes(path), path, settings, identity)
+
+
+def map_from_bytes(
+    raw: bytes,
+    source: str | Path,
+    settings: Settings | SimulationSettings | None = None,
+    identity: MapIdentity | None = None,
+) -> pd.DataFrame:
+    """The map whose file content is ``raw``, checked as :func:`load_map` checks a file.
+
+    ``source`` names the content in messages: the file's path, or words such
+    as ``"the map file of shipped map NAME"`` for content read from an
+    archive, which then needs no temporary file.
+    """
+    version, frame, metadata, digest = parse_map(raw, str(source))
     if version != FORMAT_VERSION:
+        advice = upgrade_advice(source) if isinstance(source, Path) else "run `ite upgrade-map` on it"
         raise MapError(
-            f"map file {path} has format {version}, older than this version's {FORMAT_VERSION} "
-            f"(its elites lack {', '.join(MEASURE_COLUMNS)}): {upgrade_advice(path)}"
+            f"map file {source} has format {version}, older than this version's {FORMAT_VERSION} "
+            f"(its elites lack {', '.join(MEASURE_COLUMNS)}): {advice}"
         )
     frame.attrs.update(metadata)
     frame.attrs["checksum"] = digest
     if settings is not None:
-        check_compatible(frame.attrs, settings, path)
+        check_compatible(frame.attrs, settings, source)
     if identity is not None:
-        check_identity(frame.attrs, identity, path)
+        check_identity(frame.attrs, identity, source)
     return frame
 
 
@@ -341,40 +357,49 @@ def read_map_file(path: Path) -> tuple[int, pd.DataFrame, dict[str, Any], str]:
     MapError
         The file is missing, not a map, of an unknown format or damaged.
     """
+    return parse_map(_read_bytes(path), str(path))
+
+
+def _read_bytes(path: Path) -> bytes:
     try:
-        raw = path.read_bytes()
+        return path.read_bytes()
     except OSError as error:
         raise MapError(f"cannot read map file {path}: {error.strerror or error}") from None
+
+
+def parse_map(raw: bytes, source: str) -> tuple[int, pd.DataFrame, dict[str, Any], str]:
+    """:func:`read_map_file` of content already read; ``source`` names it in messages."""
     header, _, rest = raw.partition(b"\n")
     if not header.startswith(_MAGIC.encode()):
         raise MapError(
-            f"{path} is not an ite map file (its first line should read '{_MAGIC}{FORMAT_VERSION}')"
+            f"map file {source} is not an ite map file "
+            f"(its first line should read '{_MAGIC}{FORMAT_VERSION}')"
         )
     stated_version = header[len(_MAGIC) :].decode(errors="replace")
     if stated_version not in {str(v) for v in range(1, FORMAT_VERSION + 1)}:
         raise MapError(
-            f"map file {path} has format {stated_version!r}; this version reads format {FORMAT_VERSION}"
+            f"map file {source} has format {stated_version!r}; this version reads format {FORMAT_VERSION}"
         )
     version = int(stated_version)
     checksum_line, _, body = rest.partition(b"\n")
     stated = checksum_line.decode(errors="replace").removeprefix("# sha256 ")
     digest = hashlib.sha256(body).hexdigest()
     if stated != digest:
-        raise MapError(f"map file {path} is damaged: its checksum does not match its content")
+        raise MapError(f"map file {source} is damaged: its checksum does not match its content")
     try:
         meta_line, _, table = body.decode().partition("\n")
         metadata = json.loads(meta_line.removeprefix("# "))
         frame = pd.read_csv(io.StringIO(table))
     except (UnicodeDecodeError, json.JSONDecodeError, pd.errors.ParserError, ValueError) as error:
-        raise MapError(f"map file {path} is damaged: {error}") from None
-    _check_frame(frame, metadata, path, measures=version >= 2)
+        raise MapError(f"map file {source} is damaged: {error}") from None
+    _check_frame(frame, metadata, source, measures=version >= 2)
     if frame.empty:
         # An empty table reads as text columns; give it the dtypes of a full one.
         frame = frame.astype({c: (np.int64 if c == "cell" else float) for c in frame.columns})
     return version, frame, metadata, digest
 
 
-def _check_frame(frame: pd.DataFrame, metadata: Any, path: Path, measures: bool = True) -> None:
+def _check_frame(frame: pd.DataFrame, metadata: Any, path: str | Path, measures: bool = True) -> None:
     if not isinstance(metadata, dict) or not isinstance(metadata.get("simulation"), dict):
         raise MapError(f"map file {path} is damaged: its metadata is not a mapping with simulation settings")
     try:

@@ -24,7 +24,6 @@ from __future__ import annotations
 import gzip
 import hashlib
 import json
-import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -32,7 +31,7 @@ from typing import Any
 
 from ite.files import write_atomic
 from ite.qd.identity import IdentityError, MapIdentity
-from ite.qd.maps import LOG_FILE, MAP_FILE, MapError, check_identity, load_map
+from ite.qd.maps import LOG_FILE, MAP_FILE, MapError, check_identity, load_map, map_from_bytes
 
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = 1
@@ -186,16 +185,10 @@ def verify(folder: str | Path, entry: ShippedMap) -> tuple[bytes, bytes]:
         )
     map_bytes = _read(folder, entry.map_archive, entry.archive_sha256, "archive")
     log_bytes = _read(folder, entry.log_archive, entry.log_sha256, "build log")
-    # load_map checks the file's own checksum and content; it reads a path.
-    with tempfile.TemporaryDirectory() as scratch:
-        path = Path(scratch) / MAP_FILE
-        path.write_bytes(map_bytes)
-        try:
-            frame = load_map(path, entry.identity.simulation)
-        except MapError as error:
-            raise ShippedMapError(
-                f"shipped map {entry.name}: {error}".replace(str(path), "its map file")
-            ) from None
+    try:
+        frame = map_from_bytes(map_bytes, f"of shipped map {entry.name}", entry.identity.simulation)
+    except MapError as error:
+        raise ShippedMapError(str(error)) from None
     if frame.attrs["checksum"] != entry.map_sha256:
         raise ShippedMapError(f"shipped map {entry.name}: its map file is not the one the manifest records")
     try:
