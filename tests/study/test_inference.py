@@ -76,11 +76,11 @@ def test_geometric_ratio_by_hand():
 
 
 def test_per_map_means_by_hand():
-    seeds, mean_original, mean_modified = inference.per_map_means(
+    seeds, mean_original, mean_modified, counts = inference.per_map_means(
         np.array([1.0, 3.0, 10.0]), np.array([2.0, 2.0, 5.0]), np.array([4, 4, 1])
     )
     assert seeds.tolist() == [1, 4] and mean_original.tolist() == [10.0, 2.0]
-    assert mean_modified.tolist() == [5.0, 2.0]
+    assert mean_modified.tolist() == [5.0, 2.0] and counts.tolist() == [1, 2]
 
 
 def test_holm_by_hand():

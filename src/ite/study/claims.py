@@ -71,6 +71,8 @@ class Assessment:
     n_experiments: int
     per_damage: Mapping[str, float] = field(default_factory=dict)
     leave_one_out: Mapping[str, float] = field(default_factory=dict)
+    #: Map seed -> (mean original, mean modified, paired experiments): what the map-level interval reads.
+    per_map: Mapping[int, tuple[float, float, int]] = field(default_factory=dict)
 
     @property
     def conditional(self) -> bool:
@@ -109,7 +111,7 @@ class Assessment:
 
 
 def _point(pair: pd.DataFrame) -> float:
-    _, mean_original, mean_modified = per_map_means(
+    _, mean_original, mean_modified, _ = per_map_means(
         pair["original"].to_numpy(float), pair["modified"].to_numpy(float), pair["map_seed"].to_numpy()
     )
     return geometric_ratio(mean_original, mean_modified)
@@ -135,7 +137,7 @@ def assess(summary: pd.DataFrame, statistics: pd.DataFrame, method: str = "t-pai
         metric = claim["metric"]
         row = overall.loc[metric]
         pair = paired(summary, metric)
-        _, mean_original, mean_modified = per_map_means(
+        seeds, mean_original, mean_modified, counts = per_map_means(
             pair["original"].to_numpy(float), pair["modified"].to_numpy(float), pair["map_seed"].to_numpy()
         )
         main = map_interval(mean_original, mean_modified, method, 0.95)
@@ -164,6 +166,10 @@ def assess(summary: pd.DataFrame, statistics: pd.DataFrame, method: str = "t-pai
                 leave_one_out=(
                     {d: _point(pair[pair["damage"] != d]) for d in damages} if len(damages) > 1 else {}
                 ),
+                per_map={
+                    int(seed): (float(o), float(m), int(n))
+                    for seed, o, m, n in zip(seeds, mean_original, mean_modified, counts, strict=True)
+                },
             )
         )
     return out

@@ -44,14 +44,14 @@ MAP_INTERVALS: tuple[str, ...] = ("t-paired", "t-unpaired")
 
 def per_map_means(
     original: np.ndarray, modified: np.ndarray, map_seed: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Map seeds (sorted) and each one's mean original and mean modified value."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Map seeds (sorted), each one's mean original and mean modified value, and its number of pairs."""
     map_seed = np.asarray(map_seed)
     seeds, member = np.unique(map_seed, return_inverse=True)
     counts = np.bincount(member, minlength=len(seeds))
     mean_original = np.bincount(member, weights=np.asarray(original, float), minlength=len(seeds)) / counts
     mean_modified = np.bincount(member, weights=np.asarray(modified, float), minlength=len(seeds)) / counts
-    return seeds, mean_original, mean_modified
+    return seeds, mean_original, mean_modified, counts
 
 
 @dataclass(frozen=True)

@@ -23,9 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, agrees, paired
+from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, agrees
 from ite.study.claims import assess
-from ite.study.inference import holm, per_map_means
+from ite.study.inference import holm
 
 CLAIM_COLUMNS: tuple[str, ...] = (
     "scenario",
@@ -109,23 +109,18 @@ def claims_table(
     rows, replicates, damages = [], [], []
     for scenario, summary in summaries.items():
         for assessment in assess(summary, statistics[scenario], method):
-            pair = paired(summary, assessment.metric)
-            original, modified = pair["original"].to_numpy(float), pair["modified"].to_numpy(float)
-            map_seeds = pair["map_seed"].to_numpy()
-            counts = np.unique(map_seeds, return_counts=True)[1]
-            per_map = zip(*per_map_means(original, modified, map_seeds), counts, strict=True)
-            for map_seed, mean_original, mean_modified, n in per_map:
+            for map_seed, (mean_original, mean_modified, n) in assessment.per_map.items():
                 ratio = mean_original / mean_modified if mean_modified != 0 else math.nan
                 replicates.append(
                     {
                         "scenario": scenario,
                         "claim": assessment.claim,
                         "metric": assessment.metric,
-                        "map_seed": int(map_seed),
-                        "mean_original": float(mean_original),
-                        "mean_modified": float(mean_modified),
-                        "ratio": float(ratio),
-                        "n_experiments": int(n),
+                        "map_seed": map_seed,
+                        "mean_original": mean_original,
+                        "mean_modified": mean_modified,
+                        "ratio": ratio,
+                        "n_experiments": n,
                     }
                 )
             for damage, ratio in assessment.per_damage.items():
