@@ -328,7 +328,7 @@ def map_from_bytes(
     """The map whose file content is ``raw``, checked as :func:`load_map` checks a file.
 
     ``source`` names the content in messages: the file's path, or words such
-    as ``"the map file of shipped map NAME"`` for content read from an
+    as ``"of shipped map NAME"`` (read "map file of shipped map NAME") for content read from an
     archive, which then needs no temporary file.
     """
     version, frame, metadata, digest = parse_map(raw, str(source))
