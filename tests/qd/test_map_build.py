@@ -159,6 +159,19 @@ def test_upgrade_map_refuses_a_map_it_cannot_reproduce(short_map, tmp_path, caps
     assert "cannot read map file" in capsys.readouterr().err
 
 
+def test_upgrade_map_accepts_fitness_that_differs_only_in_the_last_bits(short_map, tmp_path):
+    # What another CPU's arithmetic does to a stored fitness: 2.3e-12 at most, measured.
+    def last_bits(frame):
+        frame.loc[0, "fitness"] *= 1.0 + 1e-11
+
+    old = tmp_path / "old"
+    format_1_copy(short_map, old, last_bits)
+    stored = pd.read_csv(old / maps.MAP_FILE, comment="#").loc[0, "fitness"]
+    assert stored != short_map[1].loc[0, "fitness"]
+    assert main(["upgrade-map", str(old)]) == 0
+    assert maps.load_map(old).loc[0, "fitness"] == stored  # the map keeps its own values
+
+
 FORMAT_1 = Path(__file__).parents[1] / "data" / "format1-map" / "modified-cm"
 
 

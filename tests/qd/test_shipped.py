@@ -1,18 +1,21 @@
-"""Shipped maps: restored only when whole, of the identity asked for; rebuilt, the same bytes."""
+"""Shipped maps: restored only when whole, of the identity asked for; rebuilt, the same elites."""
 
 import gzip
 import hashlib
 import json
 import shutil
+import warnings
 
+import numpy as np
+import pandas as pd
 import pytest
 import yaml
 from conftest import ROOT, SMOKE, snakemake
 
 from ite.qd import shipped
 from ite.qd.identity import MapIdentity
-from ite.qd.map_build import build_map
-from ite.qd.maps import MAP_FILE, MapError, load_map
+from ite.qd.map_build import REPRODUCE_RTOL, build_map
+from ite.qd.maps import MAP_FILE, MEASURE_COLUMNS, MapError, load_map, map_from_bytes
 from ite.settings import Settings
 
 FOLDER = ROOT / "tests" / "data" / "shipped-maps"
@@ -33,7 +36,7 @@ def only_entry(folder):
     return entry
 
 
-def test_a_small_shipped_map_rebuilds_byte_for_byte(tmp_path):
+def test_a_small_shipped_map_rebuilds_to_the_same_elites_and_numbers(tmp_path):
     entry = only_entry(FOLDER)
     identity = entry.identity
     settings = Settings(
@@ -42,8 +45,17 @@ def test_a_small_shipped_map_rebuilds_byte_for_byte(tmp_path):
     out = tmp_path / "rebuilt"
     build_map(identity.variant, identity.map_elites.evaluations, identity.seed, out, settings, progress=False)
     shipped_bytes = gzip.decompress((FOLDER / entry.map_archive).read_bytes())
-    assert (out / MAP_FILE).read_bytes() == shipped_bytes
-    assert load_map(out).attrs["checksum"] == entry.map_sha256
+    rebuilt, original = load_map(out), map_from_bytes(shipped_bytes, "the shipped map")
+    exact = [c for c in original.columns if c not in ("fitness", *MEASURE_COLUMNS)]
+    pd.testing.assert_frame_equal(rebuilt[exact], original[exact])  # cells, descriptors, gaits
+    for column in ("fitness", *MEASURE_COLUMNS):
+        np.testing.assert_allclose(rebuilt[column], original[column], rtol=REPRODUCE_RTOL, atol=0.0)
+    if (out / MAP_FILE).read_bytes() != shipped_bytes:
+        # Byte for byte on the kind of CPU that built it; elsewhere MuJoCo's last bits differ.
+        drift = np.max(np.abs(rebuilt["fitness"] / original["fitness"] - 1.0))
+        warnings.warn(f"the rebuilt map differs in the last bits (relative {drift:.1e})", stacklevel=1)
+    else:
+        assert rebuilt.attrs["checksum"] == entry.map_sha256
 
 
 def test_restore_writes_the_map_and_its_log(folder, tmp_path):

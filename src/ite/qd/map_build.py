@@ -359,17 +359,28 @@ def build_map(
 # --- upgrading a map of an older format -----------------------------------------------------
 
 
+#: How closely a re-evaluated elite's fitness must match the stored one
+#: (relative). The same code and MuJoCo give the same descriptors on every
+#: CPU measured, and fitness values that differ in the last bits between CPUs
+#: (up to 2.3e-12 relative between an AMD EPYC and the machines that built
+#: the shipped maps); another MuJoCo release or robot model changes far
+#: more (MuJoCo 4.1.0 changes most elites of a map).
+REPRODUCE_RTOL = 1e-9
+
+
 def upgrade_map(directory: str | Path, threads: int = 1) -> tuple[int, int]:
     """Rewrite a format-1 map in the current format, re-evaluating its elites for their path measures.
 
     Each elite is simulated again on the intact, nominal robot with the
-    simulation settings the map records. The evaluation is deterministic, so
-    the descriptors and fitness must come out exactly as stored; they are
-    checked, and the map is refused (left untouched) if any differs. The new
-    ``map.csv`` keeps the metadata, and so equals, byte for byte, the file the
-    current version builds with the same arguments. ``log.csv`` is written
-    again unchanged, so that a workflow finds both outputs newer than the
-    code that made them and does not rebuild the map.
+    simulation settings the map records. The descriptors must come out
+    exactly as stored and the fitness within :data:`REPRODUCE_RTOL` of the
+    stored value (the last bits of MuJoCo's arithmetic follow the CPU); the
+    map is refused (left untouched) if any elite differs more. The new
+    ``map.csv`` keeps the stored fitness and the metadata, and so equals, byte
+    for byte, the file the current version builds with the same arguments on
+    the same kind of CPU. ``log.csv`` is written again unchanged, so that a
+    workflow finds both outputs newer than the code that made them and does
+    not rebuild the map.
 
     Returns
     -------
@@ -406,7 +417,12 @@ def upgrade_map(directory: str | Path, threads: int = 1) -> tuple[int, int]:
     same = (
         result.valid
         & np.all(result.descriptor == descriptor, axis=1)
-        & (result.fitness(name, fitness_settings) == frame["fitness"].to_numpy(float))
+        & np.isclose(
+            result.fitness(name, fitness_settings),
+            frame["fitness"].to_numpy(float),
+            rtol=REPRODUCE_RTOL,
+            atol=0.0,
+        )
     )
     if not same.all():
         raise MapError(
