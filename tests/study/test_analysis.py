@@ -176,3 +176,20 @@ def test_one_rule_for_both_verdicts(metric, low, high, expected):
     assert analysis.agrees(metric, low, high) is expected
     row = pd.Series({"ratio_ci_low": low, "ratio_ci_high": high, "ratio": 1.0})
     assert analysis.judge(metric, row) is expected
+
+
+@pytest.mark.parametrize(
+    ("low", "high", "words"),
+    [
+        (5.5, 8.0, "more than about four times: the whole interval lies above 3-5"),
+        (1.05, 2.30, "by less than about four times: the whole interval lies between 1 and 3"),
+        (0.86, 2.82, "no effect shown, and about four times ruled out"),
+        (0.51, 4.70, "neither an effect shown nor about four times ruled out"),
+        (0.2, 0.9, "higher with the modification"),
+        (1.5, 3.6, ""),  # agrees: nothing to explain
+        (np.nan, 3.6, ""),
+    ],
+)
+def test_a_lateral_variance_interval_that_misses_four_times_says_where_it_lies(low, high, words):
+    reading = analysis.four_times_reading(low, high)
+    assert (words in reading) if words else reading == ""

@@ -218,3 +218,24 @@ def test_a_lateral_variance_far_beyond_four_times_says_so():
     assert "more than about four times" in robustness.row_note(row)
     lateral = claims.assess(summaries["a"], statistics["a"])[0]
     assert "more than about four times" in claims.conflict_note(lateral, 0.05)
+
+
+def claims_row(metric, low, high, agrees, **extra):
+    row = {"metric": metric, "ratio": (low + high) / 2, "ci_low": low, "ci_high": high, "agrees": agrees}
+    row |= {"p_replicates": 0.5, "p_replicates_holm": 1.0, "p_experiments": 0.01, "carried_by": np.nan}
+    row |= {"equivalent": False} | extra
+    return pd.Series(row)
+
+
+def test_a_scenario_row_says_what_its_interval_shows():
+    # The paper scenario at R = 5 in metres: an effect, smaller than claimed, not after Holm.
+    lateral = claims_row("lateral_variance", 1.05, 2.30, False, p_replicates=0.036, p_replicates_holm=0.55)
+    note = robustness.row_note(lateral)
+    assert "between 1 and 3" in note
+    assert "significant alone (p 0.036) but not after Holm's adjustment" in note
+    assert "Holm" not in robustness.row_note(claims_row("lateral_variance", 1.05, 2.30, False))
+    equivalent = robustness.row_note(claims_row("iterations", 0.82, 1.32, True, equivalent=True))
+    assert "equivalent: the 90 % interval lies inside 0.8-1.25" in equivalent
+    assert "wide interval" not in equivalent
+    wide = robustness.row_note(claims_row("iterations", 0.7, 1.23, True))
+    assert "which a wide interval also gives; the 90 % interval is not inside" in wide

@@ -260,6 +260,39 @@ def agrees(metric: str, ci_low: float, ci_high: float) -> bool:
     raise ValueError(f"no claim about {metric!r}")
 
 
+def four_times_reading(ci_low: float, ci_high: float) -> str:
+    """Where a lateral-variance interval that does not agree with "about four times" lies, in words.
+
+    Empty when the interval agrees (:func:`agrees`) or has a NaN end.
+    Otherwise one of: above the band 3-5; between 1 and 3 (an effect, smaller
+    than claimed); across 1 but below 3 (four times ruled out, no effect
+    shown); across both 1 and the band (neither shown nor ruled out); below 1
+    (higher with the modification).
+    """
+    if not (np.isfinite(ci_low) and np.isfinite(ci_high)) or agrees("lateral_variance", ci_low, ci_high):
+        return ""
+    low, high = FOUR_TIMES_BAND
+    band = f"{low:g}-{high:g}"
+    if ci_low > high:
+        return (
+            f"lower with the modification by more than about four times: the whole interval lies above {band}"
+        )
+    if ci_high < 1.0:
+        return "higher with the modification: the whole interval lies below 1"
+    if ci_high < low and ci_low > 1.0:
+        return (
+            "lower with the modification, by less than about four times: the whole interval lies "
+            f"between 1 and {low:g}"
+        )
+    if ci_high < low:
+        return (
+            f"no effect shown, and about four times ruled out: the interval contains 1 and lies below {low:g}"
+        )
+    return (
+        f"neither an effect shown nor about four times ruled out: the interval contains 1 and reaches {band}"
+    )
+
+
 def judge(metric: str, row: pd.Series) -> bool:
     """Whether a statistics row (damage ``all``) agrees with the claim on ``metric`` (:func:`agrees`)."""
     return agrees(metric, row["ratio_ci_low"], row["ratio_ci_high"])

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from ite.study.analysis import ALL, CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, agrees, paired
+from ite.study.analysis import ALL, CLAIMS, EQUIVALENCE_BAND, agrees, four_times_reading, paired
 from ite.study.inference import geometric_ratio, map_interval, per_map_means
 
 
@@ -196,13 +196,11 @@ def conflict_note(assessment: Assessment, alpha: float) -> str:
             f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
         )
     if not assessment.agrees:
-        low = assessment.within_low if assessment.conditional else assessment.ci_low
-        if assessment.metric == "lateral_variance" and low > FOUR_TIMES_BAND[1]:
-            return (
-                "lower with the modification by more than about four times: the whole interval lies above "
-                f"{FOUR_TIMES_BAND[0]:g}-{FOUR_TIMES_BAND[1]:g}"
-            )
-        return ""
+        if assessment.metric != "lateral_variance":
+            return ""
+        if assessment.conditional:
+            return four_times_reading(assessment.within_low, assessment.within_high)
+        return four_times_reading(assessment.ci_low, assessment.ci_high)
     notes = []
     if not assessment.conditional and np.isfinite(p_maps) and p_maps >= alpha:
         notes.append(f"the map-level test gives p = {_g(p_maps)}")

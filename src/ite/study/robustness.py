@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, agrees
+from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, agrees, four_times_reading
 from ite.study.claims import assess
 from ite.study.inference import holm
 
@@ -227,29 +227,31 @@ def _p(value: float) -> str:
 def row_note(row: pd.Series, alpha: float = 0.05) -> str:
     """Why a scenario's "yes" stands beside a test that is not significant, or the damage that carries it."""
     notes = []
+    band = f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
+    if row["metric"] == "lateral_variance" and not row["agrees"]:
+        reading = four_times_reading(row["ci_low"], row["ci_high"])
+        if reading:
+            notes.append(reading)
     if row["metric"] == "iterations":
-        if row["agrees"]:
-            verdict = "is" if bool(row["equivalent"]) else "is not"
+        if row["agrees"] and bool(row["equivalent"]):
+            notes.append(f"no effect detected, and equivalent: the 90 % interval lies inside {band}")
+        elif row["agrees"]:
             notes.append(
-                f"no effect detected, which a wide interval also gives; the 90 % interval {verdict} "
-                f"inside {EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
+                "no effect detected, which a wide interval also gives; the 90 % interval is not inside "
+                f"{band}"
             )
-    elif row["agrees"]:
-        if np.isfinite(row["p_replicates_holm"]) and row["p_replicates_holm"] >= alpha:
+    else:
+        p_raw, p_holm = row["p_replicates"], row["p_replicates_holm"]
+        if np.isfinite(p_raw) and np.isfinite(p_holm) and p_raw < alpha <= p_holm:
             notes.append(
-                f"significant alone (p {_p(row['p_replicates'])}) but not after Holm's adjustment over "
-                f"the study's tests (p {_p(row['p_replicates_holm'])})"
+                f"significant alone (p {_p(p_raw)}) but not after Holm's adjustment over "
+                f"the study's tests (p {_p(p_holm)})"
             )
-        if np.isfinite(row["p_experiments"]) and row["p_experiments"] >= alpha:
+        if row["agrees"] and np.isfinite(row["p_experiments"]) and row["p_experiments"] >= alpha:
             notes.append(
                 f"the experiment-level Wilcoxon test is not significant (p {_p(row['p_experiments'])}): "
                 "it tests paired differences' ranks, the interval a ratio of means"
             )
-    if row["metric"] == "lateral_variance" and not row["agrees"] and row["ci_low"] > FOUR_TIMES_BAND[1]:
-        notes.append(
-            f"lower with the modification by more than about four times: the whole interval lies above "
-            f"{FOUR_TIMES_BAND[0]:g}-{FOUR_TIMES_BAND[1]:g}"
-        )
     if isinstance(row["carried_by"], str) and row["carried_by"]:
         notes.append(f"carried by {row['carried_by'].replace(';', ', ')}: without it the estimate turns")
     return "; ".join(notes)
