@@ -6,7 +6,7 @@
 # It gives every scenario from the shipped maps alone (no map is built).
 # Raised as more maps are shipped; config/robustness-units.yaml names the
 # goal, 5 per reading.
-map_seeds: 3
+map_seeds: 5
 scenarios:
   unit-cm:
     map_seeds: 2
