@@ -237,5 +237,11 @@ def test_a_scenario_row_says_what_its_interval_shows():
     equivalent = robustness.row_note(claims_row("iterations", 0.82, 1.32, True, equivalent=True))
     assert "equivalent: the 90 % interval lies inside 0.8-1.25" in equivalent
     assert "wide interval" not in equivalent
-    wide = robustness.row_note(claims_row("iterations", 0.7, 1.23, True))
+    wide = robustness.row_note(claims_row("iterations", 0.7, 1.23, True, p_experiments=0.5))
     assert "which a wide interval also gives; the 90 % interval is not inside" in wide
+    assert "Wilcoxon" not in wide
+    # A significant test over experiments beside "no effect detected" is explained, not left standing.
+    counted = robustness.row_note(
+        claims_row("iterations", 0.82, 1.32, True, equivalent=True, p_experiments=0.04)
+    )
+    assert "Wilcoxon test is significant (p 0.04)" in counted and "share a map" in counted

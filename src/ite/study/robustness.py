@@ -240,6 +240,11 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
                 "no effect detected, which a wide interval also gives; the 90 % interval is not inside "
                 f"{band}"
             )
+        if row["agrees"] and np.isfinite(row["p_experiments"]) and row["p_experiments"] < alpha:
+            notes.append(
+                f"the experiment-level Wilcoxon test is significant (p {_p(row['p_experiments'])}): it "
+                "treats the experiments that share a map as independent, the map-level interval does not"
+            )
     else:
         p_raw, p_holm = row["p_replicates"], row["p_replicates_holm"]
         if np.isfinite(p_raw) and np.isfinite(p_holm) and p_raw < alpha <= p_holm:
