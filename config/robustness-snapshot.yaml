@@ -9,4 +9,4 @@
 map_seeds: 5
 scenarios:
   unit-cm:
-    map_seeds: 2
+    map_seeds: 3
