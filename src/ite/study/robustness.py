@@ -228,23 +228,22 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
     """Why a scenario's "yes" stands beside a test that is not significant, or the damage that carries it."""
     notes = []
     band = f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
-    if row["metric"] == "lateral_variance" and not row["agrees"]:
-        reading = four_times_reading(row["ci_low"], row["ci_high"])
-        if reading:
-            notes.append(reading)
+    if row["metric"] == "lateral_variance" and (reading := four_times_reading(row["ci_low"], row["ci_high"])):
+        notes.append(reading)
     if row["metric"] == "iterations":
-        if row["agrees"] and bool(row["equivalent"]):
-            notes.append(f"no effect detected, and equivalent: the 90 % interval lies inside {band}")
-        elif row["agrees"]:
-            notes.append(
-                "no effect detected, which a wide interval also gives; the 90 % interval is not inside "
-                f"{band}"
-            )
-        if row["agrees"] and np.isfinite(row["p_experiments"]) and row["p_experiments"] < alpha:
-            notes.append(
-                f"the experiment-level Wilcoxon test is significant (p {_p(row['p_experiments'])}): it "
-                "treats the experiments that share a map as independent, the map-level interval does not"
-            )
+        if row["agrees"]:
+            if bool(row["equivalent"]):
+                notes.append(f"no effect detected, and equivalent: the 90 % interval lies inside {band}")
+            else:
+                notes.append(
+                    "no effect detected, which a wide interval also gives; the 90 % interval is not inside "
+                    f"{band}"
+                )
+            if np.isfinite(row["p_experiments"]) and row["p_experiments"] < alpha:
+                notes.append(
+                    f"the experiment-level Wilcoxon test is significant (p {_p(row['p_experiments'])}): it "
+                    "treats the experiments that share a map as independent, the map-level interval does not"
+                )
     else:
         p_raw, p_holm = row["p_replicates"], row["p_replicates_holm"]
         if np.isfinite(p_raw) and np.isfinite(p_holm) and p_raw < alpha <= p_holm:
