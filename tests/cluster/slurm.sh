@@ -4,7 +4,8 @@
 #   tests/cluster/slurm.sh up DIR     install slurm-wlm and munge if missing, write a munge key
 #                                     and a slurm.conf into DIR, start munged, slurmctld and
 #                                     slurmd, wait until the node is idle
-#   tests/cluster/slurm.sh down DIR   stop exactly the daemons that `up DIR` started (by the
+#   tests/cluster/slurm.sh down DIR   cancel its jobs, kill what is left of their steps, stop
+#                                     exactly the daemons that `up DIR` started (by the
 #                                     pids it recorded) and restore /etc/slurm/slurm.conf
 #
 # Snakemake's Slurm job step strips every SLURM_* variable, SLURM_CONF included,
@@ -39,8 +40,49 @@ live_pid() {
     echo "$pid"
 }
 
+# Every pid below $1 in the process tree (children first found, then theirs).
+descendants() {
+    local child
+    for child in $(pgrep -P "$1" || true); do
+        echo "$child"
+        descendants "$child"
+    done
+}
+
+# Jobs still running when the daemons stop would outlive them: slurmstepd
+# detaches from slurmd, so killing slurmd leaves each job step and the
+# processes it runs behind. Cancel every job first, then kill what is left
+# of the steps this Slurm started.
+end_jobs() {
+    local i pid pids
+    if live_pid slurmctld >/dev/null; then
+        SLURM_CONF="$dir/slurm.conf" scancel --full --partition=test 2>/dev/null || true
+        for i in $(seq 100); do
+            [ -z "$(our_steps)" ] && break
+            sleep 0.1
+        done
+    fi
+    for pid in $(our_steps); do
+        pids="$pid $(descendants "$pid")"
+        # shellcheck disable=SC2086 # one pid per word
+        kill -KILL $pids 2>/dev/null || true
+        log "killed job step $pid and the processes it ran"
+    done
+}
+
+our_steps() {
+    local pid
+    for pid in $(pgrep -x slurmstepd || true); do
+        # A step writes to the slurmd log of the Slurm that started it.
+        if find "/proc/$pid/fd" -lname "$dir/slurmd.log" 2>/dev/null | grep -q .; then
+            echo "$pid"
+        fi
+    done
+}
+
 stop_ours() {
     local name pid i
+    end_jobs
     for name in slurmd slurmctld munged; do
         pid=$(live_pid "$name") || continue
         kill -TERM "$pid" 2>/dev/null || true
