@@ -150,7 +150,8 @@ def test_the_study_verdict_is_map_level_with_several_maps(assessed):
     summary, table, _ = assessed
     text = verdict.verdict_markdown(table, summary, claims.assess(summary, table), map_evaluations=600)
     assert "map-level interval" in text and "Conditional on one map" not in text
-    assert "**carried by leg-1**" in text and "ratio per damage: leg-1 2.83, leg-2 1" in text
+    assert "**carried by leg-1: without it the estimate points the other way**" in text
+    assert "ratio per damage: leg-1 2.83, leg-2 1" in text
     assert "equivalence within 0.8-1.25 (two one-sided tests at 5 %)" in text
 
 
@@ -245,3 +246,26 @@ def test_a_scenario_row_says_what_its_interval_shows():
         claims_row("iterations", 0.82, 1.32, True, equivalent=True, p_experiments=0.04)
     )
     assert "Wilcoxon test is significant (p 0.04)" in counted and "share a map" in counted
+
+
+def test_a_row_names_the_damages_that_carry_a_claim_and_how():
+    # unit-cm at R = 5: the trials' estimate 0.801 sits at the band's edge, and
+    # leaving out leg-1, leg-2 or leg-4 takes it below 0.8.
+    several = claims_row("iterations", 0.625, 1.03, True, carried_by="leg-1;leg-2;leg-4")
+    assert (
+        "carried by each of leg-1, leg-2, leg-4: without any one of them the estimate leaves 0.8-1.25"
+        in robustness.row_note(several)
+    )
+    one = claims_row("lateral_variance", 0.9, 2.0, False, carried_by="leg-6")
+    assert "carried by leg-6: without it the estimate points the other way" in robustness.row_note(one)
+    assert claims.carried_note("max_forward", []) == ""
+
+
+def test_a_distance_interval_above_one_says_the_original_walks_farther_and_survives_holm():
+    row = claims_row("max_forward", 1.14, 1.31, False, p_replicates=0.0013, p_replicates_holm=0.024)
+    note = robustness.row_note(row)
+    assert "the original fitness walks farther" in note
+    assert "significant after Holm's adjustment over the study's tests (p 0.024)" in note
+    assert "significant alone" not in note
+    across = robustness.row_note(claims_row("max_forward", 0.95, 1.13, False, p_replicates=0.33))
+    assert "walks farther" not in across and "Holm" not in across

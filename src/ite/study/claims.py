@@ -48,6 +48,25 @@ def points_the_claims_way(metric: str, ratio: float) -> bool:
     raise ValueError(f"no claim about {metric!r}")
 
 
+def carried_note(metric: str, carriers: list[str]) -> str:
+    """What a verdict says of the damages that carry a claim (empty when none do).
+
+    A damage carries the claim when leaving it out moves the point estimate off
+    the claim's way (:func:`points_the_claims_way`): across 1 for the lateral
+    variance and the distance, out of the equivalence band for the iterations.
+    """
+    if not carriers:
+        return ""
+    if metric == "iterations":
+        low, high = EQUIVALENCE_BAND
+        turn = f"leaves {low}-{high}"
+    else:
+        turn = "points the other way"
+    if len(carriers) == 1:
+        return f"carried by {carriers[0]}: without it the estimate {turn}"
+    return f"carried by each of {', '.join(carriers)}: without any one of them the estimate {turn}"
+
+
 @dataclass(frozen=True)
 class Assessment:
     """One claim on one study (see the module's docstring)."""
@@ -211,7 +230,7 @@ def conflict_note(assessment: Assessment, alpha: float) -> str:
             "which a few large values can carry"
         )
     if assessment.carried_by:
-        notes.append(f"without {', '.join(assessment.carried_by)} the estimate points the other way")
+        notes.append(carried_note(assessment.metric, assessment.carried_by))
     return "; ".join(notes)
 
 

@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, agrees, four_times_reading
-from ite.study.claims import assess
+from ite.study.claims import assess, carried_note
 from ite.study.inference import holm
 
 CLAIM_COLUMNS: tuple[str, ...] = (
@@ -246,18 +246,22 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
                 )
     else:
         p_raw, p_holm = row["p_replicates"], row["p_replicates_holm"]
+        if row["metric"] == "max_forward" and row["ci_low"] > 1.0:
+            notes.append("the original fitness walks farther")
         if np.isfinite(p_raw) and np.isfinite(p_holm) and p_raw < alpha <= p_holm:
             notes.append(
                 f"significant alone (p {_p(p_raw)}) but not after Holm's adjustment over "
                 f"the study's tests (p {_p(p_holm)})"
             )
+        elif np.isfinite(p_holm) and p_holm < alpha:
+            notes.append(f"significant after Holm's adjustment over the study's tests (p {_p(p_holm)})")
         if row["agrees"] and np.isfinite(row["p_experiments"]) and row["p_experiments"] >= alpha:
             notes.append(
                 f"the experiment-level Wilcoxon test is not significant (p {_p(row['p_experiments'])}): "
                 "it tests paired differences' ranks, the interval a ratio of means"
             )
     if isinstance(row["carried_by"], str) and row["carried_by"]:
-        notes.append(f"carried by {row['carried_by'].replace(';', ', ')}: without it the estimate turns")
+        notes.append(carried_note(row["metric"], row["carried_by"].split(";")))
     return "; ".join(notes)
 
 

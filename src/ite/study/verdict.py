@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from ite.study.analysis import ALL, CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, paired, smallest_wilcoxon_p
-from ite.study.claims import Assessment, conflict_note
+from ite.study.claims import Assessment, carried_note, conflict_note
 
 UNITS = {"lateral_variance": "m^2", "max_forward": "m", "forward_distance": "m", "iterations": "trials"}
 
@@ -48,9 +48,8 @@ def damage_lines(assessment: Assessment) -> list[str]:
     if assessment.leave_one_out:
         low, high = assessment.loo_range
         lines.append(f"- leaving one damage out, the ratio ranges over {_interval(low, high)}")
-    carriers = assessment.carried_by
-    if carriers:
-        lines.append(f"- **carried by {', '.join(carriers)}**: without it the estimate turns")
+    if assessment.carried_by:
+        lines.append(f"- **{carried_note(assessment.metric, assessment.carried_by)}**")
     return lines
 
 
