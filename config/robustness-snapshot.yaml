@@ -1,6 +1,6 @@
-# The map seeds behind the committed snapshot (docs/results/): as many as
-# maps/ holds for each reading. Layered last, after the two paper-scale
-# robustness configs:
+# The study behind the committed snapshot (docs/results/): as many map seeds
+# as maps/ holds for each reading, and every scenario those maps allow.
+# Layered last, after the two paper-scale robustness configs:
 #   snakemake --cores all --configfile config/robustness-shared-maps.yaml \
 #       config/robustness-units.yaml config/robustness-snapshot.yaml
 # It gives every scenario from the shipped maps alone (no map is built).
@@ -8,5 +8,8 @@
 # goal, 5 per reading.
 map_seeds: 5
 scenarios:
-  unit-cm:
-    map_seeds: 3
+  # Centimetres with the Gaussian process on the raw fitness, as in
+  # config/robustness.yaml: the centimetre maps of unit-cm, nothing new.
+  unit-cm-raw-gp:
+    fitness: {length_unit: cm}
+    adaptation: {gp_units: fitness}

@@ -190,7 +190,8 @@ def test_the_snapshot_config_needs_no_map_beyond_the_shipped_ones(tmp_path):
     assert "rule build_map:" not in planned.stdout
     snapshot = yaml.safe_load((ROOT / "config" / SNAPSHOT_CONFIGS[-1]).read_text())
     # The original maps, stored in metres, serve both readings.
-    metres, centimetres = snapshot["map_seeds"], snapshot["scenarios"]["unit-cm"]["map_seeds"]
+    unit_cm = snapshot.get("scenarios", {}).get("unit-cm") or {}
+    metres, centimetres = snapshot["map_seeds"], unit_cm.get("map_seeds", snapshot["map_seeds"])
     originals = max(metres, centimetres)
     assert planned.stdout.count("rule restore_map:") == originals + metres + centimetres
 
