@@ -90,3 +90,18 @@ def test_figure_s4_draws_each_scenarios_interval_and_its_verdict():
         assert ends == sorted(tuple(np.round(e, 6)) for e in expected)
     lateral = claims[claims.metric == "lateral_variance"].set_index("scenario")
     assert bool(lateral.loc["unit-cm", "agrees"]) and not bool(lateral.loc["paper", "agrees"])
+
+
+def test_figure_s4_labels_ratios_just_above_one_on_narrow_panels():
+    figure = plots_robustness.plot_robustness(claims_frame())
+    for ax in figure.axes[1:]:  # iterations and max forward span less than a factor of 4
+        low, high = ax.get_xlim()
+        assert high / low < 4
+        figure.canvas.draw()
+        labelled = [
+            float(t.get_text())
+            for t in ax.get_xticklabels()
+            if t.get_text() and low <= t.get_position()[0] <= high
+        ]
+        assert any(1 < value < 2 for value in labelled), labelled
+        assert 1.0 in labelled and any(value < 1 for value in labelled), labelled

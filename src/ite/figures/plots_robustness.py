@@ -11,7 +11,7 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from matplotlib.ticker import FuncFormatter
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
 from ite.figures.plots import VARIANT_COLOURS, VARIANT_LABELS
 from ite.study.analysis import CLAIMS, FOUR_TIMES_BAND
@@ -103,6 +103,21 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
     return fig
 
 
+def _narrow_ticks(left: float, right: float, most: int = 10) -> np.ndarray | None:
+    """Evenly stepped ticks for a log axis spanning less than a factor of 4, None for wider ones.
+
+    Over so narrow a span a log axis has no tick between 1 and 2, so the
+    ratios above 1 that matter here (1.1, 1.2, ...) would go unlabelled.
+    """
+    if right / left >= 4:
+        return None
+    for step in (0.05, 0.1, 0.2, 0.5):
+        ticks = np.arange(np.ceil(left / step) * step, right, step)
+        if len(ticks) <= most:
+            return np.round(ticks, 2)
+    return None
+
+
 def _minor_label(value: float, dense: bool) -> str:
     leading = round(value / 10 ** np.floor(np.log10(value)))
     return f"{value:g}" if dense or leading in (2, 5) else ""
@@ -162,10 +177,16 @@ def plot_robustness(claims: pd.DataFrame) -> Figure:
         ax.set_xscale("log")
         ax.set_xlim(left, right)
         ax.xaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
-        # Within a decade every minor tick gets its number; over several, only 2 and 5.
-        dense = right / left < 12
-        ax.xaxis.set_minor_formatter(FuncFormatter(lambda value, _, dense=dense: _minor_label(value, dense)))
-        ax.tick_params(axis="x", which="minor", labelsize=7)
+        if (narrow := _narrow_ticks(left, right)) is not None:
+            ax.xaxis.set_major_locator(FixedLocator(narrow))
+            ax.xaxis.set_minor_locator(NullLocator())
+        else:
+            # Within a decade every minor tick gets its number; over several, only 2 and 5.
+            dense = right / left < 12
+            ax.xaxis.set_minor_formatter(
+                FuncFormatter(lambda value, _, dense=dense: _minor_label(value, dense))
+            )
+            ax.tick_params(axis="x", which="minor", labelsize=7)
         ax.set_title(claim["metric"].replace("_", " "))
         ax.set_xlabel("ratio original / modified (log scale)")
         ax.grid(axis="x", alpha=0.3, which="both")
