@@ -393,18 +393,25 @@ def _add_ship_map(sub: argparse._SubParsersAction) -> None:
 
 def _run_ship_map(args: argparse.Namespace) -> int:
     from ite.qd.maps import MapError
-    from ite.qd.shipped import ship
+    from ite.qd.shipped import ship, write_readme_table
 
-    for directory in args.maps:
-        try:
-            entry = ship(directory, args.folder, args.built_by)
-        except MapError as error:
-            raise CliError(str(error)) from None
-        except OSError as error:
-            raise CliError(f"cannot write into {args.folder}: {error.strerror or error}") from None
-        size = (args.folder / entry.map_archive).stat().st_size
-        elites = entry.summary["elites"]
-        print(f"{directory} -> {args.folder / entry.map_archive} ({size / 1e6:.2f} MB, {elites} elites)")
+    shipped = 0
+    try:
+        for directory in args.maps:
+            try:
+                entry = ship(directory, args.folder, args.built_by)
+            except MapError as error:
+                raise CliError(str(error)) from None
+            except OSError as error:
+                raise CliError(f"cannot write into {args.folder}: {error.strerror or error}") from None
+            shipped += 1
+            size = (args.folder / entry.map_archive).stat().st_size
+            elites = entry.summary["elites"]
+            print(f"{directory} -> {args.folder / entry.map_archive} ({size / 1e6:.2f} MB, {elites} elites)")
+    finally:
+        # Maps shipped before a failing one are in the manifest: the README's table follows it.
+        if shipped and write_readme_table(args.folder):
+            print(f"rewrote the table of {args.folder / 'README.md'}")
     return 0
 
 

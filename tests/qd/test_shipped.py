@@ -12,6 +12,7 @@ import pytest
 import yaml
 from conftest import ROOT, SMOKE, snakemake
 
+from ite.cli import main
 from ite.qd import shipped
 from ite.qd.identity import MapIdentity
 from ite.qd.map_build import REPRODUCE_RTOL, build_map
@@ -130,6 +131,25 @@ def test_shipping_a_map_twice_gives_the_same_bytes(tmp_path):
     shipped.ship(restored, tmp_path / "again", entry.summary["built_by"])
     for name in (entry.map_archive, entry.log_archive, shipped.MANIFEST):
         assert (tmp_path / "again" / name).read_bytes() == (FOLDER / name).read_bytes(), name
+
+
+def test_ship_map_rewrites_the_folders_table_and_the_committed_one_is_the_manifests(tmp_path, capsys):
+    entry = only_entry(FOLDER)
+    restored = shipped.restore(FOLDER, entry, tmp_path / "map").parent
+    folder = tmp_path / "shipped"
+    folder.mkdir()
+    (folder / "README.md").write_text(f"# Maps\n\n{shipped.TABLE_START}\nstale\n{shipped.TABLE_END}\nafter\n")
+    assert main(["ship-map", str(restored), "--folder", str(folder)]) == 0
+    text = (folder / "README.md").read_text()
+    assert "stale" not in text and text.startswith("# Maps\n\n") and text.endswith("after\n")
+    row = next(line for line in text.splitlines() if line.startswith(f"| `{entry.name}` |"))
+    cells = [cell.strip() for cell in row.strip("|").split("|")]
+    assert cells[1:5] == [entry.identity.variant, str(entry.identity.seed), "m (any)", "any"]
+    assert cells[5] == f"{entry.summary['elites']:,}"
+    # The committed maps/ folder's table lists exactly its manifest's maps.
+    committed = (ROOT / "maps" / "README.md").read_text()
+    block = committed.split(shipped.TABLE_START, 1)[1].split(shipped.TABLE_END, 1)[0]
+    assert block.strip() == shipped.manifest_table(shipped.read_manifest(ROOT / "maps")).strip()
 
 
 def test_a_map_that_is_no_map_cannot_be_shipped(tmp_path):

@@ -139,6 +139,54 @@ def write_manifest(folder: str | Path, entries: Mapping[str, ShippedMap]) -> Non
     write_atomic(Path(folder) / MANIFEST, json.dumps(document, indent=1, sort_keys=True) + "\n")
 
 
+TABLE_START = "<!-- maps table: start (ite ship-map writes this block from manifest.json) -->"
+TABLE_END = "<!-- maps table: end -->"
+
+
+def manifest_table(entries: Mapping[str, ShippedMap]) -> str:
+    """The shipped maps as a markdown table, one row per map in name order.
+
+    An original map is stored in metres and serves every unit and weighting
+    of eq 7, so its unit and weights read "any".
+    """
+    rows = [
+        "| map | variant | map seed | unit | eq 7 weights | elites | coverage | best fitness | build |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for name in sorted(entries):
+        entry = entries[name]
+        identity, summary = entry.identity, entry.summary
+        fitness = identity.fitness
+        unit = fitness.length_unit if fitness is not None else "m (any)"
+        weights = f"{fitness.w_distance:g} / {fitness.w_variance:g}" if fitness is not None else "any"
+        rows.append(
+            f"| `{name}` | {identity.variant} | {identity.seed} | {unit} | {weights} | "
+            f"{summary['elites']:,} | {100 * summary['coverage']:.1f}% | {summary['best_fitness']:.4g} | "
+            f"{summary['build_seconds'] / 60:.1f} min |"
+        )
+    return "\n".join(rows) + "\n"
+
+
+def write_readme_table(folder: str | Path) -> bool:
+    """Rewrite the table between the markers of ``folder/README.md`` from the manifest.
+
+    Returns False, and writes nothing, where the folder has no README with
+    both markers (a folder of one's own need not have one).
+    """
+    readme = Path(folder) / "README.md"
+    try:
+        text = readme.read_text()
+    except FileNotFoundError:
+        return False
+    if TABLE_START not in text or TABLE_END not in text:
+        return False
+    head, rest = text.split(TABLE_START, 1)
+    _, tail = rest.split(TABLE_END, 1)
+    table = manifest_table(read_manifest(folder))
+    write_atomic(readme, f"{head}{TABLE_START}\n{table}{TABLE_END}{tail}")
+    return True
+
+
 def find(entries: Mapping[str, ShippedMap], identity: MapIdentity) -> ShippedMap | None:
     """The entry whose identity equals ``identity`` (the whole identity, not only its digest)."""
     entry = entries.get(identity.name())
