@@ -50,8 +50,13 @@ GIF_WIDTH = 480
 GIF_FPS = 10
 
 
+def _number(value: float) -> str:
+    # Two decimals near 1, three significant digits for the millimetre reading's tens.
+    return f"{value:.2f}" if abs(value) < 10 else f"{value:.3g}"
+
+
 def _ratio(ratio: float, low: float, high: float) -> str:
-    return f"{ratio:.2f} [{low:.2f}, {high:.2f}]"
+    return f"{_number(ratio)} [{_number(low)}, {_number(high)}]"
 
 
 def base_rows(snapshot: Path) -> list[str]:

@@ -208,12 +208,21 @@ def test_the_snapshot_config_needs_no_map_beyond_the_shipped_ones(tmp_path):
     planned = snakemake(tmp_path, "--configfile", *layered, "-n", check=False)
     assert planned.returncode == 0, planned.stdout[-3000:]
     assert "rule build_map:" not in planned.stdout
-    snapshot = yaml.safe_load((ROOT / "config" / SNAPSHOT_CONFIGS[-1]).read_text())
-    # The original maps, stored in metres, serve both readings.
-    unit_cm = snapshot.get("scenarios", {}).get("unit-cm") or {}
-    metres, centimetres = snapshot["map_seeds"], unit_cm.get("map_seeds", snapshot["map_seeds"])
-    originals = max(metres, centimetres)
-    assert planned.stdout.count("rule restore_map:") == originals + metres + centimetres
+    # One modified map per reading of eq 7 (length unit and weights) and map
+    # seed; the original maps, stored in metres, serve every reading.
+    layers = [yaml.safe_load((ROOT / "config" / name).read_text()) for name in SNAPSHOT_CONFIGS]
+    map_seeds = next(layer["map_seeds"] for layer in reversed(layers) if "map_seeds" in layer)
+    scenarios: dict = {}
+    for layer in layers:
+        for name, override in (layer.get("scenarios") or {}).items():
+            scenarios[name] = {**scenarios.get(name, {}), **(override or {})}
+    readings: dict = {}
+    for override in scenarios.values():
+        fitness = override.get("fitness", {})
+        reading = (fitness.get("length_unit", "m"), fitness.get("w_distance"), fitness.get("w_variance"))
+        readings[reading] = max(readings.get(reading, 0), override.get("map_seeds", map_seeds))
+    originals = max(readings.values())
+    assert planned.stdout.count("rule restore_map:") == originals + sum(readings.values())
 
 
 def test_a_map_built_with_another_mujoco_is_refused(folder, tmp_path):

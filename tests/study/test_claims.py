@@ -1,5 +1,6 @@
 """The claims judged with the map as the unit: assessments, the robustness tables and the verdict pages."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -269,3 +270,25 @@ def test_a_distance_interval_above_one_says_the_original_walks_farther_and_survi
     assert "significant alone" not in note
     across = robustness.row_note(claims_row("max_forward", 0.95, 1.13, False, p_replicates=0.33))
     assert "walks farther" not in across and "Holm" not in across
+
+
+def test_an_iterations_interval_off_one_says_which_way_the_trials_moved():
+    # unit-mm at R = 5: 0.683 [0.496, 0.942], p 0.03 alone, 0.54 after Holm.
+    more = robustness.row_note(
+        claims_row("iterations", 0.496, 0.942, False, p_replicates=0.03, p_replicates_holm=0.54)
+    )
+    assert "the modified map needs more trials (the whole interval lies below 1)" in more
+    assert "significant alone (p 0.03) but not after Holm's adjustment" in more
+    assert "no effect detected" not in more
+    fewer = robustness.row_note(claims_row("iterations", 1.12, 1.71, False, p_replicates_holm=0.01))
+    assert "needs fewer trials" in fewer and "significant after Holm's adjustment" in fewer
+    assert analysis.trials_effect_reading(0.8, 1.2) == ""
+    assert analysis.trials_effect_reading(np.nan, 0.9) == ""
+    summaries = summary_of(lateral={k: 0.1 for k in LATERAL})
+    iterations = claims.assess(summaries, analysis.statistics_table(summaries, resamples=300))[1]
+    assert iterations.metric == "iterations"
+    moved = dataclasses.replace(iterations, n_maps=5, ci_low=0.5, ci_high=0.94)
+    assert not moved.agrees and "needs more trials" in claims.conflict_note(moved, 0.05)
+    # With one map per variant the note reads the interval conditional on it.
+    within = dataclasses.replace(moved, n_maps=1, within_low=1.1, within_high=1.4)
+    assert not within.agrees and "needs fewer trials" in claims.conflict_note(within, 0.05)

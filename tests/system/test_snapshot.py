@@ -42,6 +42,13 @@ def test_the_verdict_table_quotes_the_statistics_csv():
         assert cell in README, metric
 
 
+def test_ratios_keep_three_significant_digits_from_one_to_the_millimetre_readings_tens():
+    snapshot = snapshot_module()
+    assert snapshot._ratio(1.5499, 1.0458, 2.2971) == "1.55 [1.05, 2.30]"
+    assert snapshot._ratio(68.26, 53.31, 87.41) == "68.3 [53.3, 87.4]"
+    assert snapshot._ratio(63.9, 9.97, 110.4) == "63.9 [9.97, 110]"
+
+
 def test_no_readme_line_says_agrees_beside_a_weak_test_without_a_reason():
     # The single-map table: claim | paper | original | modified | ratio | p (paired) | agrees.
     snapshot = snapshot_module()

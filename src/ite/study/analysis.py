@@ -293,6 +293,20 @@ def four_times_reading(ci_low: float, ci_high: float) -> str:
     )
 
 
+def trials_effect_reading(ci_low: float, ci_high: float) -> str:
+    """Which way the trials moved when an iterations interval misses 1, in words.
+
+    Empty when the interval contains 1 (the claim agrees) or has a NaN end.
+    The ratio is original / modified, so an interval below 1 means the
+    modified map needs more trials.
+    """
+    if not (np.isfinite(ci_low) and np.isfinite(ci_high)) or agrees("iterations", ci_low, ci_high):
+        return ""
+    if ci_high < 1.0:
+        return "an effect detected: the modified map needs more trials (the whole interval lies below 1)"
+    return "an effect detected: the modified map needs fewer trials (the whole interval lies above 1)"
+
+
 def judge(metric: str, row: pd.Series) -> bool:
     """Whether a statistics row (damage ``all``) agrees with the claim on ``metric`` (:func:`agrees`)."""
     return agrees(metric, row["ratio_ci_low"], row["ratio_ci_high"])

@@ -26,7 +26,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from ite.study.analysis import ALL, CLAIMS, EQUIVALENCE_BAND, agrees, four_times_reading, paired
+from ite.study.analysis import (
+    ALL,
+    CLAIMS,
+    EQUIVALENCE_BAND,
+    agrees,
+    four_times_reading,
+    paired,
+    trials_effect_reading,
+)
 from ite.study.inference import geometric_ratio, map_interval, per_map_means
 
 
@@ -200,12 +208,15 @@ def conflict_note(assessment: Assessment, alpha: float) -> str:
     The claims on lateral variance and distance need a difference; a
     non-significant test beside "agrees" needs its reason said. The
     iterations claim needs the absence of one, which a wide interval also
-    gives: "agrees" there is not evidence of no effect.
+    gives: "agrees" there is not evidence of no effect; where its interval
+    misses 1, the note says which way the trials moved.
     """
     p_maps, p_experiments = assessment.p_maps, assessment.p_experiments
     if assessment.metric == "iterations":
         if not assessment.agrees:
-            return ""
+            if assessment.conditional:
+                return trials_effect_reading(assessment.within_low, assessment.within_high)
+            return trials_effect_reading(assessment.ci_low, assessment.ci_high)
         if assessment.conditional:
             return "no effect detected with one map per variant; this is not a test of equivalence"
         verdict = "is" if assessment.equivalent else "is not"

@@ -23,7 +23,14 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, agrees, four_times_reading
+from ite.study.analysis import (
+    CLAIMS,
+    EQUIVALENCE_BAND,
+    FOUR_TIMES_BAND,
+    agrees,
+    four_times_reading,
+    trials_effect_reading,
+)
 from ite.study.claims import assess, carried_note
 from ite.study.inference import holm
 
@@ -225,7 +232,8 @@ def _p(value: float) -> str:
 
 
 def row_note(row: pd.Series, alpha: float = 0.05) -> str:
-    """Why a scenario's "yes" stands beside a test that is not significant, or the damage that carries it."""
+    """What a scenario's "yes" or "no" needs beside it: where the interval lies, which tests survive Holm,
+    why a "yes" stands beside a test that disagrees, and the damages that carry it."""
     notes = []
     band = f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
     if row["metric"] == "lateral_variance" and (reading := four_times_reading(row["ci_low"], row["ci_high"])):
@@ -244,22 +252,25 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
                     f"the experiment-level Wilcoxon test is significant (p {_p(row['p_experiments'])}): it "
                     "treats the experiments that share a map as independent, the map-level interval does not"
                 )
-    else:
-        p_raw, p_holm = row["p_replicates"], row["p_replicates_holm"]
-        if row["metric"] == "max_forward" and row["ci_low"] > 1.0:
-            notes.append("the original fitness walks farther")
-        if np.isfinite(p_raw) and np.isfinite(p_holm) and p_raw < alpha <= p_holm:
-            notes.append(
-                f"significant alone (p {_p(p_raw)}) but not after Holm's adjustment over "
-                f"the study's tests (p {_p(p_holm)})"
-            )
-        elif np.isfinite(p_holm) and p_holm < alpha:
-            notes.append(f"significant after Holm's adjustment over the study's tests (p {_p(p_holm)})")
-        if row["agrees"] and np.isfinite(row["p_experiments"]) and row["p_experiments"] >= alpha:
-            notes.append(
-                f"the experiment-level Wilcoxon test is not significant (p {_p(row['p_experiments'])}): "
-                "it tests paired differences' ranks, the interval a ratio of means"
-            )
+        elif reading := trials_effect_reading(row["ci_low"], row["ci_high"]):
+            notes.append(reading)
+    elif row["metric"] == "max_forward" and row["ci_low"] > 1.0:
+        notes.append("the original fitness walks farther")
+    # An interval that misses 1 is a test significant alone; say whether it survives the family.
+    p_raw, p_holm = row["p_replicates"], row["p_replicates_holm"]
+    if np.isfinite(p_raw) and np.isfinite(p_holm) and p_raw < alpha <= p_holm:
+        notes.append(
+            f"significant alone (p {_p(p_raw)}) but not after Holm's adjustment over "
+            f"the study's tests (p {_p(p_holm)})"
+        )
+    elif np.isfinite(p_holm) and p_holm < alpha:
+        notes.append(f"significant after Holm's adjustment over the study's tests (p {_p(p_holm)})")
+    significant_experiments = np.isfinite(row["p_experiments"]) and row["p_experiments"] < alpha
+    if row["metric"] != "iterations" and row["agrees"] and not significant_experiments:
+        notes.append(
+            f"the experiment-level Wilcoxon test is not significant (p {_p(row['p_experiments'])}): "
+            "it tests paired differences' ranks, the interval a ratio of means"
+        )
     if isinstance(row["carried_by"], str) and row["carried_by"]:
         notes.append(carried_note(row["metric"], row["carried_by"].split(";")))
     return "; ".join(notes)
