@@ -8,6 +8,10 @@
 # goal, 5 per reading.
 map_seeds: 5
 scenarios:
+  # Eq 7 in millimetres, as in config/robustness.yaml: five modified maps of
+  # its own, the original maps shared.
+  unit-mm:
+    fitness: {length_unit: mm}
   # Centimetres with the Gaussian process on the raw fitness, as in
   # config/robustness.yaml: the centimetre maps of unit-cm, nothing new.
   unit-cm-raw-gp:
