@@ -1,7 +1,7 @@
 # The robustness study's scenarios at a small scale, complete on its own (it
 # does not need config/robustness.yaml). Layered on the main config:
 #   snakemake --cores all --configfile config/robustness-quick.yaml
-# 3 maps of 25,000 evaluations per variant and reading (15 distinct maps),
+# 3 maps of 25,000 evaluations per variant and point of eq 7 (24 distinct maps),
 # 6 legs x 4 seeds per map; measured time in docs/replication-notes.md. Not
 # the paper's scale: its verdict is a preview.
 map_seeds: 3
@@ -18,6 +18,12 @@ scenarios:
     fitness: {length_unit: cm}
   unit-mm:
     fitness: {length_unit: mm}
+  unit-dm:
+    fitness: {length_unit: dm}
+  unit-3.16:
+    fitness: {length_unit: 3.16}
+  unit-31.6:
+    fitness: {length_unit: 31.6}
   unit-cm-raw-gp:
     fitness: {length_unit: cm}
     adaptation: {gp_units: fitness}

@@ -2,10 +2,11 @@
 # reading of the paper's open choices or a larger reality gap change the
 # verdict? Layered on the main config:
 #   snakemake --cores all --configfile config/robustness.yaml
-# 5 maps per variant and reading: 25 distinct maps of 300,000 evaluations
-# (5 original maps, stored in metres and read in every unit, and 5 modified
-# maps per unit and weights; about 7.5 hours on 2 cores to build them all;
-# docs/cluster.md projects a cluster's time), 6 legs x 10 seeds per map.
+# 5 maps per variant and point of eq 7: 40 distinct maps of 300,000
+# evaluations (5 original maps, stored in metres and read in every unit, and
+# 5 modified maps for each of the 7 points: m, dm, cm, mm, 3.16 and 31.6
+# units per metre, and weights 0.8 / 0.2; 20-40 minutes each on 2 cores,
+# so about 13-27 hours to build them all), 6 legs x 10 seeds per map.
 # The maps the project ships in maps/ are restored instead of built
 # (maps/README.md lists them). Results: results/scenarios/{name}/ and
 # results/robustness/. config/README.md explains every key.
@@ -22,6 +23,17 @@ scenarios:
     fitness: {length_unit: cm}
   unit-mm:
     fitness: {length_unit: mm}
+  # The sweep of eq 7's penalty weight lambda = s w_v / w_d (s units per
+  # metre): with w_d = 0.6 kept, moving the unit moves lambda alone, and
+  # M-BOA sees the same scale at every point. Decimetres (lambda 6.67) and
+  # the half-decade points s = 3.16 and 31.6 (lambda 2.11 and 21.1) lie
+  # between the named units.
+  unit-dm:
+    fitness: {length_unit: dm}
+  unit-3.16:
+    fitness: {length_unit: 3.16}
+  unit-31.6:
+    fitness: {length_unit: 31.6}
   # Centimetres with the GP on the raw fitness: noise 0.01, kappa and the
   # signal variance of 1 then mean 100 times less.
   unit-cm-raw-gp:

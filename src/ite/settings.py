@@ -142,7 +142,45 @@ class RealityGap:
         return cls(friction=0.0, mass=0.0, gain=0.0, heading_deg=0.0)
 
 
-LENGTH_UNITS: dict[str, float] = {"m": 1.0, "cm": 100.0, "mm": 1000.0}
+#: Named length units of eq 7, in units per metre. Any other positive number
+#: of units per metre is a unit too (:func:`length_unit`).
+LENGTH_UNITS: dict[str, float] = {"m": 1.0, "dm": 10.0, "cm": 100.0, "mm": 1000.0}
+#: How close a number must be to a named unit's scale to be that unit.
+_UNIT_RTOL = 1e-12
+
+
+def length_unit(value: Any) -> str | float:
+    """The canonical form of a length unit: a name of :data:`LENGTH_UNITS`, or units per metre.
+
+    A number equal to a named unit's scale becomes that name, so that
+    ``100`` and ``"cm"`` are one unit (one map identity); any other finite
+    number > 0 stays a float.
+
+    Raises
+    ------
+    ConfigError
+        Text that names no unit, a bool, zero, a negative or non-finite number.
+    """
+    accepted = f"one of {', '.join(LENGTH_UNITS)} or a number of units per metre > 0"
+    if isinstance(value, str):
+        if value in LENGTH_UNITS:
+            return value
+        raise ConfigError(f"fitness.length_unit must be {accepted}, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"fitness.length_unit must be {accepted}, got {value!r}")
+    scale = float(value)
+    if not (math.isfinite(scale) and scale > 0):
+        raise ConfigError(f"fitness.length_unit must be {accepted}, got {value!r}")
+    for name, named in LENGTH_UNITS.items():
+        if math.isclose(scale, named, rel_tol=_UNIT_RTOL):
+            return name
+    return scale
+
+
+def unit_label(unit: str | float) -> str:
+    """How a length unit is written on an axis: ``cm``, or ``1/3.16 m`` for 3.16 units per metre."""
+    unit = length_unit(unit)
+    return unit if isinstance(unit, str) else f"1/{unit:g} m"
 
 
 @dataclass(frozen=True)
@@ -151,26 +189,45 @@ class FitnessSettings:
 
     The paper states no unit; the lateral penalty's weight relative to the
     distance term depends on it, since x^2 scales with the unit squared.
+    With ``s`` units per metre, eq 7 is ``w_d s y - w_v s^2 v`` =
+    ``w_d s (y - lambda v)`` with ``lambda = s w_v / w_d``
+    (:attr:`penalty_weight`): the one number a modified map's elites depend on.
+
+    Attributes
+    ----------
+    w_distance, w_variance : float
+        ``w_d`` and ``w_v`` of eq 7 (paper: 0.6 and 0.4).
+    length_unit : str or float
+        A name of :data:`LENGTH_UNITS` or a number of units per metre; kept
+        in canonical form (:func:`length_unit`).
     """
 
     w_distance: float = 0.6
     w_variance: float = 0.4
-    length_unit: str = "m"
+    length_unit: str | float = "m"
 
     def __post_init__(self) -> None:
         for name in ("w_distance", "w_variance"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f"fitness.{name} must be a finite number >= 0, got {value!r}")
-        if self.length_unit not in LENGTH_UNITS:
-            raise ConfigError(
-                f"fitness.length_unit must be one of {list(LENGTH_UNITS)}, got {self.length_unit!r}"
-            )
+        object.__setattr__(self, "length_unit", length_unit(self.length_unit))
 
     @property
     def unit_scale(self) -> float:
-        """Factor from metres to the configured length unit."""
-        return LENGTH_UNITS[self.length_unit]
+        """Factor from metres to the configured length unit (``s``, units per metre)."""
+        unit = self.length_unit
+        return LENGTH_UNITS[unit] if isinstance(unit, str) else unit
+
+    @property
+    def penalty_weight(self) -> float:
+        """``lambda = s w_v / w_d``: eq 7's penalty on 1 m^2 of lateral variance against 1 m forward.
+
+        Infinite when ``w_d`` is 0 (the distance term is gone).
+        """
+        if self.w_distance == 0:
+            return math.inf
+        return self.unit_scale * self.w_variance / self.w_distance
 
 
 #: Readings of the paper's "null" initial cell performance.

@@ -85,7 +85,9 @@ properties:
     properties:
       w_distance: {type: number, minimum: 0, default: 0.6}
       w_variance: {type: number, minimum: 0, default: 0.4}
-      length_unit: {type: string, enum: [m, cm, mm], default: m}
+      # A name (m, dm, cm, mm) or a number of units per metre > 0; the
+      # package's settings check the value and name what is accepted.
+      length_unit: {type: [string, number], default: m}
 
   map_elites:
     type: object

@@ -79,21 +79,21 @@ class ElitesMap:
     def __len__(self) -> int:
         return len(self.performance)
 
-    def in_unit(self, length_unit: str) -> ElitesMap:
+    def in_unit(self, length_unit: str | float) -> ElitesMap:
         """The map with performance in ``length_unit``: only for the original fitness, which scales with it.
 
         The modified fitness (eq 7) does not scale: its x^2 term grows with
         the unit squared, so its map differs in each unit and is built in
         its own.
         """
-        if length_unit == self.fitness_settings.length_unit:
+        target = replace(self.fitness_settings, length_unit=length_unit)
+        if target.length_unit == self.fitness_settings.length_unit:
             return self
         if self.fitness != "original":
             raise MapError(
                 f"a {self.fitness} map built in {self.fitness_settings.length_unit!r} cannot be read in "
                 f"{length_unit!r}: only the original fitness scales with the length unit"
             )
-        target = replace(self.fitness_settings, length_unit=length_unit)
         factor = target.unit_scale / self.fitness_settings.unit_scale
         return replace(self, performance=self.performance * factor, fitness_settings=target)
 
@@ -162,7 +162,7 @@ def map_fitness(attrs: Mapping[str, Any]) -> tuple[str, FitnessSettings]:
         settings = FitnessSettings(
             w_distance=float(weights["w_distance"]),
             w_variance=float(weights["w_variance"]),
-            length_unit=str(attrs["length_unit"]),
+            length_unit=attrs["length_unit"],
         )
     except (TypeError, ValueError) as error:
         raise ValueError(f"the map's fitness settings are unusable: {error}") from None

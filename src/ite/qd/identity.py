@@ -169,7 +169,7 @@ class MapIdentity:
                 )
             return cls(variant, seed, simulation, map_elites)
         try:
-            fitness = FitnessSettings(float(weights["w_distance"]), float(weights["w_variance"]), str(unit))
+            fitness = FitnessSettings(float(weights["w_distance"]), float(weights["w_variance"]), unit)
         except (KeyError, TypeError, ValueError) as error:
             raise IdentityError(f"the map's fitness settings are unusable: {error}") from None
         return cls(variant, seed, simulation, map_elites, fitness)
