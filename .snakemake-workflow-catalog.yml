@@ -6,7 +6,10 @@ usage:
       studies are config/robustness*.yaml.
     flags: "--cores all"
   software-stack-deployment:
-    conda: true
+    # Every rule names workflow/envs/ite.yaml, but --software-deployment-method conda
+    # has never been run here (CI and the README install the package into a virtual
+    # environment), so conda deployment is not claimed.
+    conda: false
     apptainer: false
     apptainer+conda: false
   report: true

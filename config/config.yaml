@@ -49,7 +49,7 @@ statistics:
   alpha: 0.05
   bootstrap: 10000
   seed: 0
-  map_interval: t-paired
+  map_interval: t-welch
 
 # Off here, so that this config rebuilds every map from scratch; the
 # robustness configs restore the maps the project ships in maps/.

@@ -1,16 +1,19 @@
 """Regenerate docs/results/ and the README's Results section from finished results/.
 
-    python docs/snapshot.py --results results --runs .snakemake/log/A.snakemake.log ...
+    python docs/snapshot.py --results results --runs .snakemake/log/*.snakemake.log
 
 copies the base study's per-experiment summaries, statistics, verdict and
-Figures 3-7, the robustness study's claims, per-map, per-damage and per-map
-quality tables, each scenario's summary and Figures S3 and S4, turns the
-first video of Figures 3-4's damages
-into a small animated GIF, writes docs/results/SNAPSHOT.md (the commit, the
-runs with their commands, configs and times, the machine) and rewrites the
-block of README.md between the two ``results`` markers from those files.
-tests/system/test_snapshot.py checks that the README's block is what this script
-makes of the committed CSVs, and that every file it links exists.
+Figures 3-7, the robustness study's claims, per-map, per-damage, per-map
+quality and sweep tables, each scenario's summary and Figures S3-S5, turns
+the first video of Figures 3-4's damages into a small animated GIF, writes
+docs/results/SNAPSHOT.md (the commit, the runs with their commands, configs
+and times, the machine) and rewrites the README's and the report's results
+blocks, and the finding in both, from those files. The scale of each study is
+read from the results themselves. A run whose command or configs name a file
+outside the repository is refused: the snapshot must be rerunnable from the
+repository alone. tests/system/test_snapshot.py checks that the README's
+blocks are what this script makes of the committed CSVs, and that every
+file it links exists.
 """
 
 from __future__ import annotations
@@ -29,53 +32,203 @@ ROOT = Path(__file__).resolve().parents[1]
 SNAPSHOT = ROOT / "docs" / "results"
 REPORT = ROOT / "docs" / "report.md"
 START, END = "<!-- results: start (docs/snapshot.py writes this block) -->", "<!-- results: end -->"
+FINDING_START, FINDING_END = (
+    "<!-- finding: start (docs/snapshot.py writes this block) -->",
+    "<!-- finding: end -->",
+)
+SUPPLEMENT_START = "<!-- supplement: start (docs/snapshot.py writes this block) -->"
+SUPPLEMENT_END = "<!-- supplement: end -->"
 FIGURES = ("fig5_iterations", "fig6_distance", "fig7_variance")
 #: The base study's figures that exist only where it ran the baselines.
 BASELINE_FIGURES = ("figS2_baselines",)
 #: The robustness study's tables copied as they are (claims.csv is copied too).
-ROBUSTNESS_TABLES = ("replicates.csv", "damages.csv", "maps.csv")
-ROBUSTNESS_FIGURES = ("figS4_robustness", "figS3_map_measures")
+ROBUSTNESS_TABLES = ("replicates.csv", "damages.csv", "maps.csv", "sweep.csv", "lambda_star.csv")
+ROBUSTNESS_FIGURES = ("figS5_sweep", "figS4_robustness", "figS3_map_measures")
 CLAIM_NAMES = {
     "lateral_variance": "lateral variance about 4x lower with the modification",
     "iterations": "iterations not significantly affected",
     "max_forward": "farther forward with the modification",
 }
+SHORT_NAMES = {
+    "lateral_variance": "lateral variance 4x lower",
+    "iterations": "trials about the same",
+    "max_forward": "farther with the modification",
+}
 #: What the paper reports for each claim, as a ratio original / modified.
 PAPER_SAYS = {
-    "lateral_variance": "about 4 (the band 3-5)",
+    "lateral_variance": "about 4 (the project's band 3-5)",
     "iterations": "about 1 (no significant change)",
     "max_forward": 'below 1 ("better results")',
 }
+#: The commands that make this snapshot in a fresh clone, from the repository's files alone.
+REGENERATE = (
+    "In a fresh clone of the commit named above, from its root (every file named is in the repository):",
+    "",
+    "```bash",
+    "python3 -m venv .venv && .venv/bin/pip install -e .",
+    ".venv/bin/snakemake --cores 2 --configfile config/snapshot-main.yaml",
+    ".venv/bin/snakemake --cores 2 --configfile config/robustness-shared-maps.yaml \\",
+    "    config/robustness-units.yaml config/robustness-snapshot.yaml",
+    ".venv/bin/python docs/snapshot.py --results results --runs .snakemake/log/*.snakemake.log",
+    "```",
+    "",
+    "Both runs restore the maps the project ships (`maps/`) and build none. The tables and the "
+    "per-experiment summaries come out the same bytes; the figures' PNGs and the GIF may differ in "
+    "their last bits with the matplotlib and ffmpeg releases.",
+)
 GIF_WIDTH = 480
 GIF_FPS = 10
 
 
 def _number(value: float) -> str:
     # Two decimals near 1, three significant digits for the millimetre reading's tens.
-    return f"{value:.2f}" if abs(value) < 10 else f"{value:.3g}"
+    return f"{value:.2f}" if abs(value) < 10 else f"{value:#.3g}".rstrip(".")
 
 
 def _ratio(ratio: float, low: float, high: float) -> str:
     return f"{_number(ratio)} [{_number(low)}, {_number(high)}]"
 
 
+def _lambda(value: float) -> str:
+    return f"{value:.3g}"
+
+
 def base_rows(snapshot: Path) -> list[str]:
     """The base study's table: one map per fitness, so every interval is conditional on it."""
-    from ite.study.claims import assess, conflict_note
+    from ite.study.claims import assess, verdict_note
 
     statistics = pd.read_csv(snapshot / "statistics.csv")
     summary = pd.read_csv(snapshot / "summary.csv")
     rows = []
     for assessment in assess(summary, statistics):
-        note = conflict_note(assessment, 0.05)
-        word = "yes" if assessment.agrees else "no"
+        note = verdict_note(assessment)
         rows.append(
             f"| {CLAIM_NAMES[assessment.metric]} | {PAPER_SAYS[assessment.metric]} | "
             f"{assessment.mean_original:.4g} | {assessment.mean_modified:.4g} | "
             f"{_ratio(assessment.pooled_ratio, assessment.within_low, assessment.within_high)} | "
-            f"{assessment.p_experiments:.2g} | {word}{f' ({note})' if note else ''} |"
+            f"{assessment.p_experiments:.2g} | {assessment.verdict}{f' ({note})' if note else ''} |"
         )
     return rows
+
+
+def base_table(snapshot: Path) -> list[str]:
+    """The base study's table with its header."""
+    return [
+        "| claim | the paper: ratio original / modified | this replication: original | modified "
+        "| ratio of means [95 % CI, conditional on the maps] | p (paired) "
+        "| verdict, conditional on one map |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+        *base_rows(snapshot),
+    ]
+
+
+def _cell(row: pd.Series) -> str:
+    from ite.study.robustness import headline
+
+    return f"**{row['verdict']}**, {_ratio(row['ratio'], row['ci_low'], row['ci_high'])}: {headline(row)}"
+
+
+def _point_name(point: pd.Series) -> str:
+    return f"{point['scenario']} ({_point_label(point)})"
+
+
+def sweep_rows(snapshot: Path) -> list[str]:
+    """The headline table: one row per point of the sweep, one cell per claim (at most ten words each)."""
+    from ite.study.analysis import CLAIMS
+
+    sweep = pd.read_csv(snapshot / "sweep.csv")
+    claims = pd.read_csv(snapshot / "claims.csv").set_index(["scenario", "metric"], drop=False)
+    lines = [
+        "| point of eq 7 | lambda | maps | " + " | ".join(SHORT_NAMES[c["metric"]] for c in CLAIMS) + " |",
+        "| --- | --- | --- |" + " --- |" * len(CLAIMS),
+    ]
+    for _, point in sweep.drop_duplicates("scenario").iterrows():
+        cells = [_cell(claims.loc[(point["scenario"], c["metric"])]) for c in CLAIMS]
+        maps = int(claims.loc[(point["scenario"], "lateral_variance"), "n_maps"])
+        lines.append(
+            f"| {_point_name(point)} | {_lambda(point['penalty_weight'])} | {maps} | "
+            + " | ".join(cells)
+            + " |"
+        )
+    return lines
+
+
+def other_rows(snapshot: Path) -> list[str]:
+    """The scenarios that are no point of the sweep, in the same short form."""
+    from ite.study.analysis import CLAIMS
+
+    claims = pd.read_csv(snapshot / "claims.csv")
+    points = set(pd.read_csv(snapshot / "sweep.csv")["scenario"])
+    lines = [
+        "| scenario | maps | " + " | ".join(SHORT_NAMES[c["metric"]] for c in CLAIMS) + " |",
+        "| --- | --- |" + " --- |" * len(CLAIMS),
+    ]
+    for scenario, part in claims.groupby("scenario", sort=False):
+        if scenario in points:
+            continue
+        part = part.set_index("metric", drop=False)
+        cells = [_cell(part.loc[c["metric"]]) for c in CLAIMS]
+        lines.append(f"| {scenario} | {int(part['n_maps'].iloc[0])} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _point_label(point: pd.Series) -> str:
+    if not bool(point["on_curve"]):
+        return f"weights {point['w_distance']:g} / {point['w_variance']:g}"
+    return str(point["length_unit"])
+
+
+def finding(snapshot: Path) -> str:
+    """Where four-fold lies along eq 7's penalty weight, and what the other claims do there, in words."""
+    from ite.study.analysis import REPRODUCED
+    from ite.study.sweep import nearest_point
+
+    sweep = pd.read_csv(snapshot / "sweep.csv")
+    star = pd.read_csv(snapshot / "lambda_star.csv").iloc[0]
+    points = sweep.drop_duplicates("scenario")
+    curve = points[points["on_curve"].astype(bool)]
+    maps = " or ".join(map(str, sorted(set(sweep["n_maps"]))))
+    named = ", ".join(f"{_point_label(p)} {_lambda(p.penalty_weight)}" for _, p in curve.iterrows())
+    scale = (
+        f"Along eq 7's penalty weight lambda = s w_v / w_d ({len(curve)} points: {named}; {maps} maps of "
+        "300,000 evaluations per fitness at each)"
+    )
+    if pd.isna(star["estimate"]):
+        return (
+            f"**Where four-fold lies.** {scale}, the lateral-variance ratio crosses 4 at no measured point."
+        )
+    low = f"below {_lambda(star['lambda_min'])}" if star["below_range"] else _lambda(star["ci_low"])
+    high = f"above {_lambda(star['lambda_max'])}" if star["above_range"] else _lambda(star["ci_high"])
+    metre = curve[curve["scenario"] == "paper"]
+    times = ""
+    if len(metre):
+        factor = star["estimate"] / float(metre["penalty_weight"].iloc[0])
+        times = f", {factor:.3g} times the metre reading's"
+    method = "Welch t" if star["method"] == "t-welch" else "paired t"
+    nearest = nearest_point(points, float(star["estimate"]))
+    rows = sweep[sweep["scenario"] == nearest].set_index("metric")
+    point = points[points["scenario"] == nearest].iloc[0]
+    parts = []
+    for metric, name in (
+        ("lateral_variance", "lateral variance"),
+        ("iterations", "trials"),
+        ("max_forward", "distance"),
+    ):
+        row = rows.loc[metric]
+        parts.append(f"{name} {_ratio(row['ratio'], row['ci_low'], row['ci_high'])} ({row['verdict']})")
+    held = sum(
+        rows.loc[m, "verdict"] == REPRODUCED for m in ("lateral_variance", "iterations", "max_forward")
+    )
+    together = {3: "all three claims hold there", 0: "none of the three claims holds there"}.get(
+        held, f"{held} of the three claims hold there"
+    )
+    return (
+        f"**Where four-fold lies.** {scale}, the lateral-variance ratio original / modified reaches the "
+        f"paper's four at **lambda = {_lambda(star['estimate'])} [95 % interval {low}, {high}]**{times} "
+        f"(interpolated between {star['bracket_low']} and {star['bracket_high']}; {method}). At the measured "
+        f"point nearest it, {nearest} ({_point_label(point)}, lambda {_lambda(point['penalty_weight'])}): "
+        f"{'; '.join(parts)}: {together}."
+    )
 
 
 def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str:
@@ -84,46 +237,34 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
     ``links`` is the snapshot folder as the page that holds the block sees it
     (``results`` from docs/report.md).
     """
-    from ite.study.analysis import CLAIMS
-    from ite.study.robustness import row_note
-
     scale = (snapshot / "scale.txt").read_text().strip()
     lines = [START, "## Results", ""]
-    claims_path = snapshot / "claims.csv"
-    if claims_path.exists():
-        claims = pd.read_csv(claims_path)
+    if (snapshot / "claims.csv").exists():
         robustness_scale = (snapshot / "robustness-scale.txt").read_text().strip()
         lines += [
-            f"**The map as the unit.** {robustness_scale} Per scenario, the map-level ratio "
-            "original / modified with its 95 % interval (a t interval on the per-map log ratios), "
-            f"and whether that interval agrees with each claim ([claims.csv]({links}/claims.csv), "
-            f"[verdict]({links}/robustness-verdict.md)):",
+            f"**Eq 7's penalty weight is one knob.** {robustness_scale} Each cell: the verdict by the "
+            "claim's rule, the map-level ratio original / modified with its 95 % interval (Welch t on "
+            "the per-map log means), and what it rests on. The rules, the primary p and every "
+            f"scenario's explanation: [robustness-verdict.md]({links}/robustness-verdict.md); every "
+            f"number: [claims.csv]({links}/claims.csv).",
             "",
-            "| scenario | maps per fitness | " + " | ".join(CLAIM_NAMES[c["metric"]] for c in CLAIMS) + " |",
-            "| --- | --- |" + " --- |" * len(CLAIMS),
         ]
-        for scenario, part in claims.groupby("scenario", sort=False):
-            part = part.set_index("metric", drop=False)
-            cells = []
-            for claim in CLAIMS:
-                row = part.loc[claim["metric"]]
-                note = row_note(row)
-                interval = _ratio(row["ratio"], row["ci_low"], row["ci_high"])
-                cells.append(
-                    f"{'yes' if row['agrees'] else 'no'}, {interval}" + (f" ({note})" if note else "")
-                )
-            lines.append(f"| {scenario} | {int(part['n_maps'].iloc[0])} | " + " | ".join(cells) + " |")
-        lines.append("")
+        if (snapshot / "sweep.csv").exists():
+            lines += [*sweep_rows(snapshot), "", f"![figS5_sweep]({links}/figS5_sweep.png)", ""]
+            lines += [finding(snapshot), ""]
+        lines += [
+            "**The other choices of the study**, in metres (the paper's weights):",
+            "",
+            *other_rows(snapshot),
+            "",
+        ]
     lines += [
         f"**One map per fitness.** From the committed snapshot in [docs/results/]({links}/SNAPSHOT.md). "
         f"{scale} With one map per fitness no map-level interval exists: each interval below is "
         "conditional on these two maps (experiments resampled within each damage) and says nothing "
         "of another map seed.",
         "",
-        "| claim | the paper: ratio original / modified | this replication: original | modified "
-        "| ratio of means [95 % CI, conditional on the maps] | p (paired) | agrees, conditional on one map |",
-        "| --- | --- | --- | --- | --- | --- | --- |",
-        *base_rows(snapshot),
+        *base_table(snapshot),
         "",
         "The full verdict, with the paper's words, per damage and leaving one damage out: "
         f"[verdict.md]({links}/verdict.md); every experiment: [summary.csv]({links}/summary.csv).",
@@ -133,7 +274,7 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
         lines.append(f"![{name}]({links}/{name}.png)")
     for name in FIGURES:
         lines.append(f"![{name}]({links}/{name}.png)")
-    for name in BASELINE_FIGURES + ROBUSTNESS_FIGURES:
+    for name in BASELINE_FIGURES + ROBUSTNESS_FIGURES[1:]:
         if (snapshot / f"{name}.png").exists():
             lines.append(f"![{name}]({links}/{name}.png)")
     gifs = sorted(snapshot.glob("*.gif"))
@@ -148,9 +289,119 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
     return "\n".join(lines)
 
 
-def replace_block(readme: str, block: str) -> str:
-    """``readme`` with its results block replaced by ``block`` (added after the first section if absent)."""
-    pattern = re.compile(re.escape(START) + ".*?" + re.escape(END), flags=re.S)
+def finding_block(snapshot: Path = SNAPSHOT) -> str:
+    """The finding, between its markers (empty of words where the snapshot has no sweep)."""
+    text = finding(snapshot) if (snapshot / "lambda_star.csv").exists() else ""
+    return "\n".join([FINDING_START, text, FINDING_END])
+
+
+def _base_scope(snapshot: Path) -> str:
+    from ite.figures.captions import map_scope
+
+    return map_scope(pd.read_csv(snapshot / "summary.csv")["map_seed"], "m")
+
+
+def report_results_block(snapshot: Path = SNAPSHOT) -> str:
+    """The report's Results: the sweep, the other choices and the maps, each table and figure captioned."""
+    links = "results"
+    robustness_scale = (snapshot / "robustness-scale.txt").read_text().strip()
+    lines = [
+        START,
+        f"Scale: {robustness_scale}",
+        "",
+        "### The sweep of eq 7's penalty weight",
+        "",
+        "Table 1. Each point of the sweep and claim: the verdict by the claim's rule (Methods), the "
+        "map-level ratio original / modified with its 95 % interval (Welch t on the per-map log means), "
+        f"and what it rests on ([sweep.csv]({links}/sweep.csv), [claims.csv]({links}/claims.csv)).",
+        "",
+        *sweep_rows(snapshot),
+        "",
+        f"![Figure S5]({links}/figS5_sweep.png)",
+        "",
+        "Figure S5, the price of straightness. The three claims along `lambda` (log axis): "
+        "lateral-variance ratio (the band 3-5 shaded), trials ratio (the margin 0.8-1.25 shaded), distance "
+        "ratio (the side where the modification walks farther shaded). Dots: each map seed's ratio; bars: "
+        "the map-level 95 % interval, coloured by verdict; circles joined by straight lines: the points with "
+        "`w_d = 0.6` (no curve fitted); diamond: eq 7 with weights 0.8 / 0.2; dashed line and band: the "
+        "`lambda` of four-fold with its 95 % interval.",
+        "",
+        "### The study's other choices",
+        "",
+        "Table 2. The scenarios that change something else than eq 7 (its Gaussian process, the reality "
+        "gap, the damages), in the same form; each scenario's explanation is in "
+        f"[robustness-verdict.md]({links}/robustness-verdict.md).",
+        "",
+        *other_rows(snapshot),
+        "",
+        f"![Figure S4]({links}/figS4_robustness.png)",
+        "",
+        "Figure S4. Every scenario's three ratios original / modified: the map-level estimate with its "
+        "95 % interval, marked by verdict, each map seed's ratio as a dot, the ratio of pooled means with "
+        "its interval conditional on the maps below it; the readings of eq 7 grouped apart from the other "
+        "choices; the side each claim favours shaded.",
+        "",
+        f"![Figure S3]({links}/figS3_map_measures.png)",
+        "",
+        "Figure S3. What each fitness does to the map itself: the elites' lateral variance (density per "
+        "decade) and maximum forward distance, original against modified maps, one column per unit.",
+        END,
+    ]
+    return "\n".join(lines)
+
+
+def report_supplement_block(snapshot: Path = SNAPSHOT) -> str:
+    """The report's supplement: the main config's single-map study, its table and Figures 3-7 and S2."""
+    links = "results"
+    scope = _base_scope(snapshot)
+    scale = (snapshot / "scale.txt").read_text().strip()
+    lines = [
+        SUPPLEMENT_START,
+        f"Scale: {scale} With one map per fitness no map-level interval exists: each interval below is "
+        "conditional on these two maps and says nothing of another map seed.",
+        "",
+        "Table S1. The paper's claims on the main config's two maps.",
+        "",
+        *base_table(snapshot),
+        "",
+    ]
+    for path in sorted(snapshot.glob("fig[34]_paths_*.png")):
+        number, damage = path.stem[3], path.stem.rsplit("_", 1)[1].replace("leg", "leg ")
+        lines += [
+            f"![Figure {number}]({links}/{path.name})",
+            "",
+            f"Figure {number}. The paths of M-BOA's answers after losing {damage}, one line per seed: (a) "
+            f"original fitness, (b) modified; the dot marks where each walk ended. {scope}.",
+            "",
+        ]
+    words = {
+        "fig5_iterations": "Figure 5. Trials to adapt",
+        "fig6_distance": "Figure 6. Maximum distance forward",
+        "fig7_variance": "Figure 7. Lateral variance (mean x^2, log axis)",
+    }
+    for name in FIGURES:
+        lines += [
+            f"![{words[name].split('.')[0]}]({links}/{name}.png)",
+            "",
+            f"{words[name]}, per damage and over all damages, original against modified; the paper's claim "
+            f"marked in green. {scope}.",
+            "",
+        ]
+    if (snapshot / "figS2_baselines.png").exists():
+        lines += [
+            f"![Figure S2]({links}/figS2_baselines.png)",
+            "",
+            "Figure S2. M-BOA against three baselines (the tripod, the map's best gait, random elites): "
+            f"maximum distance forward per damage. {scope}.",
+            "",
+        ]
+    lines.append(SUPPLEMENT_END)
+    return "\n".join(lines)
+
+
+def replace_block(readme: str, block: str, start: str = START, end: str = END) -> str:
+    """``readme`` with the block from ``start`` to ``end`` replaced."""
+    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), flags=re.S)
     if pattern.search(readme):
         return pattern.sub(lambda _: block, readme)
     head, sep, rest = readme.partition("\n## ")
@@ -178,76 +429,161 @@ def make_gif(mp4: Path, gif: Path) -> tuple[int, int]:
     return len(frames), gif.stat().st_size
 
 
-def run_record(log: Path) -> dict[str, str]:
-    """Date, command, config files and elapsed time of one Snakemake run, from its log."""
+class SnapshotError(ValueError):
+    """Results the snapshot cannot be made from: a run that names files outside the repository."""
+
+
+def _relative(text: str, root: Path) -> str:
+    """``text`` with ``root``'s absolute path (the repository the runs ran in) written relative to it."""
+    return text.replace(f"{root}/", "").replace(str(root), ".")
+
+
+def run_record(log: Path, root: Path | None = None) -> dict[str, str]:
+    """Date, command, config files and elapsed time of one Snakemake run, from its log.
+
+    Paths inside ``root`` (the checkout the run ran in; by default the log's
+    own, three levels up from ``.snakemake/log/``) are written relative to
+    it. A command or config that still names an absolute path is refused: it
+    names a file outside the repository, which a fresh clone does not have.
+    """
     text = log.read_text()
+    root = (root or log.resolve().parents[2]).resolve()
 
     def field(name: str) -> str:
         match = re.search(rf"^\s*{name}:\s*(.+)$", text, flags=re.M)
-        return match[1].strip() if match else "n/a"
+        return _relative(match[1].strip(), root) if match else "n/a"
 
-    return {
+    configs = re.findall(r"'([^']+)'", field(r"Config file\(s\)"))
+    record = {
         "date": field("Date"),
         "command": field("Command"),
-        "configs": field(r"Config file\(s\)"),
+        "configs": ", ".join(dict.fromkeys(_relative(c, root) for c in configs)),
         "elapsed": field("Elapsed time"),
         "done": re.findall(r"(\d+ of \d+ steps \(\d+%\) done)", text)[-1:] or ["n/a"],
     }
+    for key in ("command", "configs"):
+        outside = re.search(r"(?<![\w.])/[\w.-]+(?:/[\w.-]+)+", record[key])
+        if outside:
+            raise SnapshotError(
+                f"run {log} names {outside[0]} in its {key}, outside the repository at {root}: "
+                "the snapshot must rerun from the repository's files alone"
+            )
+    return record
 
 
 def machine() -> str:
     lines = Path("/proc/meminfo").read_text().splitlines()
     memory = next((int(line.split()[1]) // 2**20 for line in lines if line.startswith("MemTotal")), 0)
     system = f"{platform.system()} {platform.machine()}"
-    return f"{system}, {os.cpu_count()} cores, {memory} GiB, Python {platform.python_version()}"
+    cpu = next(
+        (
+            ln.split(":", 1)[1].strip()
+            for ln in Path("/proc/cpuinfo").read_text().splitlines()
+            if ln.startswith("model name")
+        ),
+        "",
+    )
+    return f"{system}, {os.cpu_count()} cores ({cpu}), {memory} GiB, Python {platform.python_version()}"
 
 
-def main() -> None:
+def _seeds(values) -> str:
+    values = sorted(set(int(v) for v in values))
+    if len(values) > 1 and values == list(range(values[0], values[-1] + 1)):
+        return f"map seeds {values[0]} to {values[-1]}"
+    return "map seed" + ("s " if len(values) > 1 else " ") + ", ".join(map(str, values))
+
+
+def base_scale(results: Path) -> str:
+    """The base study's scale from its results: maps, damages, seeds, and whether the maps are shipped."""
+    from ite.qd import shipped
+    from ite.qd.maps import load_map
+
+    summary = pd.read_csv(results / "summary.csv")
+    frames = [load_map(results / "maps" / v / "map.csv") for v in ("original", "modified")]
+    evaluations = {int(frame.attrs["evaluations"]) for frame in frames}
+    recorded = {entry.map_sha256 for entry in shipped.read_manifest(ROOT / "maps").values()}
+    restored = all(frame.attrs["checksum"] in recorded for frame in frames)
+    made = "both maps the shipped ones (maps/, by checksum)" if restored else "both maps built by the run"
+    pairs = len(summary) // 2
+    n_maps = summary["map_seed"].nunique()
+    budget = ", ".join(f"{e:,}" for e in sorted(evaluations))
+    design = f"{summary['damage'].nunique()} damages x {summary['seed'].nunique()} seeds"
+    return (
+        f"The main config: {'one map' if n_maps == 1 else f'{n_maps} maps'} of {budget} evaluations per "
+        f"fitness ({_seeds(summary['map_seed'])}), {design}, {pairs} paired experiments; {made}."
+    )
+
+
+def robustness_scale(robustness: Path) -> str:
+    """The robustness study's scale, read from its tables."""
+    claims = pd.read_csv(robustness / "robustness" / "claims.csv")
+    maps = pd.read_csv(robustness / "robustness" / "maps.csv")
+    per = claims.drop_duplicates("scenario")
+    reach = sorted(set(per["n_maps"]))
+    experiments = sorted(set(per["n_experiments"]))
+    originals = (maps["variant"] == "original").sum()
+    return (
+        f"{len(per)} scenarios, {' or '.join(map(str, reach))} maps per fitness in each "
+        f"({_seeds(maps['map_seed'])}); {len(maps)} distinct maps of "
+        f"{', '.join(f'{e:,}' for e in sorted(set(maps['evaluations'])))} evaluations ({originals} original, "
+        f"stored in metres and shared by every scenario); {' or '.join(map(str, experiments))} paired "
+        "experiments per scenario, M-BOA only."
+    )
+
+
+def main(
+    argv: list[str] | None = None,
+    snapshot: Path = SNAPSHOT,
+    readme: Path | None = None,
+    report: Path = REPORT,
+) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", type=Path, default=Path("results"), help="the base study's results/")
     parser.add_argument("--robustness", type=Path, help="results/ of a robustness study (default: --results)")
     parser.add_argument("--runs", type=Path, nargs="*", default=[], help="Snakemake logs of the runs")
-    parser.add_argument("--scale", required=True, help="one sentence: the base study's scale")
-    parser.add_argument("--robustness-scale", help="one sentence: the robustness study's scale")
-    parser.add_argument("--readme", type=Path, default=ROOT / "README.md")
+    parser.add_argument("--readme", type=Path, default=readme or ROOT / "README.md")
     parser.add_argument(
         "--commit", help="the commit that produced the results (default: this checkout's HEAD)"
     )
     parser.add_argument("--machine", help="the machine the runs were made on (default: this one, described)")
     parser.add_argument("--note", action="append", default=[], help="a line about how the results were made")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     robustness = args.robustness or args.results
-    SNAPSHOT.mkdir(parents=True, exist_ok=True)
-    for old in SNAPSHOT.iterdir():
+    # Everything is read and checked before docs/results/ is touched.
+    records = [run_record(log) for log in args.runs]
+    scale = base_scale(args.results)
+    has_robustness = (robustness / "robustness" / "claims.csv").exists()
+    rscale = robustness_scale(robustness) if has_robustness else ""
+    snapshot.mkdir(parents=True, exist_ok=True)
+    for old in snapshot.iterdir():
         if old.is_file():
             old.unlink()
     for name in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md"):
-        shutil.copy(args.results / name, SNAPSHOT / name)
+        shutil.copy(args.results / name, snapshot / name)
     for name in FIGURES:
-        shutil.copy(args.results / "figures" / f"{name}.png", SNAPSHOT / f"{name}.png")
+        shutil.copy(args.results / "figures" / f"{name}.png", snapshot / f"{name}.png")
     for name in BASELINE_FIGURES:
         if (args.results / "figures" / f"{name}.png").exists():
-            shutil.copy(args.results / "figures" / f"{name}.png", SNAPSHOT / f"{name}.png")
+            shutil.copy(args.results / "figures" / f"{name}.png", snapshot / f"{name}.png")
     for path in (args.results / "figures").glob("fig[34]_paths_*.png"):
-        shutil.copy(path, SNAPSHOT / path.name)
-    (SNAPSHOT / "scale.txt").write_text(args.scale.strip() + "\n")
-    if (robustness / "robustness" / "claims.csv").exists():
-        shutil.copy(robustness / "robustness" / "claims.csv", SNAPSHOT / "claims.csv")
-        shutil.copy(robustness / "robustness" / "verdict.md", SNAPSHOT / "robustness-verdict.md")
+        shutil.copy(path, snapshot / path.name)
+    (snapshot / "scale.txt").write_text(scale + "\n")
+    scenarios = snapshot / "scenarios"
+    shutil.rmtree(scenarios, ignore_errors=True)
+    if has_robustness:
+        shutil.copy(robustness / "robustness" / "claims.csv", snapshot / "claims.csv")
+        shutil.copy(robustness / "robustness" / "verdict.md", snapshot / "robustness-verdict.md")
         for name in ROBUSTNESS_TABLES:
-            shutil.copy(robustness / "robustness" / name, SNAPSHOT / name)
-        scenarios = SNAPSHOT / "scenarios"
-        shutil.rmtree(scenarios, ignore_errors=True)
+            shutil.copy(robustness / "robustness" / name, snapshot / name)
         for summary in sorted((robustness / "scenarios").glob("*/summary.csv")):
             (scenarios / summary.parent.name).mkdir(parents=True)
             shutil.copy(summary, scenarios / summary.parent.name / "summary.csv")
         for name in ROBUSTNESS_FIGURES:
-            shutil.copy(robustness / "figures" / f"{name}.png", SNAPSHOT / f"{name}.png")
-        (SNAPSHOT / "robustness-scale.txt").write_text((args.robustness_scale or "").strip() + "\n")
+            shutil.copy(robustness / "figures" / f"{name}.png", snapshot / f"{name}.png")
+        (snapshot / "robustness-scale.txt").write_text(rscale + "\n")
     videos = sorted(p for p in (args.results / "videos").glob("*.mp4") if p.stem != "intact_tripod")
-    gif_line = "no video"
     if videos:
-        frames, size = make_gif(videos[0], SNAPSHOT / f"{videos[0].stem}.gif")
+        frames, size = make_gif(videos[0], snapshot / f"{videos[0].stem}.gif")
         caption = (args.results / "videos" / f"{videos[0].stem}.html").read_text()
         title = re.search(r"<h3>(.*?)</h3>", caption)
         gif_line = (
@@ -255,7 +591,7 @@ def main() -> None:
             f"modified map (right), {frames} frames at {GIF_FPS} per second "
             f"({size / 2**20:.1f} MB; the MP4 is `results/videos/{videos[0].name}`)."
         )
-        (SNAPSHOT / "gif.txt").write_text(gif_line + "\n")
+        (snapshot / "gif.txt").write_text(gif_line + "\n")
     head = subprocess.run(
         ["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True, text=True
     ).stdout.strip()
@@ -265,24 +601,29 @@ def main() -> None:
         f"Results made at commit `{args.commit or head}` on {args.machine or machine()}; this "
         f"snapshot written by `docs/snapshot.py` at commit `{head}`.",
         "",
-        f"Base study: {args.scale.strip()}",
+        f"Base study: {scale}",
     ]
-    if args.robustness_scale:
-        lines.append(f"Robustness study: {args.robustness_scale.strip()}")
+    if has_robustness:
+        lines.append(f"Robustness study: {rscale}")
     lines += [f"- {note}" for note in args.note]
-    lines += ["", "## The runs", ""]
-    for log in args.runs:
-        record = run_record(log)
+    lines += ["", "## How to regenerate it", "", *REGENERATE, "", "## The runs", ""]
+    for record in records:
         lines += [
             f"- {record['date']}, {record['elapsed']} ({record['done'][0]}):",
             f"  `{record['command']}`; configs {record['configs']}",
         ]
     lines += ["", "## Files", ""]
-    lines += [f"- `{p.name}`" for p in sorted(SNAPSHOT.iterdir()) if p.is_file()]
-    (SNAPSHOT / "SNAPSHOT.md").write_text("\n".join(lines) + "\n")
-    args.readme.write_text(replace_block(args.readme.read_text(), results_block()))
-    REPORT.write_text(replace_block(REPORT.read_text(), results_block(links="results")))
-    print(f"wrote {SNAPSHOT} ({len(list(SNAPSHOT.iterdir()))} files) and the results block of {args.readme}")
+    lines += [f"- `{p.name}`" for p in sorted(snapshot.iterdir()) if p.is_file()]
+    (snapshot / "SNAPSHOT.md").write_text("\n".join(lines) + "\n")
+    args.readme.write_text(replace_block(args.readme.read_text(), results_block(snapshot)))
+    text = replace_block(
+        report.read_text(), report_supplement_block(snapshot), SUPPLEMENT_START, SUPPLEMENT_END
+    )
+    if has_robustness:
+        text = replace_block(text, report_results_block(snapshot))
+        text = replace_block(text, finding_block(snapshot), FINDING_START, FINDING_END)
+    report.write_text(text)
+    print(f"wrote {snapshot} ({len(list(snapshot.iterdir()))} files) and the results blocks of {args.readme}")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,10 @@
 """Shared fixtures: the smoke workflow and a small map, each made once per test session."""
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 from helpers import quick
@@ -35,6 +37,31 @@ def smoke_run(tmp_path_factory) -> Path:
     report = snakemake(workdir, "--configfile", str(SMOKE), "--report", "results/report.html", check=False)
     assert report.returncode == 0, report.stderr[-4000:]
     return workdir / "results"
+
+
+@pytest.fixture(scope="session")
+def rendered_smoke_run(smoke_run, tmp_path_factory) -> SimpleNamespace:
+    """The smoke run again with ``figures.render`` on, then its report.
+
+    A copy of the smoke run's folder, times and Snakemake's records kept, so
+    that only what rendering changes runs: Figure 1 with its MuJoCo panel,
+    the videos of the two ``figures.paths`` damages (seed 1) and the intact
+    tripod. Returns ``work`` (the copy), ``results`` (its results/ folder),
+    ``configs`` (the ``--configfile`` arguments) and ``output`` (what the
+    workflow printed).
+    """
+    work = tmp_path_factory.mktemp("rendered") / "work"
+    shutil.copytree(smoke_run.parent, work, symlinks=True)
+    render = work.parent / "render.yaml"
+    render.write_text("figures:\n  render: true\n  video_seed: 1\n")
+    configs = ("--configfile", str(SMOKE), str(render))
+    result = snakemake(work, *configs, "--cores", "2", check=False)
+    assert result.returncode == 0, result.stderr[-4000:]
+    report = snakemake(work, *configs, "--report", "results/report.html", check=False)
+    assert report.returncode == 0, report.stderr[-4000:]
+    return SimpleNamespace(
+        work=work, results=work / "results", configs=configs, output=result.stdout + result.stderr
+    )
 
 
 @pytest.fixture(scope="session")

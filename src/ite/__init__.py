@@ -52,8 +52,8 @@ PHASES: dict[str, tuple[str, ...]] = {
     "sim": ("behaviour", "controller", "evaluation", "fitness", "robot", "simulation", "warp_backend"),
     "qd": ("checkpoint", "elites", "identity", "map_build", "map_elites", "maps", "shipped"),
     "adapt": ("experiments", "gp", "mboa", "result"),
-    "study": ("analysis", "claims", "design", "inference", "robustness", "verdict"),
-    "figures": ("plots", "plots_robustness", "rendering", "video"),
+    "study": ("analysis", "claims", "design", "inference", "robustness", "sweep", "verdict"),
+    "figures": ("captions", "plots", "plots_robustness", "plots_sweep", "rendering", "video"),
 }
 
 _SURFACE: dict[str, tuple[str, ...]] = {
@@ -115,6 +115,7 @@ _SURFACE: dict[str, tuple[str, ...]] = {
     "ite.study.design": ("layer", "plan"),
     "ite.study.inference": ("holm", "map_interval", "within_map_interval"),
     "ite.study.claims": ("assess",),
+    "ite.study.sweep": ("lambda_star", "penalty_points"),
     "ite.figures.plots": ("plot_map", "plot_maps"),
 }
 
@@ -123,13 +124,14 @@ _PUBLIC: dict[str, str] = {name: module for module, names in _SURFACE.items() fo
 
 __all__ = sorted(_PUBLIC)
 
-#: Former top-level module -> where it lives now. ``design``, ``elites`` and
-#: ``result`` are new; the former ``ite.study`` is the study phase, which offers its names.
+#: Former top-level module -> where it lives now. ``design``, ``elites``, ``result``,
+#: ``sweep``, ``captions`` and ``plots_sweep`` are new; the former ``ite.study`` is the
+#: study phase, which offers its names.
 FORMER_MODULES: dict[str, str] = {
     f"ite.{module}": f"ite.{phase}.{module}"
     for phase, modules in PHASES.items()
     for module in modules
-    if module not in ("design", "elites", "result")
+    if module not in ("design", "elites", "result", "sweep", "captions", "plots_sweep")
 }
 
 

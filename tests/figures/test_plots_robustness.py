@@ -46,10 +46,18 @@ def test_figure_s3_puts_the_shared_original_maps_in_every_unit():
     assert min(medians.values()) < max(medians.values()) / 5
 
 
+VERDICTS = {  # scenario -> the verdicts of its three claims, set by hand
+    "paper": ("not reproduced", "inconclusive", "not reproduced"),
+    "unit-cm": ("reproduced", "reproduced", "opposite"),
+    "rho-0.4": ("inconclusive", "reproduced", "not reproduced"),
+}
+
+
 def claims_frame():
     rows = []
-    for scenario, ratios in (("paper", (1.9, 1.0, 1.03)), ("unit-cm", (4.2, 0.95, 1.14))):
-        for claim, ratio in zip(analysis.CLAIMS, ratios, strict=True):
+    ratios = {"paper": (1.9, 1.0, 1.03), "unit-cm": (4.2, 0.95, 1.14), "rho-0.4": (1.6, 1.02, 1.05)}
+    for scenario, values in ratios.items():
+        for claim, ratio, verdict in zip(analysis.CLAIMS, values, VERDICTS[scenario], strict=True):
             low, high = ratio / 1.3, ratio * 1.3
             rows.append(
                 {
@@ -59,7 +67,8 @@ def claims_frame():
                     "ratio": ratio,
                     "ci_low": low,
                     "ci_high": high,
-                    "agrees": analysis.agrees(claim["metric"], low, high),
+                    "verdict": verdict,
+                    "agrees": verdict == "reproduced",
                     "pooled_ratio": ratio * 1.05,
                     "ci_low_within": ratio,
                     "ci_high_within": ratio * 1.1,
@@ -68,28 +77,71 @@ def claims_frame():
     return pd.DataFrame(rows)
 
 
-def test_figure_s4_draws_each_scenarios_interval_and_its_verdict():
+def replicates_frame(claims):
+    rows = []
+    for row in claims.itertuples():
+        for seed, factor in enumerate((0.9, 1.0, 1.1)):
+            rows.append(
+                {
+                    "scenario": row.scenario,
+                    "metric": row.metric,
+                    "map_seed": seed,
+                    "ratio": row.ratio * factor,
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+POINTS = pd.DataFrame({"scenario": ["unit-cm", "paper"], "penalty_weight": [66.7, 0.667]})
+
+
+def test_figure_s4_marks_each_verdict_draws_the_maps_and_groups_the_readings():
+    from ite.figures.plots_sweep import VERDICT_COLOURS
+
     claims = claims_frame()
-    figure = plots_robustness.plot_robustness(claims)
+    figure = plots_robustness.plot_robustness(claims, replicates_frame(claims), POINTS)
     assert len(figure.axes) == 3
-    assert [t.get_text() for t in figure.axes[0].get_yticklabels()] == ["paper", "unit-cm"]
+    # The readings of eq 7 first, by lambda, then the other choices, a line between the groups.
+    assert [t.get_text() for t in figure.axes[0].get_yticklabels()] == ["paper", "unit-cm", "rho-0.4"]
+    groups = [a.get_text() for a in figure.axes[0].texts if a.get_gid() == plots_robustness.S4_GROUP_GID]
+    assert groups == ["readings of eq 7", "other choices"]
+    assert all(
+        any(line.get_gid() == plots_robustness.S4_GROUP_GID for line in ax.lines) for ax in figure.axes
+    )
     for ax, claim in zip(figure.axes, analysis.CLAIMS, strict=True):
         part = claims[claims.claim == claim["claim"]]
-        filled = [
-            line for line in ax.lines if line.get_marker() == "o" and line.get_markerfacecolor() != "white"
-        ]
-        hollow = [
-            line for line in ax.lines if line.get_marker() == "o" and line.get_markerfacecolor() == "white"
-        ]
-        assert sorted(filled[0].get_xdata()) == sorted(part[part.agrees].ratio)
-        assert sorted(hollow[0].get_xdata()) == sorted(part[~part.agrees].ratio)
-        # The map-level intervals, then the conditional ones below them.
-        segments = [c for c in ax.collections if c.get_segments()]
-        ends = sorted(tuple(np.round(s[:, 0], 6)) for c in segments for s in c.get_segments())
-        expected = [(r / 1.3, r * 1.3) for r in part.ratio] + [(r, r * 1.1) for r in part.ratio]
-        assert ends == sorted(tuple(np.round(e, 6)) for e in expected)
-    lateral = claims[claims.metric == "lateral_variance"].set_index("scenario")
-    assert bool(lateral.loc["unit-cm", "agrees"]) and not bool(lateral.loc["paper", "agrees"])
+        for verdict, colour in VERDICT_COLOURS.items():
+            (marker,) = [line for line in ax.lines if line.get_label().startswith(f"{verdict} (")]
+            assert marker.get_marker() == "o" and marker.get_markerfacecolor() == matplotlib_colour(colour)
+            assert sorted(marker.get_xdata()) == sorted(part[part.verdict == verdict].ratio)
+        (dots,) = [line for line in ax.lines if line.get_gid() == plots_robustness.S4_DOTS_GID]
+        assert len(dots.get_xdata()) == 3 * len(part)
+        # The legend shows each marker as drawn: its handles are the plotted lines themselves.
+        handles, _ = ax.get_legend_handles_labels()
+        for handle in handles:
+            if hasattr(handle, "get_marker"):
+                drawn = [line for line in ax.lines if line.get_label() == handle.get_label()]
+                assert drawn and drawn[0].get_marker() == handle.get_marker()
+        assert "favoured" in ax.get_title()
+
+
+def matplotlib_colour(colour):
+    from matplotlib.colors import to_hex
+
+    return colour if colour.startswith("#") else to_hex(colour)
+
+
+def test_figure_s4_shades_each_claims_region_and_the_trials_margin():
+    claims = claims_frame()
+    figure = plots_robustness.plot_robustness(claims, replicates_frame(claims), POINTS)
+    bands = []
+    for ax in figure.axes:
+        (band,) = [patch for patch in ax.patches if patch.get_gid() == plots_robustness.S4_BAND_GID]
+        bands.append((band.get_x(), band.get_x() + band.get_width()))
+    assert bands[0] == (3.0, 5.0)
+    assert bands[1] == (0.8, 1.25)  # the equivalence margin on the trials' panel
+    assert bands[2][1] == 1.0  # below 1: the modification walks farther
+    assert "above 1" in figure.axes[0].get_title() and "below 1" in figure.axes[2].get_title()
 
 
 def test_figure_s4_labels_ratios_just_above_one_on_narrow_panels():

@@ -184,6 +184,17 @@ def test_the_html_page_embeds_the_video(tmp_path):
     assert base64.b64decode(embedded) == mp4.read_bytes()
 
 
+def test_a_video_page_too_large_for_a_browsers_frame_is_refused(tmp_path):
+    # The report embeds the page as a data: URL (base64 of a page holding the MP4 in base64):
+    # an MP4 of 1.6 MB makes one of about 2.8 MiB, above the 2 MiB Chromium opens in a frame.
+    mp4 = tmp_path / "big.mp4"
+    mp4.write_bytes(np.random.default_rng(0).bytes(1_600_000))
+    with pytest.raises(ValueError, match=r"data: URL of 2\.[0-9] MiB, above the 2 MiB"):
+        video.html_page(mp4, "t", "c")
+    mp4.write_bytes(mp4.read_bytes()[:1_000_000])
+    assert len(video.html_page(mp4, "t", "c")) < video.DATA_URL_LIMIT
+
+
 @pytest.fixture(scope="module")
 def walking_clips():
     """The tripod and a random gait walking 1 s on the intact robot, 10 frames a second."""

@@ -5,19 +5,21 @@ import hashlib
 import json
 import shutil
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 from conftest import ROOT, SMOKE, snakemake
+from helpers import quick
 
 from ite.cli import main
 from ite.qd import shipped
 from ite.qd.identity import MapIdentity
 from ite.qd.map_build import REPRODUCE_RTOL, build_map
-from ite.qd.maps import MAP_FILE, MEASURE_COLUMNS, MapError, load_map, map_from_bytes
-from ite.settings import Settings
+from ite.qd.maps import MAP_FILE, MEASURE_COLUMNS, MapError, load_map, map_bytes, map_from_bytes
+from ite.settings import FitnessSettings, Settings
 
 FOLDER = ROOT / "tests" / "data" / "shipped-maps"
 TINY = ROOT / "tests" / "data" / "robustness-tiny.yaml"
@@ -116,13 +118,136 @@ def test_a_manifest_entry_named_for_another_identity_is_refused(folder):
         shipped.read_manifest(folder)
 
 
-def test_only_the_whole_identity_finds_a_map():
+def changed(identity: MapIdentity, field: str, value) -> MapIdentity:
+    """``identity`` with one field (``seed`` or ``section.key``) set to ``value``."""
+    data = identity.as_dict()
+    if "." in field:
+        section, key = field.split(".")
+        data[section] = {**data[section], key: value}
+    else:
+        data[field] = value
+    return MapIdentity.from_dict(data)
+
+
+def test_another_identity_has_another_name_and_is_not_found():
     entries = shipped.read_manifest(FOLDER)
     entry = only_entry(FOLDER)
     assert shipped.find(entries, entry.identity) == entry
-    identity = entry.identity.as_dict()
-    longer = MapIdentity.from_dict({**identity, "simulation": {**identity["simulation"], "duration": 4.0}})
-    assert shipped.find(entries, longer) is None
+    longer = changed(entry.identity, "simulation.duration", 4.0)
+    assert longer.name() != entry.name and shipped.find(entries, longer) is None
+
+
+@pytest.mark.parametrize(
+    ("field", "value"), [("seed", 2), ("simulation.duration", 4.0), ("map_elites.batch_size", 128)]
+)
+def test_only_the_whole_identity_finds_a_map(field, value):
+    # An entry filed under the name asked for (a digest collision, a mapping
+    # built by hand) whose identity differs in one field is no match: find()
+    # compares the identities, not only the names.
+    entry = only_entry(FOLDER)
+    asked = changed(entry.identity, field, value)
+    assert asked != entry.identity
+    assert shipped.find({asked.name(): entry}, asked) is None
+    equal = replace(entry, identity=asked)
+    assert shipped.find({asked.name(): equal}, asked) is equal
+
+
+def rewrite_map(folder, entry, edit, record_new_checksum: bool):
+    """Edit the map file in ``entry``'s archive, keeping it a valid map file; the new entry and file.
+
+    ``edit(frame, metadata)`` changes them in place; the file's own checksum
+    is computed anew, and so is the archive's. The entry records the new
+    file's checksum where ``record_new_checksum``, the old one otherwise. The
+    manifest is rewritten to hold the new entry.
+    """
+    raw = gzip.decompress((folder / entry.map_archive).read_bytes())
+    frame = map_from_bytes(raw, "the shipped map")
+    metadata = {key: value for key, value in frame.attrs.items() if key != "checksum"}
+    edit(frame, metadata)
+    data, digest = map_bytes(frame, metadata)
+    archive = gzip.compress(data, mtime=0)
+    (folder / entry.map_archive).write_bytes(archive)
+    recorded = digest if record_new_checksum else entry.map_sha256
+    forged = replace(entry, map_sha256=recorded, archive_sha256=hashlib.sha256(archive).hexdigest())
+    shipped.write_manifest(folder, {forged.name: forged})
+    return forged, data
+
+
+def test_a_valid_map_of_the_right_identity_that_is_not_the_recorded_one_is_refused(folder, tmp_path):
+    # Another gait in the first elite: a map file whose checksum, table and
+    # identity all check out, in an archive whose checksum is the manifest's,
+    # but whose own checksum is not the one the manifest records.
+    entry = only_entry(folder)
+
+    def other_gait(frame, metadata):
+        frame.loc[0, "p1"] = 1.0 - frame.loc[0, "p1"]
+
+    forged, data = rewrite_map(folder, entry, other_gait, record_new_checksum=False)
+    valid = map_from_bytes(data, "the forged map", entry.identity.simulation, entry.identity)
+    assert valid.attrs["checksum"] != entry.map_sha256
+    assert shipped.read_manifest(folder) == {forged.name: forged}
+    target = tmp_path / "restored"
+    with pytest.raises(
+        shipped.ShippedMapError,
+        match=f"shipped map {entry.name}: its map file is not the one the manifest records",
+    ):
+        shipped.restore(folder, forged, target)
+    assert not target.exists()
+
+
+def test_a_map_built_for_another_robot_model_is_refused_before_anything_is_written(folder, tmp_path):
+    # The manifest is consistent throughout (identity, both checksums): only
+    # the robot model's fingerprint the map file records is not this model's.
+    entry = only_entry(folder)
+
+    def other_model(frame, metadata):
+        metadata["model_fingerprint"] = hashlib.sha256(b"another robot").hexdigest()
+
+    forged, data = rewrite_map(folder, entry, other_model, record_new_checksum=True)
+    assert (
+        map_from_bytes(data, "the forged map", identity=entry.identity).attrs["checksum"] == forged.map_sha256
+    )
+    reason = f"map of shipped map {entry.name} was built for another robot model"
+    target = tmp_path / "restored"
+    with pytest.raises(shipped.ShippedMapError, match=reason):
+        shipped.restore(folder, forged, target)
+    assert not target.exists()
+    # The workflow, asked for that very map, refuses it when it starts: no job
+    # runs, so not even the map's directory is made under results/maps/.
+    work = tmp_path / "work"
+    config = tmp_path / "restore.yaml"
+    config.write_text(f"shipped_maps: {{restore: true, folder: {folder}}}\n")
+    target_file = f"results/maps/{entry.name}/{MAP_FILE}"
+    result = snakemake(
+        work,
+        "--configfile",
+        str(SMOKE),
+        str(TINY),
+        str(config),
+        "--cores",
+        "1",
+        "--",
+        target_file,
+        check=False,
+    )
+    said = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert "was built for another robot model" in said and "shipped_maps.restore: false" in said, said[-3000:]
+    assert "Traceback" not in said and not (work / "results").exists()
+
+
+def test_a_modified_map_of_its_own_weights_and_unit_ships_under_its_own_identity(tmp_path):
+    # ship() reads the identity back from the map file's metadata: the eq 7
+    # weights and the length unit are part of it, and find it again.
+    fitness = FitnessSettings(w_distance=0.8, w_variance=0.2, length_unit="cm")
+    settings = replace(quick(evaluations=300), fitness=fitness)
+    build_map("modified", 300, 4, tmp_path / "built", settings, progress=False)
+    entry = shipped.ship(tmp_path / "built", tmp_path / "shipped")
+    identity = MapIdentity.of(settings, "modified", 4)
+    assert entry.identity == identity and entry.name == identity.name()
+    assert shipped.find(shipped.read_manifest(tmp_path / "shipped"), identity) == entry
+    path = shipped.restore(tmp_path / "shipped", entry, tmp_path / "restored")
+    assert load_map(path, identity=identity).attrs["checksum"] == entry.map_sha256
 
 
 def test_shipping_a_map_twice_gives_the_same_bytes(tmp_path):

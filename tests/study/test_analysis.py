@@ -1,6 +1,7 @@
 """Summary, statistics and verdict on constructed adaptation results."""
 
 import json
+import math
 
 import numpy as np
 import pandas as pd
@@ -87,21 +88,28 @@ def test_statistics_are_seeded(four_times):
     pd.testing.assert_frame_equal(a, b)
 
 
-def test_verdict_agrees_when_the_data_say_so(four_times):
+def test_verdict_reproduces_when_the_data_say_so(four_times):
     text = page(four_times, 2000)
-    # One map per variant: judged on the interval conditional on it, and said so.
-    assert text.count("**Agrees, conditional on one map per variant.**") == 3
+    # One map per variant: judged on the interval conditional on it, and said so. The lateral
+    # variance is exactly 4x lower and the modification walks farther: both reproduced; the
+    # trials are the same in every pair, but equivalence needs a map-level interval.
+    assert text.count("**Reproduced, conditional on one map per variant.**") == 2
+    assert text.count("**Inconclusive, conditional on one map per variant.**") == 1
     assert "no map-level interval exists" in text
     assert "improved by four times" in text and "not significantly affected" in text
 
 
-def test_verdict_disagrees_when_the_data_say_so(tmp_path):
+def test_verdict_does_not_reproduce_when_the_data_say_so(tmp_path):
     values = {}
     for seed in range(10):
         values[("original", "leg-3", seed)] = (5, 0.5 + 0.01 * seed, 0.010 + 0.001 * seed)
         values[("modified", "leg-3", seed)] = (20 + seed, 0.3, 0.011 + 0.001 * seed)
     summary = analysis.summary_table(write_results(tmp_path, values))
-    assert page(summary).count("**Does not agree, conditional on one map per variant.**") == 3
+    text = page(summary)
+    # A slightly higher lateral variance and a shorter walk with the modification (both the
+    # opposite of the paper's claims), and far more trials (not reproduced).
+    assert text.count("**Not reproduced, conditional on one map per variant.**") == 1
+    assert text.count("**Opposite, conditional on one map per variant.**") == 2
 
 
 def test_a_result_missing_keys_is_named(tmp_path):
@@ -156,26 +164,50 @@ def test_pairs_are_matched_by_map_seed_damage_and_seed(tmp_path):
     assert lateral.ratio == pytest.approx((0.02 + 0.08) / (0.01 + 0.02))
 
 
+NAN = math.nan
+
+
 @pytest.mark.parametrize(
-    ("metric", "low", "high", "expected"),
+    ("metric", "ratio", "low", "high", "eq", "shown", "expected"),
     [
-        ("lateral_variance", 1.5, 3.6, True),  # above 1, reaches 3
-        ("lateral_variance", 1.5, 2.9, False),  # stops short of the band
-        ("lateral_variance", 0.9, 4.0, False),  # not above 1
-        ("lateral_variance", 5.5, 8.0, False),  # beyond the band
-        ("lateral_variance", 4.9, 8.0, True),
-        ("iterations", 0.8, 1.1, True),
-        ("iterations", 0.75, 0.92, False),
-        ("max_forward", 0.8, 0.99, True),
-        ("max_forward", 0.9, 1.0, False),
-        ("max_forward", 1.11, 1.15, False),
-        ("max_forward", np.nan, 0.9, False),
+        # Claim 1: an effect, the estimate in 3-5, the interval meeting the band.
+        ("lateral_variance", 4.0, 3.2, 5.1, (3.4, 4.8), True, "reproduced"),
+        ("lateral_variance", 4.0, 1.1, 14.0, (1.3, 12.0), False, "inconclusive"),  # no effect shown
+        # The audit's lenient case: an effect, an interval that just reaches 3, an estimate of 1.8.
+        ("lateral_variance", 1.8, 1.05, 3.0, (1.1, 2.8), True, "inconclusive"),
+        # An estimate above the band whose interval still meets it.
+        ("lateral_variance", 5.5, 3.5, 8.0, (3.8, 7.5), True, "inconclusive"),
+        ("lateral_variance", 1.55, 1.05, 2.30, (1.15, 2.1), False, "not reproduced"),  # below 3
+        ("lateral_variance", 8.6, 8.08, 9.15, (8.2, 9.0), True, "not reproduced"),  # above 5
+        ("lateral_variance", 0.5, 0.3, 0.8, (0.33, 0.75), True, "opposite"),
+        ("lateral_variance", NAN, NAN, NAN, (NAN, NAN), False, "inconclusive"),
+        # Claim 2: equivalence decides; an effect otherwise; else inconclusive.
+        ("iterations", 1.0, 0.78, 1.28, (0.83, 1.21), False, "reproduced"),
+        ("iterations", 0.8, 0.63, 1.03, (0.66, 0.97), False, "inconclusive"),
+        # A trials interval wholly below 1 that is not significant after the adjustment.
+        ("iterations", 0.75, 0.6, 0.95, (0.63, 0.9), False, "inconclusive"),
+        ("iterations", 0.75, 0.6, 0.95, (0.63, 0.9), True, "not reproduced"),
+        # Equivalence that hangs on its third decimal.
+        ("iterations", 1.04, 0.82, 1.32, (0.870, 1.2474), False, "reproduced"),
+        ("iterations", 1.04, 0.82, 1.32, (0.870, 1.2501), False, "inconclusive"),
+        # Equivalence wins over a small effect inside the margin.
+        ("iterations", 0.9, 0.85, 0.96, (0.86, 0.95), True, "reproduced"),
+        # Claim 3: an effect each way; a gain of more than 25 % ruled out; else inconclusive.
+        ("max_forward", 0.9, 0.85, 0.95, (0.86, 0.94), True, "reproduced"),
+        ("max_forward", 1.22, 1.14, 1.31, (1.16, 1.29), True, "opposite"),
+        ("max_forward", 1.04, 0.95, 1.13, (0.97, 1.11), False, "not reproduced"),
+        ("max_forward", 0.95, 0.7, 1.2, (0.75, 1.15), False, "inconclusive"),
+        ("max_forward", 0.9, 0.8, 0.99, (0.8, 0.98), False, "not reproduced"),  # lower end at 0.8
     ],
 )
-def test_one_rule_for_both_verdicts(metric, low, high, expected):
-    assert analysis.agrees(metric, low, high) is expected
-    row = pd.Series({"ratio_ci_low": low, "ratio_ci_high": high, "ratio": 1.0})
-    assert analysis.judge(metric, row) is expected
+def test_one_rule_per_claim(metric, ratio, low, high, eq, shown, expected):
+    assert analysis.claim_verdict(metric, ratio, low, high, *eq, shown) == expected
+
+
+def test_every_verdict_is_one_of_four_words():
+    assert analysis.VERDICTS == ("reproduced", "inconclusive", "not reproduced", "opposite")
+    with pytest.raises(ValueError, match="no claim about 'speed'"):
+        analysis.claim_verdict("speed", 1.0, 0.9, 1.1, 0.9, 1.1, False)
 
 
 @pytest.mark.parametrize(
@@ -183,13 +215,21 @@ def test_one_rule_for_both_verdicts(metric, low, high, expected):
     [
         (5.5, 8.0, "more than about four times: the whole interval lies above 3-5"),
         (1.05, 2.30, "by less than about four times: the whole interval lies between 1 and 3"),
-        (0.86, 2.82, "no effect shown, and about four times ruled out"),
-        (0.51, 4.70, "neither an effect shown nor about four times ruled out"),
+        (0.86, 2.82, "the interval contains 1 and lies below 3: about four times ruled out"),
+        (0.51, 4.70, "neither an effect nor about four times ruled out"),
         (0.2, 0.9, "higher with the modification"),
-        (1.5, 3.6, ""),  # agrees: nothing to explain
+        (1.5, 3.6, "the interval lies above 1 and meets 3-5"),
         (np.nan, 3.6, ""),
     ],
 )
-def test_a_lateral_variance_interval_that_misses_four_times_says_where_it_lies(low, high, words):
-    reading = analysis.four_times_reading(low, high)
+def test_a_lateral_variance_interval_says_where_it_lies(low, high, words):
+    reading = analysis.interval_reading("lateral_variance", low, high)
     assert (words in reading) if words else reading == ""
+
+
+def test_a_trials_or_distance_interval_says_which_way_it_lies():
+    assert "needs more trials" in analysis.interval_reading("iterations", 0.5, 0.94)
+    assert "needs fewer trials" in analysis.interval_reading("iterations", 1.1, 1.5)
+    assert analysis.interval_reading("iterations", 0.8, 1.2) == "the interval contains 1"
+    assert "original fitness walks farther" in analysis.interval_reading("max_forward", 1.1, 1.3)
+    assert "modification walks farther" in analysis.interval_reading("max_forward", 0.7, 0.9)

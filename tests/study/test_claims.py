@@ -1,6 +1,5 @@
 """The claims judged with the map as the unit: assessments, the robustness tables and the verdict pages."""
 
-import dataclasses
 import math
 
 import numpy as np
@@ -52,7 +51,7 @@ def t_interval(logs, level=0.95):
 def assessed():
     summary = summary_of()
     table = analysis.statistics_table(summary, resamples=300)
-    return summary, table, {a.metric: a for a in claims.assess(summary, table)}
+    return summary, table, {a.metric: a for a in claims.assess(summary, table, "t-paired")}
 
 
 def test_the_lateral_variance_claim_by_hand(assessed):
@@ -67,6 +66,38 @@ def test_the_lateral_variance_claim_by_hand(assessed):
     assert lateral.per_damage == {"leg-1": pytest.approx(math.sqrt(8.0)), "leg-2": pytest.approx(1.0)}
     assert lateral.leave_one_out == {"leg-1": pytest.approx(1.0), "leg-2": pytest.approx(math.sqrt(8.0))}
     assert lateral.carried_by == ["leg-1"] and not lateral.conditional
+    # Two maps of both signs: the sign-flip p is 2 / 2^2 = 0.5 whatever the spread.
+    assert lateral.p_signflip == pytest.approx(0.5)
+
+
+def test_the_welch_interval_by_hand_beside_the_paired_one(assessed):
+    # Lateral variance: per-map log means of the original log(0.025), log(0.015), of the
+    # modified log(0.01) twice (variance 0). Welch: se = sd_o / sqrt(2), df = (2-1)(s_o^2)^2/(s_o^4) = 1.
+    _, _, by_metric = assessed
+    lateral = by_metric["lateral_variance"]
+    logs = np.log([0.025, 0.015])
+    se = np.std(logs, ddof=1) / math.sqrt(2)
+    half = stats.t.ppf(0.975, 1) * se
+    centre = logs.mean() - math.log(0.01)
+    assert lateral.t_welch.df == pytest.approx(1.0)
+    assert (lateral.t_welch.low, lateral.t_welch.high) == (
+        pytest.approx(math.exp(centre - half)),
+        pytest.approx(math.exp(centre + half)),
+    )
+    # The paired differences have the same spread here (the modified side is constant).
+    assert lateral.t_paired.low == pytest.approx(lateral.t_welch.low)
+
+
+def test_holm_over_the_three_claims_is_the_primary_p(assessed):
+    _, _, by_metric = assessed
+    raw = [by_metric[m].p_maps for m in ("lateral_variance", "iterations", "max_forward")]
+    # By hand: sort, scale by 3, 2, 1, accumulate the maximum, cap at 1.
+    order = np.argsort(raw)
+    scaled = np.minimum(1, np.array([3, 2, 1]) * np.sort(raw))
+    expected = np.empty(3)
+    expected[order] = np.maximum.accumulate(scaled)
+    got = [by_metric[m].p_holm for m in ("lateral_variance", "iterations", "max_forward")]
+    assert got == pytest.approx(expected)
 
 
 def test_equivalence_of_iterations_by_hand(assessed):
@@ -76,10 +107,50 @@ def test_equivalence_of_iterations_by_hand(assessed):
     _, low, high = t_interval(logs, 0.90)
     assert iterations.ratio == pytest.approx(1.0)
     assert (iterations.eq_low, iterations.eq_high) == (pytest.approx(low), pytest.approx(high))
-    # Contains 1 (no effect detected) but far wider than 0.8-1.25: not equivalent.
-    assert iterations.agrees and not iterations.equivalent
-    note = claims.conflict_note(iterations, 0.05)
-    assert "not evidence of no effect" in note and "is not inside 0.8-1.25" in note
+    # Contains 1 but far wider than 0.8-1.25: neither equivalent nor an effect: inconclusive.
+    assert iterations.verdict == "inconclusive" and not iterations.agrees and not iterations.equivalent
+    note = claims.verdict_note(iterations)
+    assert "does not lie inside 0.8-1.25" in note and "no effect shown" in note
+
+
+def equivalence_summary(spread):
+    """Five maps: the original's iterations 10 in every map, the modified's 10 exp(spread k), k = -2..2."""
+    rows = []
+    for map_seed, k in enumerate(range(-2, 3)):
+        for variant, value in (("original", 10.0), ("modified", 10.0 * math.exp(spread * k))):
+            rows.append(
+                {
+                    "variant": variant, "map_seed": map_seed, "damage": "leg-1", "seed": 0,
+                    "iterations": value, "stopped_by": "ratio", "best_performance": 0.1,
+                    "forward_distance": 0.5, "max_forward": 0.5, "lateral_variance": 0.01, "valid": True,
+                }
+            )  # fmt: skip
+    return analysis.summary_frame(rows)
+
+
+def test_an_equivalence_shown_by_the_90_interval_but_not_by_the_95_comes_out_true():
+    # sd of the modified log means a sqrt(10/4); se = sd / sqrt(5) = 0.09 with a = 0.1273;
+    # t(0.95, 4) = 2.13185 and t(0.975, 4) = 2.77645: 90 % exp(+-0.1919) = [0.8254, 1.2115]
+    # lies inside 0.8-1.25, 95 % exp(+-0.2499) = [0.7789, 1.2839] does not.
+    a = 0.09 * math.sqrt(5) / math.sqrt(10 / 4)
+    summary = equivalence_summary(a)
+    table = analysis.statistics_table(summary, resamples=200)
+    iterations = claims.assess(summary, table)[1]
+    assert (iterations.eq_low, iterations.eq_high) == (
+        pytest.approx(0.82541, abs=1e-4),
+        pytest.approx(1.21153, abs=1e-4),
+    )
+    assert (iterations.ci_low, iterations.ci_high) == (
+        pytest.approx(0.77887, abs=1e-4),
+        pytest.approx(1.28392, abs=1e-4),
+    )
+    assert iterations.equivalent and iterations.verdict == "reproduced" and iterations.agrees
+    claims_table, _, _ = robustness.claims_table({"s": summary}, {"s": table})
+    row = claims_table[claims_table.metric == "iterations"].iloc[0]
+    assert bool(row.equivalent) and row.verdict == "reproduced" and bool(row.agrees)
+    # Twice the spread: the 90 % interval leaves the band.
+    wider = equivalence_summary(2 * a)
+    assert not claims.assess(wider, analysis.statistics_table(wider, resamples=200))[1].equivalent
 
 
 def test_one_map_is_judged_conditionally(assessed):
@@ -89,7 +160,9 @@ def test_one_map_is_judged_conditionally(assessed):
     lateral = claims.assess(one, table)[0]
     assert lateral.conditional and math.isnan(lateral.ci_low) and lateral.n_maps == 1
     row = table[(table.damage == "all") & (table.metric == "lateral_variance")].iloc[0]
-    assert lateral.agrees == analysis.agrees("lateral_variance", row.ratio_ci_low, row.ratio_ci_high)
+    # The conditional interval is all there is: a whole interval between 1 and 3 (ratio 2.5).
+    assert row.ratio_ci_low > 1 and row.ratio_ci_high < 3
+    assert lateral.verdict == "not reproduced" and lateral.shown
     assert lateral.ratio == pytest.approx(2.5) == lateral.pooled_ratio
 
 
@@ -108,43 +181,53 @@ def test_points_the_claims_way():
 def test_the_claims_table_by_hand():
     summaries = {"a": summary_of(), "b": summary_of(lateral={k: 0.04 for k in LATERAL})}
     statistics = {name: analysis.statistics_table(s, resamples=300) for name, s in summaries.items()}
-    table, replicates, damages = robustness.claims_table(summaries, statistics)
+    table, replicates, damages = robustness.claims_table(summaries, statistics, "t-paired")
     assert list(table.columns) == list(robustness.CLAIM_COLUMNS)
     assert list(damages.columns) == list(robustness.DAMAGE_COLUMNS) and len(damages) == 2 * 3 * 2
     a = table[(table.scenario == "a") & (table.metric == "lateral_variance")].iloc[0]
     ratio, low, high = t_interval([math.log(2.5), math.log(1.5)])
     assert (a.ratio, a.ci_low, a.ci_high) == (pytest.approx(ratio), pytest.approx(low), pytest.approx(high))
+    assert (a.ci_low_paired, a.ci_high_paired) == (pytest.approx(low), pytest.approx(high))
     assert a.pooled_ratio == pytest.approx(2.0) and a.carried_by == "leg-1" and a.ci_method == "t-paired"
     # Scenario b: the modified variant's lateral variance is a quarter everywhere, in both maps.
     b = table[(table.scenario == "b") & (table.metric == "lateral_variance")].iloc[0]
     assert (
         b.ratio == pytest.approx(4.0) and b.ci_low == pytest.approx(4.0) and b.ci_high == pytest.approx(4.0)
     )
-    assert math.isnan(b.p_replicates) and bool(b.agrees) and b.carried_by == ""
-    # Holm over the six tests: the finite p-values, sorted, times 4, 3, ... (max-accumulated).
-    finite = table.p_replicates.dropna().sort_values()
-    expected = np.maximum.accumulate(
-        np.minimum(1, (len(finite) - np.arange(len(finite))) * finite.to_numpy())
-    )
-    assert table.loc[finite.index, "p_replicates_holm"].to_numpy() == pytest.approx(expected)
+    # A zero spread gives no t p: no effect can be *shown* by the test, so not reproduced either.
+    assert math.isnan(b.p_replicates) and b.verdict == "inconclusive" and not bool(b.agrees)
     per_map = replicates[(replicates.scenario == "a") & (replicates.metric == "lateral_variance")]
     assert per_map.ratio.tolist() == pytest.approx([2.5, 1.5]) and per_map.n_experiments.tolist() == [6, 6]
     iterations = table[table.metric == "iterations"]
     assert iterations.equivalent.tolist() == [False, False]
     assert table[table.metric != "iterations"].equivalent.isna().all()
+    assert set(table.verdict) <= set(analysis.VERDICTS)
 
 
-def test_the_robustness_verdict_explains_a_yes_beside_a_weak_test():
+def test_adding_a_scenario_moves_only_the_study_wide_holm():
+    names = {"a": summary_of(), "b": summary_of(forward={0: (0.5, 0.7), 1: (0.5, 0.52)})}
+    statistics = {n: analysis.statistics_table(s, resamples=200) for n, s in names.items()}
+    one, _, _ = robustness.claims_table({"a": names["a"]}, {"a": statistics["a"]})
+    two, _, _ = robustness.claims_table(names, statistics)
+    first = two[two.scenario == "a"].reset_index(drop=True)
+    assert first.p_holm_scenario.tolist() == pytest.approx(one.p_holm_scenario.tolist())
+    assert first.verdict.tolist() == one.verdict.tolist()
+    finite = np.isfinite(one.p_replicates_holm) & (one.p_replicates_holm < 1)
+    assert not np.allclose(first.p_replicates_holm[finite], one.p_replicates_holm[finite])
+
+
+def test_the_robustness_verdict_states_the_primary_p_and_every_verdict():
     summaries = {"a": summary_of()}
     statistics = {"a": analysis.statistics_table(summaries["a"], resamples=300)}
     table, _, _ = robustness.claims_table(summaries, statistics)
     text = robustness.verdict_markdown(table, "a test scale.")
-    iterations_row = next(
-        line for line in text.splitlines() if line.startswith("| a |") and "not inside" in line
-    )
-    assert "yes (no effect detected" in iterations_row
-    assert "no effect detected and equivalent within 0.8-1.25: in no scenario" in text
-    assert "p (Holm)" in text and "leave one out" in text
+    assert "**Primary p**" in text and "Holm over the scenario's three claims" in text
+    assert "cannot give p below 0.5" in text  # two maps: the sign-flip floor 2 / 2^2
+    assert "conditional on those robots" in text
+    iterations_row = next(line for line in text.splitlines() if line.startswith("| a |") and "90 %" in line)
+    assert "**inconclusive**" in iterations_row and "does not lie inside 0.8-1.25" in iterations_row
+    for claim in analysis.CLAIMS:
+        assert f"Rule: {claim['rule']}." in text
 
 
 def test_the_study_verdict_is_map_level_with_several_maps(assessed):
@@ -154,36 +237,7 @@ def test_the_study_verdict_is_map_level_with_several_maps(assessed):
     assert "**carried by leg-1: without it the estimate points the other way**" in text
     assert "ratio per damage: leg-1 2.83, leg-2 1" in text
     assert "equivalence within 0.8-1.25 (two one-sided tests at 5 %)" in text
-
-
-def test_a_single_map_verdict_explains_a_non_significant_test():
-    # One map, one damage: the original's lateral variance is 5x in four seeds of
-    # ten and equal in the rest. The ratio of means is 2.6, with an interval
-    # reaching the band, while the signed-rank test sees four differences
-    # (p = 2 / 2^4 = 0.125).
-    rows = []
-    for seed in range(10):
-        for variant in ("original", "modified"):
-            lateral = 0.05 if variant == "original" and seed < 4 else 0.01
-            forward = 0.5 if variant == "original" else 0.6
-            rows.append(
-                {
-                    "variant": variant, "map_seed": 0, "damage": "leg-1", "seed": seed,
-                    "iterations": 5 + seed, "stopped_by": "ratio", "best_performance": 0.1,
-                    "forward_distance": forward, "max_forward": forward,
-                    "lateral_variance": lateral, "valid": True,
-                }
-            )  # fmt: skip
-    summary = analysis.summary_frame(rows)
-    table = analysis.statistics_table(summary, resamples=2000)
-    lateral = claims.assess(summary, table)[0]
-    assert lateral.pooled_ratio == pytest.approx(2.6) and lateral.p_experiments == pytest.approx(0.125)
-    assert lateral.agrees and "Wilcoxon test over experiments gives p = 0.125" in claims.conflict_note(
-        lateral, 0.05
-    )
-    page = verdict.verdict_markdown(table, summary, claims.assess(summary, table))
-    verdict_line = next(line for line in page.splitlines() if line.startswith("**Agrees"))
-    assert "conditional on one map per variant" in verdict_line and "Wilcoxon" in verdict_line
+    assert "primary p (Holm over the 3 claims)" in text
 
 
 def test_the_maps_table_by_hand():
@@ -216,79 +270,61 @@ def test_a_lateral_variance_far_beyond_four_times_says_so():
     statistics = {"a": analysis.statistics_table(summaries["a"], resamples=300)}
     table, _, _ = robustness.claims_table(summaries, statistics)
     row = table[table.metric == "lateral_variance"].iloc[0]
-    assert row.ratio == pytest.approx(10.0) and not row.agrees
+    assert row.ratio == pytest.approx(10.0) and not row.agrees and row.verdict == "not reproduced"
     assert "more than about four times" in robustness.row_note(row)
-    lateral = claims.assess(summaries["a"], statistics["a"])[0]
-    assert "more than about four times" in claims.conflict_note(lateral, 0.05)
+    assert robustness.headline(row) == "lower by more than 5-fold"
 
 
-def claims_row(metric, low, high, agrees, **extra):
-    row = {"metric": metric, "ratio": (low + high) / 2, "ci_low": low, "ci_high": high, "agrees": agrees}
-    row |= {"p_replicates": 0.5, "p_replicates_holm": 1.0, "p_experiments": 0.01, "carried_by": np.nan}
+def claims_row(metric, low, high, verdict="inconclusive", **extra):
+    row = {"metric": metric, "ratio": (low + high) / 2, "ci_low": low, "ci_high": high, "verdict": verdict}
+    row |= {"p_replicates": 0.5, "p_replicates_holm": 1.0, "p_holm_scenario": 0.9, "p_signflip": 0.5}
+    row |= {"p_experiments": 0.01, "carried_by": np.nan, "eq_low": low * 1.05, "eq_high": high / 1.05}
     row |= {"equivalent": False} | extra
     return pd.Series(row)
 
 
-def test_a_scenario_row_says_what_its_interval_shows():
-    # The paper scenario at R = 5 in metres: an effect, smaller than claimed, not after Holm.
-    lateral = claims_row("lateral_variance", 1.05, 2.30, False, p_replicates=0.036, p_replicates_holm=0.55)
+def test_a_scenario_row_says_what_its_interval_and_its_primary_p_show():
+    # The paper scenario at R = 5 in metres: an effect smaller than claimed.
+    lateral = claims_row("lateral_variance", 1.16, 2.07, p_replicates=0.011, p_holm_scenario=0.032)
     note = robustness.row_note(lateral)
     assert "between 1 and 3" in note
-    assert "significant alone (p 0.036) but not after Holm's adjustment" in note
-    assert "Holm" not in robustness.row_note(claims_row("lateral_variance", 1.05, 2.30, False))
-    equivalent = robustness.row_note(claims_row("iterations", 0.82, 1.32, True, equivalent=True))
-    assert "equivalent: the 90 % interval lies inside 0.8-1.25" in equivalent
-    assert "wide interval" not in equivalent
-    wide = robustness.row_note(claims_row("iterations", 0.7, 1.23, True, p_experiments=0.5))
-    assert "which a wide interval also gives; the 90 % interval is not inside" in wide
-    assert "Wilcoxon" not in wide
-    # A significant test over experiments beside "no effect detected" is explained, not left standing.
-    counted = robustness.row_note(
-        claims_row("iterations", 0.82, 1.32, True, equivalent=True, p_experiments=0.04)
-    )
-    assert "Wilcoxon test is significant (p 0.04)" in counted and "share a map" in counted
+    assert "an effect shown (p 0.032, Holm over the scenario's 3 claims; raw 0.011" in note
+    weak = robustness.row_note(claims_row("lateral_variance", 1.05, 2.30, p_holm_scenario=0.11))
+    assert "no effect shown (p 0.11" in weak
+    equivalent = robustness.row_note(claims_row("iterations", 0.82, 1.32, equivalent=True))
+    assert "lies inside 0.8-1.25" in equivalent
+    wide = robustness.row_note(claims_row("iterations", 0.7, 1.23))
+    assert "does not lie inside 0.8-1.25" in wide
 
 
 def test_a_row_names_the_damages_that_carry_a_claim_and_how():
-    # unit-cm at R = 5: the trials' estimate 0.801 sits at the band's edge, and
-    # leaving out leg-1, leg-2 or leg-4 takes it below 0.8.
-    several = claims_row("iterations", 0.625, 1.03, True, carried_by="leg-1;leg-2;leg-4")
+    several = claims_row("iterations", 0.625, 1.03, carried_by="leg-1;leg-2;leg-4")
     assert (
         "carried by each of leg-1, leg-2, leg-4: without any one of them the estimate leaves 0.8-1.25"
         in robustness.row_note(several)
     )
-    one = claims_row("lateral_variance", 0.9, 2.0, False, carried_by="leg-6")
+    one = claims_row("lateral_variance", 0.9, 2.0, carried_by="leg-6")
     assert "carried by leg-6: without it the estimate points the other way" in robustness.row_note(one)
     assert claims.carried_note("max_forward", []) == ""
 
 
-def test_a_distance_interval_above_one_says_the_original_walks_farther_and_survives_holm():
-    row = claims_row("max_forward", 1.14, 1.31, False, p_replicates=0.0013, p_replicates_holm=0.024)
-    note = robustness.row_note(row)
-    assert "the original fitness walks farther" in note
-    assert "significant after Holm's adjustment over the study's tests (p 0.024)" in note
-    assert "significant alone" not in note
-    across = robustness.row_note(claims_row("max_forward", 0.95, 1.13, False, p_replicates=0.33))
-    assert "walks farther" not in across and "Holm" not in across
-
-
-def test_an_iterations_interval_off_one_says_which_way_the_trials_moved():
-    # unit-mm at R = 5: 0.683 [0.496, 0.942], p 0.03 alone, 0.54 after Holm.
-    more = robustness.row_note(
-        claims_row("iterations", 0.496, 0.942, False, p_replicates=0.03, p_replicates_holm=0.54)
-    )
-    assert "the modified map needs more trials (the whole interval lies below 1)" in more
-    assert "significant alone (p 0.03) but not after Holm's adjustment" in more
-    assert "no effect detected" not in more
-    fewer = robustness.row_note(claims_row("iterations", 1.12, 1.71, False, p_replicates_holm=0.01))
-    assert "needs fewer trials" in fewer and "significant after Holm's adjustment" in fewer
-    assert analysis.trials_effect_reading(0.8, 1.2) == ""
-    assert analysis.trials_effect_reading(np.nan, 0.9) == ""
-    summaries = summary_of(lateral={k: 0.1 for k in LATERAL})
-    iterations = claims.assess(summaries, analysis.statistics_table(summaries, resamples=300))[1]
-    assert iterations.metric == "iterations"
-    moved = dataclasses.replace(iterations, n_maps=5, ci_low=0.5, ci_high=0.94)
-    assert not moved.agrees and "needs more trials" in claims.conflict_note(moved, 0.05)
-    # With one map per variant the note reads the interval conditional on it.
-    within = dataclasses.replace(moved, n_maps=1, within_low=1.1, within_high=1.4)
-    assert not within.agrees and "needs fewer trials" in claims.conflict_note(within, 0.05)
+@pytest.mark.parametrize(
+    ("metric", "low", "high", "verdict", "words"),
+    [
+        ("lateral_variance", 3.2, 5.1, "reproduced", "lower, within 3-5"),
+        ("lateral_variance", 8.1, 9.2, "not reproduced", "lower by more than 5-fold"),
+        ("lateral_variance", 1.05, 2.3, "not reproduced", "below 3-fold"),
+        ("lateral_variance", 0.86, 2.8, "not reproduced", "below 3-fold, no effect shown"),
+        ("lateral_variance", 0.7, 3.97, "inconclusive", "interval reaches 3-5, no effect shown"),
+        ("lateral_variance", 0.2, 0.5, "opposite", "higher with the modification"),
+        ("iterations", 0.85, 1.2, "reproduced", "equivalent within 0.8-1.25"),
+        ("iterations", 0.5, 0.94, "not reproduced", "more trials with the modification"),
+        ("iterations", 0.63, 1.03, "inconclusive", "neither equivalence nor an effect shown"),
+        ("max_forward", 1.14, 1.31, "opposite", "the original walks farther"),
+        ("max_forward", 0.95, 1.13, "not reproduced", "a gain above 25 % ruled out"),
+        ("max_forward", 0.8, 0.9, "reproduced", "the modification walks farther"),
+    ],
+)
+def test_the_headline_says_in_a_few_words_what_the_verdict_rests_on(metric, low, high, verdict, words):
+    text = robustness.headline(claims_row(metric, low, high, verdict))
+    assert text == words and len(text.split()) <= 10

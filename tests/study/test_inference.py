@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy import stats
 
 from ite.study import inference
 
@@ -51,6 +52,62 @@ def test_ninety_percent_interval_is_inside_the_ninety_five():
     assert wide.low < narrow.low < narrow.ratio == wide.ratio < narrow.high < wide.high
 
 
+T_95_1 = 6.313751514675043  # scipy.stats.t.ppf(0.95, 1)
+
+
+@pytest.mark.parametrize("method", ["t-paired", "t-welch"])
+def test_the_level_sets_the_quantile_of_the_interval(method):
+    # Per-map ratios 2 and 8 (modified constant): the half-width in log is t(level) ln 2 for both
+    # methods (1 degree of freedom), so 90 % uses t(0.95, 1) and 95 % t(0.975, 1).
+    original, modified = np.array([2.0, 8.0]), np.array([1.0, 1.0])
+    ninety = inference.map_interval(original, modified, method, level=0.90)
+    ninety_five = inference.map_interval(original, modified, method, level=0.95)
+    assert ninety.low == pytest.approx(4.0 / 2**T_95_1) and ninety.high == pytest.approx(4.0 * 2**T_95_1)
+    assert ninety_five.low == pytest.approx(4.0 / 2**T_975_1)
+    # The test does not depend on the level.
+    assert ninety.p == pytest.approx(ninety_five.p)
+
+
+def test_welch_interval_by_hand():
+    # log means of the original ln 2, 3 ln 2 (sample variance a = 2 ln^2 2), of the modified
+    # 0, ln 2 (b = ln^2 2 / 2): se = sqrt((a + b) / 2), df = (2 - 1)(a + b)^2 / (a^2 + b^2).
+    original, modified = np.array([2.0, 8.0]), np.array([1.0, 2.0])
+    level = inference.map_interval(original, modified, "t-welch")
+    a, b = 2 * math.log(2) ** 2, math.log(2) ** 2 / 2
+    df = (a + b) ** 2 / (a**2 + b**2)
+    assert level.df == pytest.approx(df) and df == pytest.approx(25 / 17)
+    estimate = (math.log(2) + 3 * math.log(2)) / 2 - math.log(2) / 2
+    assert level.ratio == pytest.approx(math.exp(estimate))
+    half = stats.t.ppf(0.975, df) * math.sqrt((a + b) / 2)
+    assert (level.low, level.high) == (
+        pytest.approx(math.exp(estimate - half)),
+        pytest.approx(math.exp(estimate + half)),
+    )
+
+
+def test_a_negative_log_ratio_gets_its_two_sided_p_by_hand():
+    # Per-map log ratios -0.1, -0.2, -0.3: mean -0.2, sd 0.1, t = -0.2 / (0.1 / sqrt 3) = -2 sqrt 3
+    # on 2 degrees of freedom, whose two-sided p is 1 - |t| / sqrt(t^2 + 2) = 1 - sqrt(12 / 14).
+    logs = np.array([-0.1, -0.2, -0.3])
+    level = inference.map_interval(np.exp(logs), np.ones(3), "t-paired")
+    assert 0.0 <= level.p <= 1.0
+    assert level.p == pytest.approx(1 - math.sqrt(12 / 14)) and level.ratio < 1
+    mirrored = inference.map_interval(np.exp(-logs), np.ones(3), "t-paired")
+    assert mirrored.p == pytest.approx(level.p)
+
+
+def test_the_sign_flip_p_by_hand():
+    # Log ratios 1, 2, -0.5: of the 8 sign patterns, |sum| reaches the observed 2.5 in 4
+    # (3.5, 2.5 and their mirror images): p = 0.5.
+    assert inference.sign_flip_p(np.array([1.0, 2.0, -0.5])) == pytest.approx(0.5)
+    # Five maps of one sign: only the pattern and its mirror reach it, the floor 2 / 32.
+    assert inference.sign_flip_p(np.array([0.1, 0.2, 0.3, 0.4, 0.5])) == pytest.approx(0.0625)
+    assert inference.sign_flip_floor(5) == pytest.approx(0.0625) and inference.sign_flip_floor(
+        10
+    ) == pytest.approx(2 / 1024)
+    assert math.isnan(inference.sign_flip_p(np.array([0.1, np.nan])))
+
+
 def test_one_map_gives_no_interval_and_bad_means_none_either():
     one = inference.map_interval(np.array([2.0]), np.array([1.0]))
     assert math.isnan(one.low) and math.isnan(one.high) and math.isnan(one.p) and one.n_maps == 1
@@ -90,11 +147,25 @@ def test_holm_by_hand():
     assert inference.holm(np.array([0.5, 0.9])) == pytest.approx([1.0, 1.0])
 
 
+def test_holm_with_a_nan_before_the_finite_p_values():
+    # The NaN is not counted (m = 3) and stays where it is, whatever its place.
+    adjusted = inference.holm(np.array([np.nan, 0.02, 0.01, 0.04]))
+    assert math.isnan(adjusted[0])
+    # 3 x 0.01 = 0.03; 2 x 0.02 = 0.04; 1 x 0.04 = 0.04.
+    assert adjusted[1:] == pytest.approx([0.04, 0.03, 0.04])
+
+
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.floats(0.0, 1.0), min_size=1, max_size=12))
-def test_holm_never_lowers_a_p_value_and_keeps_its_order(p_values):
+@given(st.lists(st.one_of(st.floats(0.0, 1.0), st.just(math.nan)), min_size=1, max_size=12))
+def test_holm_never_lowers_a_p_value_keeps_its_order_and_skips_nans(p_values):
     p = np.array(p_values)
     adjusted = inference.holm(p)
+    finite = np.isfinite(p)
+    assert np.array_equal(np.isnan(adjusted), ~finite)
+    # The NaNs change nothing: the finite p-values adjust as a family of their own.
+    if finite.any():
+        assert adjusted[finite] == pytest.approx(inference.holm(p[finite]))
+    p, adjusted = p[finite], adjusted[finite]
     assert np.all(adjusted >= p - 1e-15) and np.all(adjusted <= 1.0)
     order = np.argsort(p, kind="stable")
     assert np.all(np.diff(adjusted[order]) >= -1e-15)

@@ -123,13 +123,48 @@ def test_the_original_map_read_in_centimetres_adapts_as_in_metres(tiny):
     assert np.allclose(cm.best_performance, 100 * base.best_performance)
 
 
+def welch_by_hand(log_original, log_modified, level=0.95):
+    """exp of the Welch t interval on two samples of log means, written out without ite.study."""
+    n = len(log_original)
+    a, b = np.var(log_original, ddof=1), np.var(log_modified, ddof=1)
+    estimate = np.mean(log_original) - np.mean(log_modified)
+    se = np.sqrt((a + b) / n)
+    if se == 0:
+        return np.exp(estimate), np.exp(estimate), np.exp(estimate), np.nan
+    df = (n - 1) * (a + b) ** 2 / (a**2 + b**2)
+    t = __import__("scipy").stats.t
+    half = t.ppf(0.5 + level / 2, df) * se
+    p = 2 * t.sf(abs(estimate) / se, df)
+    return np.exp(estimate), np.exp(estimate - half), np.exp(estimate + half), p
+
+
+def verdict_by_hand(metric, ratio, low, high, eq_low, eq_high, p_primary):
+    """The three rules of the report's Methods, restated here as a second reading of them."""
+    shown = np.isfinite(p_primary) and p_primary < 0.05
+    if not np.isfinite(ratio):
+        return "inconclusive"
+    if metric == "lateral_variance":
+        if shown and ratio < 1:
+            return "opposite"
+        if shown and 3 <= ratio <= 5:
+            return "reproduced"
+        return "not reproduced" if high < 3 or low > 5 else "inconclusive"
+    if metric == "iterations":
+        if 0.8 <= eq_low and eq_high <= 1.25:
+            return "reproduced"
+        return "not reproduced" if shown else "inconclusive"
+    if shown:
+        return "reproduced" if ratio < 1 else "opposite"
+    return "not reproduced" if eq_low >= 0.8 else "inconclusive"
+
+
 def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
     claims = pd.read_csv(tiny / "robustness" / "claims.csv")
     assert list(claims.columns) == list(robustness.CLAIM_COLUMNS)
     assert claims[["scenario", "claim"]].values.tolist() == [
         [s, c["claim"]] for s in SCENARIOS for c in analysis.CLAIMS
     ]
-    assert (claims.n_maps == 2).all()
+    assert (claims.n_maps == 2).all() and (claims.ci_method == "t-welch").all()
     assert claims.set_index("scenario").loc["rho-0.4", "n_experiments"].tolist() == [6, 6, 6]
     replicates = pd.read_csv(tiny / "robustness" / "replicates.csv")
     assert list(replicates.columns) == list(robustness.REPLICATE_COLUMNS) and len(replicates) == 3 * 3 * 2
@@ -137,28 +172,59 @@ def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
         stats = pd.read_csv(tiny / "scenarios" / scenario / "statistics.csv")
         summary = pd.read_csv(tiny / "scenarios" / scenario / "summary.csv")
         overall = stats[stats.damage == "all"].set_index("metric")
+        raw = {}
         for row in part.itertuples():
             assert row.ci_low_within == overall.loc[row.metric, "ratio_ci_low"]
             assert row.pooled_ratio == overall.loc[row.metric, "ratio"]
-            assert row.agrees == analysis.agrees(row.metric, row.ci_low, row.ci_high)
             # The map-level ratio by hand: per map seed, the ratio of the variants' means.
             pair = analysis.paired(summary, row.metric)
             means = pair.groupby("map_seed")[["original", "modified"]].mean()
-            logs = np.log(means.original / means.modified).to_numpy()
-            assert row.ratio == pytest.approx(np.exp(logs.mean()))
-            half = __import__("scipy").stats.t.ppf(0.975, 1) * logs.std(ddof=1) / np.sqrt(2)
-            if logs.std() > 0:
-                assert row.ci_low == pytest.approx(np.exp(logs.mean() - half))
-                assert row.ci_high == pytest.approx(np.exp(logs.mean() + half))
+            logs_o, logs_m = np.log(means.original.to_numpy()), np.log(means.modified.to_numpy())
+            ratio, low, high, p = welch_by_hand(logs_o, logs_m)
+            assert row.ratio == pytest.approx(ratio)
+            # A zero spread gives an interval of one point, checked too: nothing is skipped.
+            assert (row.ci_low, row.ci_high) == (pytest.approx(low), pytest.approx(high))
+            assert (row.ci_low_welch, row.ci_high_welch) == (pytest.approx(low), pytest.approx(high))
+            assert np.isnan(row.p_replicates) if np.isnan(p) else row.p_replicates == pytest.approx(p)
+            raw[row.metric] = p
             per_map = replicates[(replicates.scenario == scenario) & (replicates.metric == row.metric)]
             assert per_map.ratio.to_numpy() == pytest.approx((means.original / means.modified).to_numpy())
+        # Holm over the scenario's three claims, by hand, and each verdict by its rule.
+        finite = sorted((p, m) for m, p in raw.items() if np.isfinite(p))
+        adjusted, running = {}, 0.0
+        for k, (p, m) in enumerate(finite):
+            running = max(running, min(1.0, (len(finite) - k) * p))
+            adjusted[m] = running
+        for row in part.itertuples():
+            expected = adjusted.get(row.metric, np.nan)
+            assert (
+                np.isnan(row.p_holm_scenario)
+                if np.isnan(expected)
+                else row.p_holm_scenario == pytest.approx(expected)
+            )
+            verdict = verdict_by_hand(
+                row.metric, row.ratio, row.ci_low, row.ci_high, row.eq_low, row.eq_high, expected
+            )
+            assert row.verdict == verdict and bool(row.agrees) == (verdict == "reproduced"), row
     assert (tiny / "robustness" / "damages.csv").stat().st_size > 0
     verdict = (tiny / "robustness" / "verdict.md").read_text()
-    assert verdict.count("## ") == 3 and "improved by four times" in verdict and "Reproduced in" in verdict
+    assert verdict.count("## ") == 3 and "improved by four times" in verdict and "**Primary p**" in verdict
 
 
-def test_figures_s3_and_s4(tiny):
-    for name in ("figS3_map_measures", "figS4_robustness"):
+def test_the_sweep_has_the_points_that_change_only_eq_7(tiny):
+    sweep = pd.read_csv(tiny / "robustness" / "sweep.csv")
+    # base (no overrides) and unit-cm are points; rho-0.4 changes the GP and the seeds.
+    assert sweep.drop_duplicates("scenario").scenario.tolist() == ["base", "unit-cm"]
+    assert sweep.drop_duplicates("scenario").penalty_weight.tolist() == pytest.approx([2 / 3, 200 / 3])
+    claims = pd.read_csv(tiny / "robustness" / "claims.csv").set_index(["scenario", "metric"])
+    for row in sweep.itertuples():
+        assert row.verdict == claims.loc[(row.scenario, row.metric), "verdict"]
+    star = pd.read_csv(tiny / "robustness" / "lambda_star.csv")
+    assert len(star) == 1 and star.points[0] == "base;unit-cm" and star.method[0] == "t-welch"
+
+
+def test_figures_s3_s4_and_s5(tiny):
+    for name in ("figS3_map_measures", "figS4_robustness", "figS5_sweep"):
         png = tiny / "figures" / f"{name}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 20_000
         assert (tiny / "figures" / f"{name}.pdf").read_bytes()[:5] == b"%PDF-"

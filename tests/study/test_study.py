@@ -91,15 +91,16 @@ def test_maps_are_shared_by_what_they_depend_on(base):
     assert by_name["legs"].root == "results/scenarios/legs" and by_name["legs"].seeds == [0, 1]
 
 
-def test_the_robustness_study_builds_25_maps():
+def test_the_robustness_study_builds_40_maps():
     config = read_config(ROOT / "config" / "config.yaml")
     overrides = read_config(ROOT / "config" / "robustness.yaml")
     config.update(overrides)
     plan = study.plan(config)
-    # 5 map seeds x (1 original, modified in m, cm and mm, modified with other weights).
-    assert len(plan.studies) == 9 and len(plan.maps) == 25
+    # 5 map seeds x (1 original; modified at m, dm, cm, mm, 3.16 and 31.6 units per metre, and
+    # with the weights 0.8 / 0.2).
+    assert len(plan.studies) == 12 and len(plan.maps) == 40
     names = list(plan.maps)
-    assert len(set(names)) == 25 and not any(n.endswith(".checkpoint") or "/" in n for n in names)
+    assert len(set(names)) == 40 and not any(n.endswith(".checkpoint") or "/" in n for n in names)
     assert sum(spec.variant == "original" for spec in plan.maps.values()) == 5
 
 
@@ -113,6 +114,14 @@ def test_map_names_are_pinned():
     centimetres = Settings(fitness=FitnessSettings(length_unit="cm"))
     assert MapIdentity.of(centimetres, "modified", 0).name() == "modified-seed0-bce9437eebdfdd3d"
     assert MapIdentity.of(centimetres, "original", 3) == MapIdentity.of(Settings(), "original", 3)
+    # The sweep's new points: a named unit and a number of units per metre.
+    decimetres = Settings(fitness=FitnessSettings(length_unit="dm"))
+    assert MapIdentity.of(decimetres, "modified", 0).name() == "modified-seed0-7941ad88b073d69b"
+    half_decade = Settings(fitness=FitnessSettings(length_unit=3.16))
+    assert MapIdentity.of(half_decade, "modified", 0).name() == "modified-seed0-371cc2f758ad3aa6"
+    assert MapIdentity.of(Settings(fitness=FitnessSettings(length_unit=10)), "modified", 0).name() == (
+        "modified-seed0-7941ad88b073d69b"
+    )
     assert MapIdentity.of(Settings(), "original", 0).name(plain=True) == "original"
 
 

@@ -153,6 +153,16 @@ CASES = {
         1,
         "fitness.length_unit",
     ),
+    "config-zero-length-unit": (
+        lambda w, m: ["evaluate", "--gait", "tripod", "--config", config(w, "fitness: {length_unit: 0}\n")],
+        1,
+        "fitness.length_unit must be one of m, dm, cm, mm or a number of units per metre > 0, got 0",
+    ),
+    "config-boolean-length-unit": (
+        lambda w, m: ["evaluate", "--gait", "tripod", "--config", config(w, "fitness: {length_unit: yes}\n")],
+        1,
+        "units per metre > 0, got True",
+    ),
     "config-zero-trials": (
         lambda w, m: adapt(str(m / "default"), "--config", config(w, "adaptation: {max_trials: 0}\n")),
         1,

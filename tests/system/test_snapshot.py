@@ -1,13 +1,20 @@
-"""The README's Results section and the committed snapshot in docs/results/ agree."""
+"""The README's and the report's results, the committed snapshot in docs/results/, and how it is made."""
 
 import importlib.util
+import math
 import re
+import shutil
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
+import pytest
+from scipy import stats
 
 ROOT = Path(__file__).resolve().parents[2]
+RESULTS = ROOT / "docs" / "results"
 README = (ROOT / "README.md").read_text()
+REPORT = (ROOT / "docs" / "report.md").read_text()
 
 
 def snapshot_module():
@@ -17,6 +24,30 @@ def snapshot_module():
     return module
 
 
+def block(text, start, end):
+    found = re.search(re.escape(start) + ".*?" + re.escape(end), text, flags=re.S)
+    assert found, f"no block {start}"
+    return found[0]
+
+
+def tables(text):
+    """Every markdown table of ``text``: a list of rows, each a list of cells, the header first."""
+    out, current = [], []
+    for line in [*text.splitlines(), ""]:
+        if line.startswith("| "):
+            if "---" not in line:
+                current.append([cell.strip() for cell in line.strip().strip("|").split(" | ")])
+        elif current:
+            out.append(current)
+            current = []
+    return out
+
+
+def table_with(text, header_cell):
+    (found,) = [t for t in tables(text) if header_cell in t[0]]
+    return found
+
+
 def test_every_file_the_readme_links_exists():
     links = re.findall(r"\]\(([^)#\s]+)\)", README)
     local = [link for link in links if not link.startswith("http")]
@@ -24,22 +55,54 @@ def test_every_file_the_readme_links_exists():
     assert local and not missing, missing
 
 
-def test_the_readmes_results_are_the_snapshots_own_numbers():
+def test_the_readmes_and_the_reports_blocks_are_the_snapshots_own_numbers():
     snapshot = snapshot_module()
-    block = re.search(re.escape(snapshot.START) + ".*?" + re.escape(snapshot.END), README, flags=re.S)
-    assert block, "README.md has no results block"
-    assert block[0] == snapshot.results_block(), (
-        "README's Results differ from docs/results/: run docs/snapshot.py"
+    assert block(README, snapshot.START, snapshot.END) == snapshot.results_block(), "run docs/snapshot.py"
+    assert block(REPORT, snapshot.START, snapshot.END) == snapshot.report_results_block()
+    assert (
+        block(REPORT, snapshot.SUPPLEMENT_START, snapshot.SUPPLEMENT_END)
+        == snapshot.report_supplement_block()
     )
+    assert block(REPORT, snapshot.FINDING_START, snapshot.FINDING_END) == snapshot.finding_block()
+    assert snapshot.finding(RESULTS) in README
 
 
-def test_the_verdict_table_quotes_the_statistics_csv():
-    statistics = pd.read_csv(ROOT / "docs" / "results" / "statistics.csv")
+def test_the_reports_abstract_states_the_finding_with_numbers():
+    snapshot = snapshot_module()
+    abstract = REPORT.split("## Abstract", 1)[1].split("\n## ", 1)[0]
+    assert snapshot.FINDING_START in abstract
+    finding = snapshot.finding(RESULTS)
+    assert re.search(r"lambda = [\d.]+ \[95 % interval", finding) and finding in abstract
+    # One heading per section.
+    headings = re.findall(r"^## (.+)$", REPORT, flags=re.M)
+    assert len(headings) == len(set(headings)), headings
+
+
+def test_the_base_table_quotes_the_statistics_csv_in_its_own_rows():
+    statistics = pd.read_csv(RESULTS / "statistics.csv")
     overall = statistics[statistics.damage == "all"].set_index("metric")
-    for metric in ("lateral_variance", "iterations", "max_forward"):
+    snapshot = snapshot_module()
+    base = table_with(block(README, snapshot.START, snapshot.END), "this replication: original")
+    rows = {row[0]: row for row in base[1:]}
+    for metric, name in snapshot.CLAIM_NAMES.items():
         row = overall.loc[metric]
         cell = f"{row['ratio']:.2f} [{row['ratio_ci_low']:.2f}, {row['ratio_ci_high']:.2f}]"
-        assert cell in README, metric
+        assert rows[name][4] == cell, metric
+
+
+def test_the_headline_table_has_each_points_three_verdicts_in_its_own_cells():
+    snapshot = snapshot_module()
+    claims = pd.read_csv(RESULTS / "claims.csv").set_index(["scenario", "metric"])
+    sweep = pd.read_csv(RESULTS / "sweep.csv").drop_duplicates("scenario")
+    headline = table_with(block(README, snapshot.START, snapshot.END), "point of eq 7")
+    assert len(headline) - 1 == len(sweep) >= 3
+    for row, point in zip(headline[1:], sweep.itertuples(), strict=True):
+        assert row[0].startswith(point.scenario) and row[1] == f"{point.penalty_weight:.3g}"
+        for cell, metric in zip(row[3:], ("lateral_variance", "iterations", "max_forward"), strict=True):
+            claim = claims.loc[(point.scenario, metric)]
+            assert cell.startswith(f"**{claim['verdict']}**, "), (point.scenario, metric)
+            assert snapshot._ratio(claim["ratio"], claim["ci_low"], claim["ci_high"]) in cell
+            assert len(cell.split(": ", 1)[1].split()) <= 10  # at most about ten words
 
 
 def test_ratios_keep_three_significant_digits_from_one_to_the_millimetre_readings_tens():
@@ -47,116 +110,280 @@ def test_ratios_keep_three_significant_digits_from_one_to_the_millimetre_reading
     assert snapshot._ratio(1.5499, 1.0458, 2.2971) == "1.55 [1.05, 2.30]"
     assert snapshot._ratio(68.26, 53.31, 87.41) == "68.3 [53.3, 87.4]"
     assert snapshot._ratio(63.9, 9.97, 110.4) == "63.9 [9.97, 110]"
-
-
-def test_no_readme_line_says_agrees_beside_a_weak_test_without_a_reason():
-    # The single-map table: claim | paper | original | modified | ratio | p (paired) | agrees.
-    snapshot = snapshot_module()
-    rows = [
-        line for line in snapshot.results_block().splitlines() if line.startswith("| ") and "---" not in line
-    ]
-    base = [row.strip("| ").split(" | ") for row in rows if row.count(" | ") == 6 and "claim |" not in row]
-    assert len(base) == 3
-    for cells in base:
-        if cells[6].startswith("yes") and float(cells[5]) >= 0.05:
-            assert "(" in cells[6], f"a 'yes' beside a non-significant test, no reason given: {cells}"
+    assert snapshot._ratio(68.26, 58.2, 80.0) == "68.3 [58.2, 80.0]"
 
 
 def test_the_snapshot_names_its_commit_runs_and_machine():
-    text = (ROOT / "docs" / "results" / "SNAPSHOT.md").read_text()
+    text = (RESULTS / "SNAPSHOT.md").read_text()
     assert re.search(r"made at commit `[0-9a-f]{7,40}`", text) and "cores" in text and "snakemake" in text
-    gifs = list((ROOT / "docs" / "results").glob("*.gif"))
+    gifs = list(RESULTS.glob("*.gif"))
     assert gifs and all(g.stat().st_size < 5 * 2**20 for g in gifs)
+
+
+MACHINE_PATH = re.compile(r"(?<![\w.])/(?:work|tmp|root|home|mnt|srv|opt)/[\w./-]+")
+
+
+def test_no_document_or_config_names_a_path_of_the_machine_that_made_it():
+    files = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md")), *sorted((ROOT / "config").iterdir())]
+    files += [ROOT / "maps" / "README.md", ROOT / "maps" / "manifest.json"]
+    found = {
+        str(path.relative_to(ROOT)): MACHINE_PATH.findall(path.read_text())
+        for path in files
+        if path.is_file()
+    }
+    assert not {name: paths for name, paths in found.items() if paths}
+
+
+def test_the_snapshots_commands_use_the_repositorys_files_only():
+    text = (RESULTS / "SNAPSHOT.md").read_text()
+    commands = re.findall(r"`([^`]*snakemake[^`]*)`", text)
+    assert commands
+    for command in commands:
+        for config in re.findall(r"--configfile ((?:\S+\.yaml ?)+)", command):
+            for name in config.split():
+                assert (ROOT / name).is_file(), name
+    assert "config/snapshot-main.yaml" in text
+
+
+def test_run_record_writes_paths_inside_the_checkout_relative_and_refuses_others(tmp_path):
+    checkout = tmp_path / "clone"
+    (checkout / ".snakemake" / "log").mkdir(parents=True)
+    log = checkout / ".snakemake" / "log" / "run.snakemake.log"
+    log.write_text(
+        f"Config file(s): [PosixPath('{checkout}/config/config.yaml'), '{checkout}/config/smoke.yaml']\n"
+        "Date: 2026-12-15 21:00:00\nCommand: .venv/bin/snakemake --cores 2\n3 of 7 steps (43%) done\n"
+        "7 of 7 steps (100%) done\nElapsed time: 0:10:00.5\n"
+    )
+    snapshot = snapshot_module()
+    record = snapshot.run_record(log)
+    assert record["command"] == ".venv/bin/snakemake --cores 2" and record["elapsed"] == "0:10:00.5"
+    assert record["done"] == ["7 of 7 steps (100%) done"] and record["date"] == "2026-12-15 21:00:00"
+    assert record["configs"] == "config/config.yaml, config/smoke.yaml"
+    log.write_text(log.read_text().replace("--cores 2", "--cores 2 --configfile /srv/overlay.yaml"))
+    with pytest.raises(snapshot.SnapshotError, match=r"names /srv/overlay\.yaml in its command"):
+        snapshot.run_record(log)
+
+
+def welch(log_original, log_modified, level):
+    """The Welch t interval and p on log means, written out here (no ite.study)."""
+    n = len(log_original)
+    a, b = np.var(log_original, ddof=1), np.var(log_modified, ddof=1)
+    estimate, se = np.mean(log_original) - np.mean(log_modified), math.sqrt((a + b) / n)
+    df = (n - 1) * (a + b) ** 2 / (a**2 + b**2)
+    half = stats.t.ppf(0.5 + level / 2, df) * se
+    return (
+        math.exp(estimate),
+        math.exp(estimate - half),
+        math.exp(estimate + half),
+        2 * stats.t.sf(abs(estimate) / se, df),
+    )
+
+
+def holm_by_hand(values):
+    order = sorted(range(len(values)), key=lambda k: values[k])
+    adjusted, running = [0.0] * len(values), 0.0
+    for rank, k in enumerate(order):
+        running = max(running, min(1.0, (len(values) - rank) * values[k]))
+        adjusted[k] = running
+    return adjusted
+
+
+def within_interval(pair, rng, resamples=10_000, level=0.95):
+    """The interval conditional on the maps: pairs resampled within each map seed and damage, as the
+    study's statistics job draws them (one Generator, strata in sorted order)."""
+    original, modified = pair["original"].to_numpy(float), pair["modified"].to_numpy(float)
+    labels = (pair["map_seed"].astype(str) + "/" + pair["damage"]).to_numpy()
+    numerator, denominator = np.zeros(resamples), np.zeros(resamples)
+    for label in sorted(set(labels)):
+        rows = np.flatnonzero(labels == label)
+        index = rows[rng.integers(0, len(rows), size=(resamples, len(rows)))]
+        numerator += original[index].sum(axis=1)
+        denominator += modified[index].sum(axis=1)
+    tail = 50 * (1 - level)
+    return tuple(np.percentile(numerator / denominator, [tail, 100 - tail]))
+
+
+def test_claims_csv_recomputes_from_the_committed_per_experiment_summaries():
+    claims = pd.read_csv(RESULTS / "claims.csv")
+    assert (claims.ci_method == "t-welch").all()
+    metrics = ("iterations", "max_forward", "forward_distance", "lateral_variance")
+    for scenario, part in claims.groupby("scenario", sort=False):
+        summary = pd.read_csv(RESULTS / "scenarios" / scenario / "summary.csv")
+        wide = {
+            m: summary.pivot_table(index=["map_seed", "damage", "seed"], columns="variant", values=m)
+            .dropna()
+            .reset_index()
+            for m in metrics
+        }
+        # The statistics job's bootstrap: one Generator (statistics.seed 0), damages then all, every metric.
+        rng = np.random.default_rng(0)
+        within = {}
+        for damage in [*sorted(summary.damage.unique()), "all"]:
+            for metric in metrics:
+                pair = wide[metric] if damage == "all" else wide[metric][wide[metric].damage == damage]
+                ends = within_interval(pair, rng)
+                if damage == "all":
+                    within[metric] = ends
+        part = part.set_index("metric")
+        raw = {}
+        for metric, row in part.iterrows():
+            means = wide[metric].groupby("map_seed")[["original", "modified"]].mean()
+            logs_o, logs_m = np.log(means.original.to_numpy()), np.log(means.modified.to_numpy())
+            ratio, low, high, p = welch(logs_o, logs_m, 0.95)
+            _, eq_low, eq_high, _ = welch(logs_o, logs_m, 0.90)
+            got = row[["ratio", "ci_low", "ci_high", "p_replicates", "eq_low", "eq_high"]].to_numpy(float)
+            assert got == pytest.approx([ratio, low, high, p, eq_low, eq_high], rel=1e-9), (scenario, metric)
+            assert (row.ci_low_within, row.ci_high_within) == pytest.approx(within[metric], rel=1e-12)
+            pooled = wide[metric].original.mean() / wide[metric].modified.mean()
+            assert row.pooled_ratio == pytest.approx(pooled, rel=1e-12)
+            assert row.n_maps == len(means) and row.n_experiments == len(wide[metric])
+            raw[metric] = p
+        names = list(raw)
+        for metric, adjusted in zip(names, holm_by_hand([raw[m] for m in names]), strict=True):
+            assert part.loc[metric, "p_holm_scenario"] == pytest.approx(adjusted, rel=1e-9)
+    # The study-wide Holm, by hand over every row.
+    assert claims.p_replicates_holm.tolist() == pytest.approx(
+        holm_by_hand(claims.p_replicates.tolist()), rel=1e-9
+    )
 
 
 def test_the_verdicts_say_what_their_csvs_say():
     from ite.study.analysis import CLAIMS
     from ite.study.claims import assess
 
-    results = ROOT / "docs" / "results"
-    statistics = pd.read_csv(results / "statistics.csv")
-    summary = pd.read_csv(results / "summary.csv")
+    statistics = pd.read_csv(RESULTS / "statistics.csv")
+    summary = pd.read_csv(RESULTS / "summary.csv")
     overall = statistics[statistics.damage == "all"].set_index("metric")
-    verdict = (results / "verdict.md").read_text()
+    verdict = (RESULTS / "verdict.md").read_text()
     sections = re.split(r"^## Claim \d+: ", verdict, flags=re.M)[1:]
     assert len(sections) == len(CLAIMS)
     for assessment, section in zip(assess(summary, statistics), sections, strict=True):
-        said = re.search(r"\*\*(Agrees|Does not agree)[.,]", section)[1] == "Agrees"
-        assert said == assessment.agrees, assessment.metric
+        said = re.search(r"\*\*(Reproduced|Inconclusive|Not reproduced|Opposite)[.,]", section)[1]
+        assert said.lower() == assessment.verdict, assessment.metric
         row = overall.loc[assessment.metric]
         ratio = re.search(r"ratio original / modified: (\S+) \[95 % CI conditional on one map per variant "
                           r"\[(\S+), (\S+)\]\]", section)  # fmt: skip
         measured = [float(value) for value in ratio.groups()]
         expected = [row["ratio"], row["ratio_ci_low"], row["ratio_ci_high"]]
         assert measured == [float(f"{value:.3g}") for value in expected], assessment.metric
-
-    if not (results / "claims.csv").exists():
-        return
-    claims = pd.read_csv(results / "claims.csv")
-    robustness = (results / "robustness-verdict.md").read_text()
+    claims = pd.read_csv(RESULTS / "claims.csv")
+    robustness = (RESULTS / "robustness-verdict.md").read_text()
     for claim in CLAIMS:
-        section = robustness.split(f"> {claim['quote']}")[1]
-        named = re.search(r"^- reproduced: (.*)$", section, flags=re.M)[1]
-        held = claims[(claims.metric == claim["metric"]) & claims.agrees].scenario.tolist()
-        assert named == (", ".join(held) or "in no scenario"), claim["metric"]
+        section = robustness.split(f"> {claim['quote']}")[1].split("\n## ")[0]
+        rows = claims[claims.metric == claim["metric"]]
+        for verdict_word in ("reproduced", "inconclusive", "not reproduced", "opposite"):
+            named = re.search(rf"^- {verdict_word}: (.*)$", section, flags=re.M)
+            held = rows[rows.verdict == verdict_word].scenario.tolist()
+            assert (named[1] if named else "") == ", ".join(held), (claim["metric"], verdict_word)
 
 
 def test_the_snapshot_holds_every_experiment_behind_its_numbers():
     from ite.study import analysis
 
-    results = ROOT / "docs" / "results"
-    summary = pd.read_csv(results / "summary.csv")
+    summary = pd.read_csv(RESULTS / "summary.csv")
     recomputed = analysis.statistics_table(summary, resamples=200)
-    committed = pd.read_csv(results / "statistics.csv")
-    # Means, ratios and tests recompute exactly from the committed experiments (the
-    # bootstrap's ends need the study's own resamples).
+    committed = pd.read_csv(RESULTS / "statistics.csv")
     columns = ["mean_original", "mean_modified", "ratio", "p_wilcoxon", "p_mannwhitney"]
     pd.testing.assert_frame_equal(recomputed[columns], committed[columns])
-    for scenario in (results / "scenarios").glob("*/summary.csv"):
+    for scenario in (RESULTS / "scenarios").glob("*/summary.csv"):
         assert set(pd.read_csv(scenario).variant) == {"original", "modified"}, scenario
 
 
-def test_the_report_quotes_the_snapshot_and_its_links_exist():
+def test_the_report_links_exist_and_its_prose_is_short():
     snapshot = snapshot_module()
-    report = (ROOT / "docs" / "report.md").read_text()
-    block = re.search(re.escape(snapshot.START) + ".*?" + re.escape(snapshot.END), report, flags=re.S)
-    assert block and block[0] == snapshot.results_block(links="results"), "run docs/snapshot.py"
-    links = [link for link in re.findall(r"\]\(([^)#\s]+)", report) if not link.startswith("http")]
+    links = [link for link in re.findall(r"\]\(([^)#\s]+)", REPORT) if not link.startswith("http")]
     missing = [link for link in links if not (ROOT / "docs" / link).exists()]
     assert links and not missing, missing
     for heading in ("## Abstract", "## Introduction", "## Methods", "## Results", "## Discussion"):
-        assert heading in report, heading
-    prose = re.sub(re.escape(snapshot.START) + ".*?" + re.escape(snapshot.END), "", report, flags=re.S)
-    assert len(prose.split()) < 3000  # about six pages of text
+        assert heading in REPORT, heading
+    prose = REPORT
+    for start, end in (
+        (snapshot.START, snapshot.END),
+        (snapshot.SUPPLEMENT_START, snapshot.SUPPLEMENT_END),
+        (snapshot.FINDING_START, snapshot.FINDING_END),
+    ):
+        prose = prose.replace(block(REPORT, start, end), "")
+    assert len(prose.split()) < 3500  # about seven pages of text
+
+
+def test_every_ratio_the_reports_prose_quotes_is_one_the_snapshot_prints():
+    snapshot = snapshot_module()
+    generated = "\n".join(
+        block(REPORT, start, end)
+        for start, end in (
+            (snapshot.START, snapshot.END),
+            (snapshot.SUPPLEMENT_START, snapshot.SUPPLEMENT_END),
+            (snapshot.FINDING_START, snapshot.FINDING_END),
+        )
+    )
+    prose = REPORT
+    for start, end in ((snapshot.START, snapshot.END), (snapshot.SUPPLEMENT_START, snapshot.SUPPLEMENT_END)):
+        prose = prose.replace(block(REPORT, start, end), "")
+    quoted = re.findall(r"\d+(?:\.\d+)? \[\d+(?:\.\d+)?, \d+(?:\.\d+)?\]", prose)
+    assert quoted
+    assert [q for q in quoted if q not in generated] == []
 
 
 def test_replace_block_swaps_the_block_or_adds_it_after_the_first_section():
     snapshot = snapshot_module()
-    block = f"{snapshot.START}\nnew\n{snapshot.END}"
+    new = f"{snapshot.START}\nnew\n{snapshot.END}"
     old = f"# T\n\nintro\n\n{snapshot.START}\nold\n{snapshot.END}\n\n## Next\n"
-    assert snapshot.replace_block(old, block) == f"# T\n\nintro\n\n{block}\n\n## Next\n"
+    assert snapshot.replace_block(old, new) == f"# T\n\nintro\n\n{new}\n\n## Next\n"
     assert (
-        snapshot.replace_block("# T\n\nintro\n\n## Next\nrest\n", block)
-        == f"# T\n\nintro\n\n{block}\n\n## Next\nrest\n"
+        snapshot.replace_block("# T\n\nintro\n\n## Next\nrest\n", new)
+        == f"# T\n\nintro\n\n{new}\n\n## Next\nrest\n"
     )
-    assert snapshot.replace_block("# T only\n", block) == f"# T only\n\n{block}\n"
+    assert snapshot.replace_block("# T only\n", new) == f"# T only\n\n{new}\n"
 
 
-def test_run_record_reads_a_snakemake_log(tmp_path):
-    log = tmp_path / "run.snakemake.log"
-    log.write_text(
-        "Config file(s): ['config/config.yaml']\nDate: 2026-12-15 21:00:00\n"
-        "Command: snakemake --cores 2\n3 of 7 steps (43%) done\n7 of 7 steps (100%) done\n"
-        "Elapsed time: 0:10:00.5\n"
-    )
-    record = snapshot_module().run_record(log)
-    assert record["command"] == "snakemake --cores 2" and record["elapsed"] == "0:10:00.5"
-    assert record["done"] == ["7 of 7 steps (100%) done"] and record["date"] == "2026-12-15 21:00:00"
-    assert record["configs"] == "['config/config.yaml']"
+def test_main_rewrites_a_copy_of_the_snapshot_and_leaves_no_stale_file(tmp_path):
+    # A results folder rebuilt from the snapshot's own files, the way the workflow lays them out.
+    snapshot = snapshot_module()
+    results = tmp_path / "results"
+    (results / "figures").mkdir(parents=True)
+    (results / "robustness").mkdir()
+    for name in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md"):
+        shutil.copy(RESULTS / name, results / name)
+    for png in RESULTS.glob("fig*.png"):
+        shutil.copy(png, results / "figures" / png.name)
+    for name in ("claims.csv", *snapshot.ROBUSTNESS_TABLES):
+        shutil.copy(RESULTS / name, results / "robustness" / name)
+    shutil.copy(RESULTS / "robustness-verdict.md", results / "robustness" / "verdict.md")
+    for summary in (RESULTS / "scenarios").glob("*/summary.csv"):
+        (results / "scenarios" / summary.parent.name).mkdir(parents=True)
+        shutil.copy(summary, results / "scenarios" / summary.parent.name / "summary.csv")
+    maps = results / "maps"
+    for variant, name in (
+        ("original", "original-seed0-5497c6cac210056e"),
+        ("modified", "modified-seed0-b1b50b564941ece4"),
+    ):
+        (maps / variant).mkdir(parents=True)
+        (maps / variant / "map.csv").write_bytes(
+            __import__("gzip").decompress((ROOT / "maps" / f"{name}.map.csv.gz").read_bytes())
+        )
+    copy = tmp_path / "docs-results"
+    shutil.copytree(RESULTS, copy)
+    (copy / "stale.csv").write_text("a file the snapshot no longer makes\n")
+    readme, report = tmp_path / "README.md", tmp_path / "report.md"
+    shutil.copy(ROOT / "README.md", readme)
+    shutil.copy(ROOT / "docs" / "report.md", report)
+    snapshot.main(["--results", str(results), "--readme", str(readme)], snapshot=copy, report=report)
+    assert not (copy / "stale.csv").exists()
+    for name in (
+        "claims.csv",
+        "sweep.csv",
+        "lambda_star.csv",
+        "replicates.csv",
+        "summary.csv",
+        "figS5_sweep.png",
+    ):
+        assert (copy / name).read_bytes() == (RESULTS / name).read_bytes(), name
+    assert block(readme.read_text(), snapshot.START, snapshot.END) == snapshot.results_block(copy)
+    assert snapshot.finding(copy) in report.read_text()
+    assert "stale.csv" not in (copy / "SNAPSHOT.md").read_text()
 
 
 def test_make_gif_keeps_ten_frames_a_second_at_its_width(tmp_path):
-    import numpy as np
     from PIL import Image
 
     from ite.figures.video import write_mp4
@@ -175,7 +402,7 @@ def test_the_snapshot_config_names_the_maps_behind_the_claims():
     import yaml
 
     config = yaml.safe_load((ROOT / "config" / "robustness-snapshot.yaml").read_text())
-    claims = pd.read_csv(ROOT / "docs" / "results" / "claims.csv")
+    claims = pd.read_csv(RESULTS / "claims.csv")
     maps = claims.groupby("scenario")["n_maps"].unique()
     for scenario, counts in maps.items():
         wanted = (config["scenarios"].get(scenario) or {}).get("map_seeds", config["map_seeds"])

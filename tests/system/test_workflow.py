@@ -7,7 +7,6 @@ every test that inspects its outputs shares it.
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 
@@ -54,7 +53,14 @@ def test_verdict_quotes_each_claim_and_decides(smoke_run):
     assert text.count("## Claim") == 3
     # One map per variant: every verdict line says it is conditional on it.
     assert (
-        len(re.findall(r"^\*\*(Agrees|Does not agree), conditional on one map per variant\.\*\*", text, re.M))
+        len(
+            re.findall(
+                r"^\*\*(Reproduced|Inconclusive|Not reproduced|Opposite), "
+                r"conditional on one map per variant\.\*\*",
+                text,
+                re.M,
+            )
+        )
         == 3
     )
     assert "four times" in text
@@ -90,26 +96,21 @@ def test_figure_1_is_the_drawing_when_rendering_is_off(smoke_run):
     assert not (smoke_run / "robustness").exists()  # a study without scenarios has no robustness part
 
 
-def test_rendering_on_gives_figure_1_its_mujoco_panel_and_the_videos(smoke_run, tmp_path):
-    # A copy of the smoke run (times kept, so nothing upstream reruns), rendering on.
-    work = tmp_path / "work"
-    shutil.copytree(smoke_run.parent, work, symlinks=True)
-    render = tmp_path / "render.yaml"
-    render.write_text("figures:\n  render: true\n  video_seed: 1\n")
-    targets = ["results/figures/fig1_robot.png", "results/videos/leg1.mp4", "results/videos/leg1.html"]
-    result = snakemake(
-        work, "--configfile", str(SMOKE), str(render), "--cores", "2", "--", *targets, check=False
-    )
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert "Job stats" in result.stdout + result.stderr
-    jobs = job_counts(result.stdout + result.stderr)
-    assert set(jobs) - {"total"} <= {"figure_robot", "video_paths"}, jobs  # no map or adaptation reran
-    log = (work / "results" / "logs" / "figures" / "fig1_robot.log").read_text()
+def test_rendering_on_gives_figure_1_its_mujoco_panel_and_the_videos(rendered_smoke_run):
+    # The smoke run copied with rendering on (conftest.py): nothing upstream reran.
+    output = rendered_smoke_run.output
+    assert "Job stats" in output
+    jobs = job_counts(output)
+    assert set(jobs) - {"total", "all"} == {"figure_robot", "video_paths", "video_tripod"}, jobs
+    assert jobs["video_paths"] == 2
+    results = rendered_smoke_run.results
+    log = (results / "logs" / "figures" / "fig1_robot.log").read_text()
     assert "MuJoCo rendering beside the drawing" in log
-    mp4 = (work / "results" / "videos" / "leg1.mp4").read_bytes()
-    assert mp4[4:8] == b"ftyp" and b"avc1" in mp4
-    page = (work / "results" / "videos" / "leg1.html").read_text()
-    assert "data:video/mp4;base64," in page and "seed 1" in page
+    for name in ("leg1", "leg3", "intact_tripod"):
+        mp4 = (results / "videos" / f"{name}.mp4").read_bytes()
+        assert mp4[4:8] == b"ftyp" and b"avc1" in mp4
+        assert "data:video/mp4;base64," in (results / "videos" / f"{name}.html").read_text()
+    assert "seed 1" in (results / "videos" / "leg1.html").read_text()
 
 
 def test_rendering_on_without_a_backend_stops_the_workflow_at_the_start(tmp_path):
@@ -133,6 +134,9 @@ def test_report_is_self_contained_with_every_figure(smoke_run):
     for name in FIGURES:
         assert f"{name}.png" in html
     assert not re.search(r'<script[^>]+src="http', html)
+    # The captions of Figures 5-7 say what they rest on, from the config; those of 3-4 the map seed.
+    assert html.count("map seed 0, eq 7's lengths in m; conditional on one map per fitness") >= 3
+    assert html.count("), map seed 0, one line per") == 2
 
 
 def test_map_jobs_log_progress_and_benchmarks(smoke_run):
@@ -171,14 +175,14 @@ def test_quick_config_layers_on_the_main_one(tmp_path):
 def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
     config = ROOT / "config" / "robustness.yaml"
     counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(config)).stdout)
-    # 5 replicates of: 1 original map for every unit, modified in m, cm and mm and with
-    # other weights; the shipped ones restored, the rest built.
-    assert counts["build_map"] + counts.get("restore_map", 0) == 25
-    assert counts["adapt"] == 9 * 2 * 5 and counts["baseline"] == 9 * 2 * 5 * 3
-    assert counts["statistics"] == 9 and counts["robustness"] == 1
+    # 5 replicates of: 1 original map for every unit, modified at the 7 points of eq 7 (m, dm, cm,
+    # mm, 3.16 and 31.6 units per metre, weights 0.8 / 0.2); the shipped ones restored, the rest built.
+    assert counts["build_map"] + counts.get("restore_map", 0) == 40
+    assert counts["adapt"] == 12 * 2 * 5 and counts["baseline"] == 12 * 2 * 5 * 3
+    assert counts["statistics"] == 12 and counts["robustness"] == 1 and counts["figure_sweep"] == 1
     quick = ROOT / "config" / "robustness-quick.yaml"
     counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(quick)).stdout)
-    assert counts["build_map"] == 5 * 3 and counts["adapt"] == 9 * 2 * 3
+    assert counts["build_map"] == 8 * 3 and counts["adapt"] == 12 * 2 * 3
 
 
 @pytest.mark.parametrize(
@@ -201,6 +205,11 @@ def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
         ("scenarios:\n  a:\n    statistics: {alpha: 0.1}\n", "statistics"),
         ("scenarios:\n  a:\n    simulation: {timestep: 0.003}\n", "scenario 'a': simulation.timestep"),
         ("scenarios:\n  a:\n    damages: [wing-2]\n", "wing-2"),
+        # A point of eq 7's penalty-weight sweep given as zero, a negative number, text or a non-unit.
+        ("scenarios:\n  a:\n    fitness: {length_unit: 0}\n", "fitness.length_unit must be one of m, dm"),
+        ("scenarios:\n  a:\n    fitness: {length_unit: -3.16}\n", "units per metre > 0, got -3.16"),
+        ("scenarios:\n  a:\n    fitness: {length_unit: ten}\n", "scenario 'a': fitness.length_unit"),
+        ("fitness:\n  length_unit: furlong\n", "or a number of units per metre > 0, got 'furlong'"),
     ],
 )
 def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, text, message):

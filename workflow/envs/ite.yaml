@@ -1,5 +1,6 @@
-# Conda environment for `snakemake --use-conda`. Not exercised in CI here: CI
-# and the README install the package into a virtual environment instead.
+# Conda environment for `snakemake --use-conda`. Never exercised here: CI and
+# the README install the package into a virtual environment instead, and
+# .snakemake-workflow-catalog.yml does not claim conda deployment (conda: false).
 # The dependencies match pyproject.toml's (Snakemake aside: it runs the jobs,
 # not in them); the package itself is installed from
 # the repository (the path is relative to this file's directory).

@@ -11,6 +11,7 @@ from ite.qd import maps as ite_maps
 from ite.figures import rendering as ite_rendering
 from ite.qd import shipped as ite_shipped
 from ite.study import design as ite_study
+from ite.study import sweep as ite_sweep
 from ite.settings import ConfigError, read_config
 from ite.sim.simulation import BackendUnavailable, check_backend
 
@@ -48,6 +49,9 @@ try:
     PLAN = ite_study.plan(config)
 except ConfigError as error:
     raise WorkflowError(f"invalid config: {error}") from None
+
+# The scenarios that are points of eq 7's penalty-weight sweep (fitness changed, nothing else).
+SWEEP_POINTS = ite_sweep.points_frame(ite_sweep.penalty_points(PLAN)).to_dict("records")
 
 if sorted(config["variants"]) != ["modified", "original"]:
     raise WorkflowError(
@@ -377,12 +381,20 @@ def final_targets():
     if PLAN.scenarios:
         targets += expand(
             "results/robustness/{name}",
-            name=["claims.csv", "replicates.csv", "maps.csv", "verdict.md"],
+            name=[
+                "claims.csv",
+                "replicates.csv",
+                "maps.csv",
+                "verdict.md",
+                "sweep.csv",
+                "lambda_star.csv",
+            ],
         )
+        figures = ["figS3_map_measures", "figS4_robustness"]
+        if SWEEP_POINTS:
+            figures.append("figS5_sweep")
         targets += expand(
-            "results/figures/{name}.{ext}",
-            name=["figS3_map_measures", "figS4_robustness"],
-            ext=FIGURE_FORMATS,
+            "results/figures/{name}.{ext}", name=figures, ext=FIGURE_FORMATS
         )
     else:
         targets += expand(

@@ -1,6 +1,8 @@
 # Figures 1-4, S1 and S2 belong to the base study (results/figures); Figures
 # 5-7 to every study, scenarios included ({study}/figures).
 
+from ite.figures import captions as ite_captions
+
 
 rule figure_robot:
     output:
@@ -71,6 +73,7 @@ rule figure_paths:
         ordinal=lambda wildcards: ("first", "second")[int(wildcards.number) - 3],
         variants=VARIANTS,
         seeds=lambda wildcards: BASE.seeds,
+        map_seed=lambda wildcards: BASE.map_seeds[0],
     script:
         "../scripts/figure.py"
 
@@ -107,6 +110,13 @@ rule figures_by_damage:
     conda:
         "../envs/ite.yaml"
     threads: 1
+    params:
+        unit=lambda wildcards: study_of(wildcards).settings.fitness.length_unit,
+        # The captions' words for what the figures rest on; the figures print the same.
+        scope=lambda wildcards: ite_captions.map_scope(
+            study_of(wildcards).map_seeds,
+            study_of(wildcards).settings.fitness.length_unit,
+        ),
     script:
         "../scripts/figure.py"
 

@@ -1,5 +1,6 @@
 # The robustness study (config with scenarios): the claims in every scenario,
-# per map replicate, the maps' quality, and Figures S3 and S4.
+# per map replicate, the maps' quality, the sweep of eq 7's penalty weight,
+# and Figures S3, S4 and S5.
 rule robustness:
     input:
         summaries=expand("{root}/summary.csv", root=[s.root for s in PLAN.studies]),
@@ -31,6 +32,16 @@ rule robustness:
             caption="../report/robustness_verdict.rst",
             category="Robustness",
         ),
+        sweep=report(
+            "results/robustness/sweep.csv",
+            caption="../report/sweep.rst",
+            category="Robustness",
+        ),
+        lambda_star=report(
+            "results/robustness/lambda_star.csv",
+            caption="../report/lambda_star.rst",
+            category="Robustness",
+        ),
     log:
         "results/logs/robustness.log",
     localrule: True
@@ -43,6 +54,7 @@ rule robustness:
         map_studies=[list(spec.studies) for spec in PLAN.maps.values()],
         map_seeds=sorted({seed for s in PLAN.studies for seed in s.map_seeds}),
         statistics=config["statistics"],
+        points=SWEEP_POINTS,
     script:
         "../scripts/robustness.py"
 
@@ -70,6 +82,8 @@ rule figure_map_measures:
 rule figure_robustness:
     input:
         claims="results/robustness/claims.csv",
+        replicates="results/robustness/replicates.csv",
+        sweep="results/robustness/sweep.csv",
     output:
         png=report(
             "results/figures/figS4_robustness.png",
@@ -79,6 +93,28 @@ rule figure_robustness:
         pdf="results/figures/figS4_robustness.pdf",
     log:
         "results/logs/figures/figS4_robustness.log",
+    localrule: True
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    script:
+        "../scripts/figure.py"
+
+
+rule figure_sweep:
+    input:
+        sweep="results/robustness/sweep.csv",
+        replicates="results/robustness/replicates.csv",
+        lambda_star="results/robustness/lambda_star.csv",
+    output:
+        png=report(
+            "results/figures/figS5_sweep.png",
+            caption="../report/figS5_sweep.rst",
+            category="Robustness",
+        ),
+        pdf="results/figures/figS5_sweep.pdf",
+    log:
+        "results/logs/figures/figS5_sweep.log",
     localrule: True
     conda:
         "../envs/ite.yaml"

@@ -124,13 +124,15 @@ properties:
       seed: {type: integer, minimum: 0, default: 0}
       map_interval:
         description: >-
-          the map-level 95 % interval of the ratio original / modified, from the per-map log
-          ratios: t-paired (a one-sample t on the differences by map seed, R-1 degrees of
-          freedom) or t-unpaired (a two-sample t, 2R-2); either needs map_seeds >= 2 where
-          the study is the scenarios
+          the primary map-level 95 % interval of the ratio original / modified, from the
+          per-map log means: t-welch (two samples with their own variances, Welch-Satterthwaite
+          degrees of freedom; the variants of a map seed share only MAP-Elites' first random
+          gaits), t-paired (a one-sample t on the differences by map seed, R-1) or t-unpaired
+          (a pooled two-sample t, 2R-2); each needs map_seeds >= 2 where the study is the
+          scenarios. claims.csv reports the paired and the Welch interval whichever is primary
         type: string
-        enum: [t-paired, t-unpaired]
-        default: t-paired
+        enum: [t-welch, t-paired, t-unpaired]
+        default: t-welch
 
   shipped_maps:
     description: >-

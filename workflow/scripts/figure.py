@@ -12,6 +12,7 @@ from ite.figures import plots
 
 
 def robot(inputs, params):
+    from ite.figures import rendering
     from ite.figures.rendering import RenderingError
     from ite.settings import Settings
     from ite.sim.robot import build_model
@@ -23,7 +24,7 @@ def robot(inputs, params):
         print("figures.render is false: drawing the geoms only")
     else:
         try:
-            image = plots.render_robot(model)
+            image = rendering.render_robot(model)
             print("MuJoCo rendering beside the drawing")
         except RenderingError as error:
             print(f"no MuJoCo rendering, drawing the geoms only: {error}")
@@ -44,9 +45,9 @@ def paths(inputs, params):
     return plots.plot_paths(by_variant, params.damage, params.number)
 
 
-def by_damage(metric, number, label, include_all, inputs, params):
+def by_damage(metric, number, label, inputs, params):
     summary = pd.read_csv(inputs.summary)
-    return plots.plot_metric_by_damage(summary, metric, number, label, include_all)
+    return plots.plot_metric_by_damage(summary, metric, number, label, unit=params.unit)
 
 
 def map_progress(inputs, params):
@@ -70,7 +71,15 @@ def map_measures(inputs, params):
 def robustness(inputs, params):
     from ite.figures.plots_robustness import plot_robustness
 
-    return plot_robustness(pd.read_csv(inputs.claims))
+    tables = (pd.read_csv(inputs.claims), pd.read_csv(inputs.replicates), pd.read_csv(inputs.sweep))
+    return plot_robustness(*tables)
+
+
+def sweep(inputs, params):
+    from ite.figures.plots_sweep import plot_sweep
+
+    tables = (pd.read_csv(inputs.sweep), pd.read_csv(inputs.replicates), pd.read_csv(inputs.lambda_star))
+    return plot_sweep(*tables)
 
 
 #: Figure name (its PNG's name, less a damage tag) -> the function that draws it.
@@ -79,13 +88,14 @@ FIGURES = {
     "fig2_map": map_grid,
     "fig3_paths": paths,
     "fig4_paths": paths,
-    "fig5_iterations": partial(by_damage, "iterations", 5, "trials to adapt", False),
-    "fig6_distance": partial(by_damage, "max_forward", 6, "maximum distance forward (m)", False),
-    "fig7_variance": partial(by_damage, "lateral_variance", 7, "lateral variance, mean x^2 (m^2)", True),
+    "fig5_iterations": partial(by_damage, "iterations", 5, "trials to adapt"),
+    "fig6_distance": partial(by_damage, "max_forward", 6, "maximum distance forward (m)"),
+    "fig7_variance": partial(by_damage, "lateral_variance", 7, "lateral variance, mean x^2 (m^2)"),
     "figS1_map_progress": map_progress,
     "figS2_baselines": baselines,
     "figS3_map_measures": map_measures,
     "figS4_robustness": robustness,
+    "figS5_sweep": sweep,
 }
 
 

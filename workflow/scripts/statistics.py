@@ -10,7 +10,7 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     summary = pd.read_csv(snakemake.input.summary)  # noqa: F821
     table = analysis.statistics_table(summary, seed=options["seed"], resamples=options["bootstrap"])
     table.to_csv(snakemake.output.statistics, index=False)  # noqa: F821
-    assessments = claims.assess(summary, table, options["map_interval"])
+    assessments = claims.assess(summary, table, options["map_interval"], options["alpha"])
     page = verdict.verdict_markdown(
         table,
         summary,

@@ -16,7 +16,7 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
         for variant, directory in zip(params.variants, snakemake.input.results, strict=True):  # noqa: F821
             path = Path(directory) / params.damage / f"seed{params.seed}.json"
             result = AdaptationResult.read(path)
-            clip = video.result_subject(result).clip()
+            clip = video.result_subject(result).clip(video.REPORT_FPS, video.REPORT_SIZE)
             if not video.replays(result, clip):
                 raise RuntimeError(f"replaying {path} does not reproduce the walk it measured")
             clips.append(clip)
@@ -34,10 +34,10 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
         subject = video.Subject(
             tripod(simulation.layout), "none", None, simulation, None, None, "intact robot, tripod gait"
         )
-        frames = subject.clip().frames
+        frames = subject.clip(video.REPORT_FPS, video.REPORT_SIZE).frames
         title = "The intact robot's tripod gait"
         caption = f"The reference tripod gait on the intact, nominal robot for {simulation.duration:g} s."
-    video.write_mp4(frames, output.video)
+    video.write_mp4(frames, output.video, video.REPORT_FPS)
     with open(output.page, "w") as page:
         page.write(video.html_page(output.video, title, caption))
     print(f"wrote {output.video} ({len(frames)} frames) and {output.page}")

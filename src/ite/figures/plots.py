@@ -7,13 +7,18 @@ no display and leaves no global state; ``fig.savefig`` renders it with Agg.
 
 from __future__ import annotations
 
+import copy
+
 import matplotlib as mpl
 import mujoco
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from ite.figures.captions import map_scope
 from ite.qd.maps import N_BINS, N_CELLS, cell_bins
+from ite.settings import SAMPLE_INTERVAL
+from ite.study.analysis import FOUR_TIMES_BAND
 
 # --- Figure 2: the behaviour-performance map ----------------------------------------
 
@@ -178,37 +183,12 @@ def plot_maps(maps: dict[str, pd.DataFrame], cmap: str = "viridis") -> Figure:
 # --- Figure 1: the robot ------------------------------------------------------------
 
 
-def render_robot(model: mujoco.MjModel, width: int = 640, height: int = 480) -> np.ndarray:
-    """Offscreen MuJoCo rendering of ``model`` in its initial pose.
-
-    Raises
-    ------
-    ite.figures.rendering.RenderingError
-        Where no offscreen backend works, saying which were tried.
-    """
-    from ite.figures.rendering import make_renderer
-
-    renderer = make_renderer(model, width, height)
-    try:
-        data = mujoco.MjData(model)
-        mujoco.mj_forward(model, data)
-        camera = mujoco.MjvCamera()
-        camera.lookat[:] = [0.0, 0.0, 0.08]
-        camera.distance = 0.9
-        camera.azimuth = -120.0
-        camera.elevation = -30.0
-        renderer.update_scene(data, camera)
-        return renderer.render().copy()
-    finally:
-        renderer.close()
-
-
 def plot_robot(model: mujoco.MjModel, image: np.ndarray | None = None) -> Figure:
     """Figure 1: the robot with its legs numbered.
 
     Top and side views drawn from the model's geoms in the initial pose (the
     torso box, the leg capsules, the spherical feet), each foot labelled
-    with its leg number; with ``image`` (see :func:`render_robot`), the
+    with its leg number; with ``image`` (see :func:`ite.figures.rendering.render_robot`), the
     MuJoCo rendering is shown beside them.
     """
     data = mujoco.MjData(model)
@@ -267,17 +247,26 @@ VARIANT_COLOURS: dict[str, str] = {"original": "#c0504d", "modified": "#4f81bd"}
 VARIANT_LABELS: dict[str, str] = {"original": "original IT&E", "modified": "modified IT&E"}
 
 
+#: The order of the two variants in Figures 3 and 4, as in the videos and the GIF: the original first.
+PATH_PANELS: tuple[str, ...] = ("original", "modified")
+
+
 def plot_paths(paths: dict[str, list[np.ndarray]], damage: str, number: int) -> Figure:
     """Figures 3 and 4: the adapted robots' paths after ``damage``, every seed drawn.
 
-    Panel (a) shows the modified variant, (b) the original, as in the paper,
-    on shared axes, with the straight start-goal line x = 0 dashed.
+    Panel (a) shows the original variant, (b) the modified one, as the
+    videos and the GIF put them (the paper puts the modification first), on
+    shared axes, with the straight start-goal line x = 0 dashed. A dot marks
+    where each walk ended: the robot's position at the end of the
+    evaluation, whose y is the forward distance at the end (at most the
+    maximum forward distance of Figure 6).
 
     Parameters
     ----------
     paths : dict
-        ``{"modified": [...], "original": [...]}``, each a list of ``(T, 2)``
-        arrays of (x, y) in metres, one per seed: the best controller's path.
+        ``{"original": [...], "modified": [...]}``, each a list of ``(T, 2)``
+        arrays of (x, y) in metres, one per seed: the path of M-BOA's answer,
+        sampled every 10 ms.
     damage : str
         Damage name, for the title.
     number : int
@@ -292,7 +281,10 @@ def plot_paths(paths: dict[str, list[np.ndarray]], damage: str, number: int) -> 
     # is beside the distance walked; the lateral range covers every path.
     lateral = max([float(np.max(np.abs(p[:, 0]))) for p in all_points] + [0.0])
     half_width = max(1.1 * lateral, 0.3 * (reach - low))
-    for ax, (letter, variant) in zip(axes, (("a", "modified"), ("b", "original")), strict=True):
+    # Every path sampled as long: the dot's time is the evaluation's end.
+    lengths = {len(p) for p in all_points}
+    end = f" (t = {lengths.pop() * SAMPLE_INTERVAL:g} s)" if len(lengths) == 1 else ""
+    for ax, letter, variant in zip(axes, "ab", PATH_PANELS, strict=True):
         ax.axvline(0.0, color="k", ls="--", lw=1, label="straight line x = 0")
         for index, path in enumerate(paths.get(variant, [])):
             ax.plot(
@@ -303,7 +295,14 @@ def plot_paths(paths: dict[str, list[np.ndarray]], damage: str, number: int) -> 
                 lw=1.4,
                 label="one line per seed" if index == 0 else None,
             )
-            ax.plot(path[-1, 0], path[-1, 1], "o", color=VARIANT_COLOURS[variant], ms=3)
+            ax.plot(
+                path[-1, 0],
+                path[-1, 1],
+                "o",
+                color=VARIANT_COLOURS[variant],
+                ms=3,
+                label=f"dot: where the walk ended{end}" if index == 0 else None,
+            )
         ax.set_title(f"({letter}) {VARIANT_LABELS[variant]}")
         ax.set_xlabel("x, lateral (m)")
         ax.grid(alpha=0.3)
@@ -311,11 +310,14 @@ def plot_paths(paths: dict[str, list[np.ndarray]], damage: str, number: int) -> 
         ax.set_ylim(min(-0.05, low - 0.05 * reach), 1.1 * reach)
         ax.set_aspect("equal", adjustable="box")
     axes[0].set_ylabel("y, forward (m)")
-    # Below the panels: inside, it would cover the paths' common start.
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=9)
-    fig.suptitle(
-        f"Figure {number}. Paths after adaptation, {damage} ({len(paths.get('modified', []))} seeds)"
-    )
+    # Below the panels (inside, it would cover the paths' common start), in grey: it holds for both.
+    handles, labels = axes[0].get_legend_handles_labels()
+    grey = [copy.copy(handle) for handle in handles]
+    for handle in grey[1:]:
+        handle.set_color("0.35")
+    fig.legend(grey, labels, loc="outside lower center", ncol=3, fontsize=9)
+    seeds = max((len(v) for v in paths.values()), default=0)
+    fig.suptitle(f"Figure {number}. Paths after adaptation, {damage} ({seeds} seeds)")
     return fig
 
 
@@ -336,11 +338,15 @@ def _interval_of_mean(values: np.ndarray, rng: np.random.Generator) -> tuple[flo
     return float(low), float(high)
 
 
+#: The group of Figures 5-7 that pools every damage: the paper's claims are about all damages.
+ALL_DAMAGES = "all damages"
+
+
 def _group_values(rows: pd.DataFrame, metric: str, groups: list[str]) -> list[np.ndarray]:
-    """The values of ``metric`` in each group: a damage, or ``all`` for every row."""
+    """The values of ``metric`` in each group: a damage, or :data:`ALL_DAMAGES` for every row."""
     return [
         rows[metric].to_numpy(float)
-        if group == "all"
+        if group == ALL_DAMAGES
         else rows.loc[rows["damage"] == group, metric].to_numpy(float)
         for group in groups
     ]
@@ -354,18 +360,21 @@ def _grouped_bars(
     labels: dict[str, str],
     hatched: dict[str, np.ndarray] | None = None,
     points: bool = True,
-) -> None:
+) -> tuple[dict[str, np.ndarray], float]:
     """Per group, side by side, a bar per series: the mean of its values, the 95 % bootstrap
     interval of the mean as an error bar, and each value as a dot.
 
     ``series[name]`` holds one array of values per group; ``hatched[name]``
-    marks, per group, bars to draw hatched.
+    marks, per group, bars to draw hatched. Returns each series' bar
+    centres and the bars' width.
     """
     rng = np.random.default_rng(0)
     width = 0.8 / max(len(series), 1)
     x = np.arange(len(groups))
+    centres = {}
     for k, (name, values) in enumerate(series.items()):
         centre = x + (k - (len(series) - 1) / 2) * width
+        centres[name] = centre
         means = np.array([v.mean() if len(v) else np.nan for v in values])
         intervals = np.array([_interval_of_mean(v, rng) for v in values]).reshape(-1, 2)
         bars = ax.bar(
@@ -390,43 +399,151 @@ def _grouped_bars(
                     bar.set_hatch("///")
     ax.set_xticks(x, groups)
     ax.grid(axis="y", alpha=0.3)
+    return centres, width
 
 
 #: How Figures 5-7 and S2 draw their bars, for titles and captions.
 BARS = "bars: means; lines: 95 % bootstrap intervals of the means; dots: each experiment"
 
 
+#: How the paper's claims are marked in Figures 5-7 (Figure S4's colour for them).
+PAPER_COLOUR = "#9bbb59"
+#: The paper's "four times" lower lateral variance, as a ratio original / modified.
+PAPER_VARIANCE_RATIO = 4.0
+#: The artist id of a paper's mark, so that a reader of the figure (or a test) can find it.
+PAPER_GID = "paper-claim"
+#: The titles of Figures 5-7.
+BY_DAMAGE_TITLES: dict[int, str] = {
+    5: "Figure 5. Trials needed to adapt",
+    6: "Figure 6. Maximum distance travelled forward (performance)",
+    7: "Figure 7. Lateral variance, mean x^2 (eq 8)",
+}
+
+
+def _mark_paper_claim(ax, metric: str, centre: float, width: float, original: float) -> None:
+    """Draw where the paper's claim puts the modified mean of all damages, given this original mean.
+
+    The claims are ratios original / modified (:data:`ite.study.analysis.CLAIMS`):
+    lateral variance "four times" lower (a line at the original mean / 4,
+    over the band the project reads as "about four times", /5 to /3);
+    iterations "not significantly affected" (a line at the original mean);
+    the distance "better results" (a line at the original mean with an arrow
+    up: above it). The mark spans the modified bar of the all-damages group.
+    """
+    if not np.isfinite(original):
+        return
+    left, right = centre - width / 2, centre + width / 2
+    style = {"color": PAPER_COLOUR, "lw": 3, "zorder": 4, "gid": PAPER_GID}
+    if metric == "lateral_variance":
+        low, high = FOUR_TIMES_BAND
+        ax.fill_between(
+            [left, right],
+            original / high,
+            original / low,
+            color=PAPER_COLOUR,
+            alpha=0.35,
+            lw=0,
+            zorder=2,
+            gid=PAPER_GID,
+        )
+        label = (
+            f'the paper: "four times" lower than the original (its mean / {PAPER_VARIANCE_RATIO:g}; '
+            f"band / {high:g} to / {low:g})"
+        )
+        level = original / PAPER_VARIANCE_RATIO
+        ax.plot([left, right], [level, level], label=label, **style)
+    elif metric == "iterations":
+        label = 'the paper: "not significantly affected" (the original mean)'
+        ax.plot([left, right], [original, original], label=label, **style)
+    elif metric == "max_forward":
+        label = 'the paper: "better results" (above the original mean)'
+        ax.plot([left, right], [original, original], label=label, **style)
+        ax.annotate(
+            "",
+            xy=(centre, original * 1.12),
+            xytext=(centre, original),
+            arrowprops={"arrowstyle": "-|>", "color": PAPER_COLOUR, "lw": 2},
+            zorder=4,
+        )
+
+
+#: Metrics Figures 5-7 draw on a log axis: Figure 7's, where one damage's variance dwarfs the others'.
+LOG_METRICS: tuple[str, ...] = ("lateral_variance",)
+
+
 def plot_metric_by_damage(
-    summary: pd.DataFrame, metric: str, number: int, ylabel: str, include_all: bool = False
+    summary: pd.DataFrame, metric: str, number: int, ylabel: str, unit: str | float, log: bool | None = None
 ) -> Figure:
-    """Figures 5, 6 and 7: a metric per damage, original against modified.
+    """Figures 5, 6 and 7: a metric per damage and over all damages, original against modified.
 
     Grouped bars of the mean over the experiments (seeds, and map seeds
     where there are several), each experiment a dot, and the 95 % bootstrap
     interval of the mean as the error bar (where a standard deviation would
-    run below zero for a quantity that cannot); with ``include_all``, a last
-    group pools every damage (the paper's "overall mean" of Figure 7).
+    run below zero for a quantity that cannot). A last group pools every
+    damage (:data:`ALL_DAMAGES`), where the paper's claims lie; on its
+    modified bar the paper's claim is marked (:func:`_mark_paper_claim`). The
+    subtitle says what the experiments rest on (:func:`ite.figures.captions.map_scope`):
+    the map seeds, from the summary's ``map_seed`` column, and eq 7's unit.
+
+    Parameters
+    ----------
+    summary : pandas.DataFrame
+        A study's summary table (:data:`ite.study.analysis.SUMMARY_COLUMNS`).
+    metric : str
+        The column drawn.
+    number : int
+        Figure number (5, 6 or 7), for the title.
+    ylabel : str
+        The y axis' label.
+    unit : str or float
+        ``fitness.length_unit`` of the study: the unit of eq 7's lengths.
+    log : bool, optional
+        A log y axis; default for the metrics of :data:`LOG_METRICS` (Figure 7:
+        leg 6's lateral variance would dwarf the other damages' on a linear
+        axis, and on a log one the gap between two bars is their ratio).
     """
+    if log is None:
+        log = metric in LOG_METRICS
     damages = sorted(summary["damage"].unique())
-    groups = [*damages, "all"] if include_all else damages
+    groups = [*damages, ALL_DAMAGES]
     series = {
         variant: _group_values(summary[summary["variant"] == variant], metric, groups)
         for variant in ("original", "modified")
     }
-    fig = Figure(figsize=(8.5, 4.8), layout="constrained")
+    fig = Figure(figsize=(9, 5.2), layout="constrained")
     ax = fig.subplots()
-    _grouped_bars(ax, groups, series, VARIANT_COLOURS, VARIANT_LABELS)
+    centres, width = _grouped_bars(ax, groups, series, VARIANT_COLOURS, VARIANT_LABELS)
+    # The pooled group apart from the damages.
+    ax.axvline(len(damages) - 0.5, color="0.5", lw=0.8)
+    original = series["original"][-1]
+    _mark_paper_claim(
+        ax, metric, centres["modified"][-1], width, float(original.mean()) if len(original) else np.nan
+    )
     ax.set_xlabel("damage")
-    ax.set_ylabel(ylabel)
-    ax.set_ylim(bottom=0)
-    # Above the axes, where it hides no bar or dot.
-    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False, fontsize=9)
-    titles = {
-        5: "Figure 5. Trials needed to adapt",
-        6: "Figure 6. Maximum distance travelled forward (performance)",
-        7: "Figure 7. Lateral variance, mean x^2 (eq 8)",
-    }
-    fig.suptitle(f"{titles.get(number, f'Figure {number}')}\n{BARS}", fontsize=11)
+    ax.set_ylabel(ylabel + (" (log scale)" if log else ""))
+    if log:
+        ax.set_yscale("log")
+        values = summary[metric].to_numpy(float)
+        positive = values[values > 0]
+        if len(positive):
+            ax.set_ylim(bottom=positive.min() / 2)
+    else:
+        ax.set_ylim(bottom=0)
+    # Above the axes, where it hides no bar or dot; the variants first, the paper's mark last.
+    handles, labels = ax.get_legend_handles_labels()
+    order = sorted(range(len(labels)), key=lambda i: labels[i].startswith("the paper"))
+    ax.legend(
+        [handles[i] for i in order],
+        [labels[i] for i in order],
+        loc="lower left",
+        bbox_to_anchor=(0.0, 1.0),
+        ncol=3,
+        frameon=False,
+        fontsize=8,
+    )
+    scope = map_scope(summary["map_seed"], unit)
+    title = BY_DAMAGE_TITLES.get(number, f"Figure {number}")
+    fig.suptitle(f"{title}\n{scope}\n{BARS}", fontsize=10)
     return fig
 
 

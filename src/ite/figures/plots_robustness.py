@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
 from ite.figures.plots import VARIANT_COLOURS, VARIANT_LABELS
-from ite.study.analysis import CLAIMS, FOUR_TIMES_BAND
+from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND
 
 #: Colour of a modified map built with other eq 7 weights than the default.
 OTHER_WEIGHTS_COLOUR = "#8064a2"
@@ -35,6 +35,19 @@ def _map_group(frame: pd.DataFrame) -> tuple[str, str, str]:
     return unit, label, colour
 
 
+def _per_decade(values: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Histogram of ``values`` over log-spaced ``edges`` as a density per decade.
+
+    Each bin's share of the values divided by its width in log10 units, so
+    that the steps integrate to 1 over log10 of the values and a hump sits
+    where the values are. (A density per linear unit over log-spaced bins
+    divides by widths that grow with the value, and moves every hump to the
+    left.)
+    """
+    counts, _ = np.histogram(values, bins=edges)
+    return counts / (max(len(values), 1) * np.diff(np.log10(edges)))
+
+
 def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
     """Figure S3: the elites' lateral variance and maximum forward distance, original against modified.
 
@@ -42,8 +55,11 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
     seeds of each kind of map; the original maps, stored in metres and the
     same in every unit, are in every column; the measures themselves are in metres (the map files'
     ``lateral_variance`` and ``max_forward`` columns), so columns compare.
-    Histograms are densities over each kind's elites; lateral variance on a
-    log scale, since it spans orders of magnitude.
+    Lateral variance spans orders of magnitude: it is binned evenly in log10
+    and drawn on a log axis as a density per decade (the share of the kind's
+    elites per factor of 10), so that the area under each step line is 1 and
+    its hump sits at the typical elite. The forward distances are binned
+    evenly in metres, a density per metre. Dotted lines mark the medians.
 
     Parameters
     ----------
@@ -69,7 +85,8 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
             originals.setdefault(key, []).append(frame)
         groups[unit] = {**originals, **groups[unit]}
     units = sorted(groups, key=lambda u: _UNIT_ORDER.index(u) if u in _UNIT_ORDER else len(_UNIT_ORDER))
-    fig = Figure(figsize=(4.6 * len(units), 7.2), layout="constrained")
+    # One column is widened to hold the title's second line.
+    fig = Figure(figsize=(max(4.6 * len(units), 6.2), 7.2), layout="constrained")
     axes = fig.subplots(2, len(units), squeeze=False)
     lateral = np.concatenate([f["lateral_variance"].to_numpy(float) for f in frames])
     positive = lateral[lateral > 0]
@@ -82,24 +99,33 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
         top, bottom = axes[0, column], axes[1, column]
         for (label, colour), members in groups[unit].items():
             elites = pd.concat(members, ignore_index=True)
-            text = f"{label} ({len(members)} maps, {len(elites):,} elites)"
+            text = f"{label} ({len(members)} map{'s' if len(members) > 1 else ''}, {len(elites):,} elites)"
             values = np.clip(elites["lateral_variance"].to_numpy(float), low, None)
-            style = {"density": True, "histtype": "step", "lw": 1.6, "color": colour}
-            top.hist(values, bins=lateral_bins, **style)
+            top.stairs(_per_decade(values, lateral_bins), lateral_bins, color=colour, lw=1.6)
             top.axvline(np.median(values), color=colour, ls=":", lw=1)
-            bottom.hist(elites["max_forward"], bins=forward_bins, label=text, **style)
-            bottom.axvline(elites["max_forward"].median(), color=colour, ls=":", lw=1)
+            distances = elites["max_forward"].to_numpy(float)
+            per_metre, _ = np.histogram(distances, bins=forward_bins, density=True)
+            bottom.stairs(per_metre, forward_bins, color=colour, lw=1.6, label=text)
+            bottom.axvline(np.median(distances), color=colour, ls=":", lw=1)
         top.set_xscale("log")
-        top.set(title=f"fitness lengths in {unit}", xlabel="lateral variance of an elite, mean x^2 (m^2)")
-        bottom.set(xlabel="maximum forward distance of an elite (m)")
+        top.set(
+            title=f"fitness lengths in {unit}",
+            xlabel="lateral variance of an elite, mean x^2 (m^2; log scale)",
+            ylabel="share of elites per decade",
+        )
+        bottom.set(xlabel="maximum forward distance of an elite (m)", ylabel="share of elites per m")
         # The long right tail of the distances leaves room for the legend.
         bottom.legend(fontsize=7, loc="upper right")
         for ax in (top, bottom):
-            ax.set_ylabel("density")
+            ax.set_ylim(bottom=0)
             ax.grid(alpha=0.3)
     # One column is too narrow for the title on one line.
     separator = " " if len(units) > 1 else "\n"
-    fig.suptitle(f"Figure S3. What each fitness does to the map{separator}(dotted: medians)")
+    fig.suptitle(
+        f"Figure S3. What each fitness does to the map{separator}"
+        "(densities per decade, top, and per m, bottom; dotted: medians)",
+        fontsize=11,
+    )
     return fig
 
 
@@ -123,57 +149,110 @@ def _minor_label(value: float, dense: bool) -> str:
     return f"{value:g}" if dense or leading in (2, 5) else ""
 
 
-def plot_robustness(claims: pd.DataFrame) -> Figure:
-    """Figure S4: a forest plot, one panel per claim, one row per scenario.
+#: Which side of 1 favours the modification, per claim's metric (the ratio is original / modified).
+FAVOURS = {"lateral_variance": "above 1", "iterations": "above 1", "max_forward": "below 1"}
+#: gid of the artists a test looks for.
+S4_BAND_GID, S4_DOTS_GID, S4_GROUP_GID = "claim-band", "per-map", "group"
+
+
+def _scenario_groups(claims: pd.DataFrame, points: pd.DataFrame | None) -> list[tuple[str, list[str]]]:
+    """("readings of eq 7", the sweep's scenarios by lambda) and ("other choices", the rest)."""
+    scenarios = list(dict.fromkeys(claims["scenario"]))
+    if points is None or points.empty:
+        return [("scenarios", scenarios)]
+    ordered = points.drop_duplicates("scenario").sort_values("penalty_weight")["scenario"]
+    readings = [s for s in ordered if s in scenarios]
+    others = [s for s in scenarios if s not in readings]
+    return [
+        (name, group) for name, group in (("readings of eq 7", readings), ("other choices", others)) if group
+    ]
+
+
+def plot_robustness(
+    claims: pd.DataFrame, replicates: pd.DataFrame | None = None, points: pd.DataFrame | None = None
+) -> Figure:
+    """Figure S4: a forest plot, one panel per claim, one row per scenario, grouped.
 
     Each row is the map-level ratio original / modified with its 95 %
-    interval (the map as the unit), filled when the interval agrees with the
-    paper's claim, hollow when not; below it, in grey, the ratio of pooled
-    means with its interval conditional on the maps, which leaves out the
-    spread between maps. The claim is drawn in each panel: the band 3-5 of "four times"
-    lower lateral variance; no effect on iterations (ratio 1); a farther
-    walk with the modification (ratio below 1).
+    interval (the map as the unit), its marker coloured by the claim's
+    verdict (:data:`ite.figures.plots_sweep.VERDICT_COLOURS`), each map
+    seed's ratio as a small dot; below it, in grey, the ratio of pooled
+    means with its interval conditional on the maps. Rows are grouped: the
+    readings of eq 7 (the points of the penalty-weight sweep, by ``lambda``)
+    and the other choices. Each panel shades the claim's region (the band
+    3-5 of "four times", the equivalence margin 0.8-1.25 for the trials, the
+    side where the modification walks farther) and says which side of 1
+    favours the modification.
 
     Parameters
     ----------
     claims : pandas.DataFrame
         :func:`ite.study.robustness.claims_table`'s first table.
+    replicates : pandas.DataFrame, optional
+        Its per-map table (``ratio`` per scenario, metric and map seed).
+    points : pandas.DataFrame, optional
+        ``sweep.csv`` or :func:`ite.study.sweep.points_frame`: which
+        scenarios are readings of eq 7.
     """
-    scenarios = list(dict.fromkeys(claims["scenario"]))
-    fig = Figure(figsize=(13, 2.4 + 0.42 * len(scenarios)), layout="constrained")
+    from ite.figures.plots_sweep import VERDICT_COLOURS
+
+    groups = _scenario_groups(claims, points)
+    order, labels, separators = [], [], []
+    for _, group in groups:
+        if order:
+            separators.append(len(order))
+        order += group
+        labels += group
+    n = len(order)
+    fig = Figure(figsize=(13.5, 2.8 + 0.45 * n), layout="constrained")
     axes = fig.subplots(1, len(CLAIMS), sharey=True)
-    rows = np.arange(len(scenarios))[::-1]
+    rows = np.arange(n)[::-1].astype(float)
     for ax, claim in zip(axes, CLAIMS, strict=True):
-        part = claims[claims["claim"] == claim["claim"]].set_index("scenario").reindex(scenarios)
+        metric = claim["metric"]
+        part = claims[claims["claim"] == claim["claim"]].set_index("scenario").reindex(order)
         ratio = part["ratio"].to_numpy(float)
         low, high = part["ci_low"].to_numpy(float), part["ci_high"].to_numpy(float)
-        agrees = part["agrees"].fillna(False).to_numpy(bool)
-        finite = np.isfinite(ratio)
-        span = np.concatenate(
-            [ratio[finite], low[np.isfinite(low)], high[np.isfinite(high)], [1.0]]
-            + [part[c].to_numpy(float) for c in ("pooled_ratio", "ci_low_within", "ci_high_within")]
-        )
+        values = [ratio, low, high, [1.0]] + [
+            part[c].to_numpy(float) for c in ("pooled_ratio", "ci_low_within", "ci_high_within")
+        ]
+        dots = None
+        if replicates is not None:
+            dots = replicates[replicates["metric"] == metric]
+            values.append(dots["ratio"].to_numpy(float))
+        span = np.concatenate(values)
         span = span[np.isfinite(span) & (span > 0)]
         left, right = 0.8 * span.min(), 1.25 * span.max()
-        if claim["metric"] == "lateral_variance":
-            band = FOUR_TIMES_BAND
-            right = max(right, 1.25 * band[1])
-            ax.axvspan(*band, **PAPER, label="paper: about 4x lower with the modification")
-        elif claim["metric"] == "max_forward":
-            ax.axvspan(min(left, 0.5), 1.0, **PAPER, label="paper: farther with the modification")
+        if metric == "lateral_variance":
+            right = max(right, 1.25 * FOUR_TIMES_BAND[1])
+            ax.axvspan(*FOUR_TIMES_BAND, **PAPER, gid=S4_BAND_GID, label="about four times (3-5)")
+        elif metric == "iterations":
+            left, right = min(left, 0.7), max(right, 1.4)
+            ax.axvspan(*EQUIVALENCE_BAND, **PAPER, gid=S4_BAND_GID, label="equivalence margin (0.8-1.25)")
         else:
-            ax.axvline(1.0, color=PAPER["color"], lw=6, alpha=0.5, label="paper: not affected (ratio 1)")
+            left = min(left, 0.7)
+            ax.axvspan(left, 1.0, **PAPER, gid=S4_BAND_GID, label="the modification walks farther")
         ax.axvline(1.0, color="k", lw=0.8)
         ax.hlines(rows, low, high, color="k", lw=1.5)
-        pooled = part["pooled_ratio"].to_numpy(float)
         within_low, within_high = (
             part["ci_low_within"].to_numpy(float),
             part["ci_high_within"].to_numpy(float),
         )
-        ax.hlines(rows - 0.22, within_low, within_high, color="0.55", lw=1.0)
-        ax.plot(pooled, rows - 0.22, "|", color="0.55", ms=7, label="pooled means, conditional on the maps")
-        ax.plot(ratio[agrees], rows[agrees], "o", color="k", ms=6, label="interval agrees")
-        ax.plot(ratio[~agrees], rows[~agrees], "o", mfc="white", mec="k", ms=6, label="does not agree")
+        ax.hlines(rows - 0.25, within_low, within_high, color="0.6", lw=1.0)
+        ax.plot(part["pooled_ratio"].to_numpy(float), rows - 0.25, "|", color="0.6", ms=7,
+                label="ratio of pooled means, interval conditional on the maps")  # fmt: skip
+        if dots is not None:
+            position = dict(zip(order, rows, strict=True))
+            keep = dots["scenario"].isin(position)
+            y = dots.loc[keep, "scenario"].map(position).to_numpy(float) + 0.22
+            ax.plot(dots.loc[keep, "ratio"], y, ".", color="#607d8b", ms=4, gid=S4_DOTS_GID,
+                    label="each map seed's ratio")  # fmt: skip
+        verdicts = part["verdict"].fillna("inconclusive").to_numpy()
+        for verdict, colour in VERDICT_COLOURS.items():
+            chosen = verdicts == verdict
+            ax.plot(ratio[chosen], rows[chosen], "o", color=colour, mec="k", ms=7,
+                    label=f"{verdict} (map-level 95 % interval)")  # fmt: skip
+        for separator in separators:
+            ax.axhline(rows[separator] + 0.5, color="0.3", lw=0.8, ls="--", gid=S4_GROUP_GID)
         ax.set_xscale("log")
         ax.set_xlim(left, right)
         ax.xaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
@@ -187,13 +266,20 @@ def plot_robustness(claims: pd.DataFrame) -> Figure:
                 FuncFormatter(lambda value, _, dense=dense: _minor_label(value, dense))
             )
             ax.tick_params(axis="x", which="minor", labelsize=7)
-        ax.set_title(claim["metric"].replace("_", " "))
+        ax.set_title(
+            f"{metric.replace('_', ' ')}\n(the modification is favoured {FAVOURS[metric]})", fontsize=10
+        )
         ax.set_xlabel("ratio original / modified (log scale)")
         ax.grid(axis="x", alpha=0.3, which="both")
         # Below the panel, where it hides no interval.
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=1, frameon=False)
-    axes[0].set_yticks(rows, scenarios)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=1, frameon=False)
+    axes[0].set_yticks(rows, labels)
+    for (name, _), top in zip(groups, rows[[order.index(g[0]) for _, g in groups]], strict=True):
+        axes[0].annotate(name, (0, top + 0.45), xycoords=("axes fraction", "data"), xytext=(-4, 0),
+                         textcoords="offset points", ha="right", va="bottom", fontsize=8, fontweight="bold",
+                         gid=S4_GROUP_GID)  # fmt: skip
     fig.suptitle(
-        "Figure S4. The paper's claims per scenario (map-level 95 % intervals; grey: conditional on the maps)"
+        "Figure S4. The paper's claims per scenario: map-level 95 % intervals coloured by verdict, "
+        "each map seed's ratio, and (grey) the pooled ratio conditional on the maps"
     )
     return fig

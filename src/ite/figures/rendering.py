@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
     import mujoco
+    import numpy as np
 
 #: Offscreen backends, in the order they are tried, with the library each needs.
 OFFSCREEN: dict[str, str] = {"egl": "EGL", "osmesa": "OSMesa"}
@@ -126,5 +127,30 @@ def check_rendering() -> None:
         renderer.render()
     except Exception as error:
         raise RenderingError(f"offscreen rendering fails ({CHOICE.reason}): {error}") from None
+    finally:
+        renderer.close()
+
+
+def render_robot(model: mujoco.MjModel, width: int = 640, height: int = 480) -> np.ndarray:
+    """Offscreen MuJoCo rendering of ``model`` in its initial pose.
+
+    Raises
+    ------
+    RenderingError
+        Where no offscreen backend works, saying which were tried.
+    """
+    renderer = make_renderer(model, width, height)
+    import mujoco  # after make_renderer, which chose the GL backend
+
+    try:
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        camera = mujoco.MjvCamera()
+        camera.lookat[:] = [0.0, 0.0, 0.08]
+        camera.distance = 0.9
+        camera.azimuth = -120.0
+        camera.elevation = -30.0
+        renderer.update_scene(data, camera)
+        return renderer.render().copy()
     finally:
         renderer.close()

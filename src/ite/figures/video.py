@@ -34,6 +34,14 @@ if TYPE_CHECKING:
 
 DEFAULT_FPS = 25
 DEFAULT_SIZE = (640, 480)
+#: The workflow's videos for the report: a page reaches Snakemake's report as a data: URL, which
+#: Chromium refuses to open in a frame above 2 MiB (:data:`DATA_URL_LIMIT`). At the defaults a
+#: side-by-side walk of 5 s was 2.9 MB of MP4, at this size and 20 frames a second still 1.2 MB
+#: (a data: URL of 2.1 MiB); at 10 a second, the GIF's rate, it is half that.
+REPORT_FPS = 10
+REPORT_SIZE = (320, 240)
+#: The largest data: URL Chromium opens in a frame, in bytes.
+DATA_URL_LIMIT = 2 * 2**20
 #: Samples per second of the evaluation (one every 10 ms): the fps must divide it.
 SAMPLE_RATE = round(1 / SAMPLE_INTERVAL)
 _PATH_RGBA = {"original": (0.75, 0.31, 0.30, 1.0), "modified": (0.31, 0.51, 0.74, 1.0)}
@@ -306,7 +314,7 @@ def html_page(mp4: str | Path, title: str, caption: str) -> str:
     import html
 
     data = base64.b64encode(Path(mp4).read_bytes()).decode()
-    return (
+    page = (
         '<!DOCTYPE html>\n<html lang="en">\n<head><meta charset="utf-8">'
         f"<title>{html.escape(title)}</title></head>\n<body>\n"
         f"<h3>{html.escape(title)}</h3>\n"
@@ -314,3 +322,12 @@ def html_page(mp4: str | Path, title: str, caption: str) -> str:
         f'<source type="video/mp4" src="data:video/mp4;base64,{data}"></video>\n'
         f"<p>{html.escape(caption)}</p>\n</body>\n</html>\n"
     )
+    # The report embeds the page itself as base64 once more.
+    url = 4 * -(-len(page.encode()) // 3)
+    if url > DATA_URL_LIMIT:
+        raise ValueError(
+            f"the video page of {mp4} would reach the report as a data: URL of {url / 2**20:.1f} MiB, above "
+            f"the {DATA_URL_LIMIT / 2**20:.0f} MiB a browser opens in a frame: render it smaller or at fewer "
+            "frames per second"
+        )
+    return page

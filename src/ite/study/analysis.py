@@ -9,9 +9,10 @@ each map seed and damage, :func:`ite.study.inference.within_map_interval`), and 
 experiment-level tests (Mann-Whitney U, unpaired; Wilcoxon signed-rank,
 paired by map seed, damage and seed, since a seed is the same perturbed
 robot for both variants and a map seed the same MAP-Elites run);
-:data:`CLAIMS`  the paper's claims in its own words, and :func:`agrees`, the
-one rule every verdict (:mod:`ite.study.verdict`, :mod:`ite.study.robustness`) judges
-them by. Map-level inference lives in :mod:`ite.study.inference` and
+:data:`CLAIMS`  the paper's claims in its own words, each with one rule, and
+:func:`claim_verdict`, which applies it: every verdict (:mod:`ite.study.verdict`,
+:mod:`ite.study.robustness`, the README, the report and Figure S4) reads its
+four words (:data:`VERDICTS`). Map-level inference lives in :mod:`ite.study.inference` and
 :mod:`ite.study.claims`.
 """
 
@@ -182,7 +183,20 @@ def statistics_table(summary: pd.DataFrame, seed: int = 0, resamples: int = 10_0
     return pd.DataFrame(rows, columns=list(STATISTICS_COLUMNS))
 
 
-#: The paper's claims, quoted, with the metric each one is about and the rule of :func:`agrees`.
+#: Ratios within this band count as equivalent: the project's margin of +-20 % on the ratio scale
+#: (0.8 = 1 / 1.25), a common choice in equivalence testing; the paper states none.
+EQUIVALENCE_BAND = (0.8, 1.25)
+#: "About four times": the project's reading of the paper's "four times", +-25 % around 4.
+FOUR_TIMES_BAND = (3.0, 5.0)
+
+#: The four verdicts a claim can get, in the order of the tables.
+REPRODUCED = "reproduced"
+INCONCLUSIVE = "inconclusive"
+NOT_REPRODUCED = "not reproduced"
+OPPOSITE = "opposite"
+VERDICTS: tuple[str, ...] = (REPRODUCED, INCONCLUSIVE, NOT_REPRODUCED, OPPOSITE)
+
+#: The paper's claims, quoted, with the metric each one is about and its rule (:func:`claim_verdict`).
 CLAIMS: tuple[dict[str, str], ...] = (
     {
         "claim": "lateral-variance",
@@ -192,8 +206,11 @@ CLAIMS: tuple[dict[str, str], ...] = (
             "we will notice that the algorithm was improved by four times"
         ),
         "rule": (
-            "agrees when the 95 % interval of the ratio original / modified lies above 1 (lower "
-            "lateral variance with the modification) and reaches the band 3 to 5 (about four times)"
+            "reproduced when an effect is shown (the primary test significant) with a lower lateral "
+            "variance under the modification, the estimate of the ratio original / modified lies in the "
+            "band 3 to 5 and its 95 % interval meets that band; the opposite when an effect is shown the "
+            "other way; not reproduced when the 95 % interval lies wholly outside the band (about four "
+            "times ruled out); inconclusive otherwise"
         ),
     },
     {
@@ -204,10 +221,10 @@ CLAIMS: tuple[dict[str, str], ...] = (
             "despite additional restrictions"
         ),
         "rule": (
-            "agrees when the 95 % interval of the ratio original / modified contains 1; this is "
-            "the absence of a detected effect, the paper's own criterion, not a test of "
-            "equivalence (the equivalence line says whether the interval also lies within "
-            "0.8 to 1.25)"
+            "reproduced when equivalence within 0.8 to 1.25 is shown (the 90 % interval of the ratio "
+            "original / modified lies inside it: two one-sided tests at 5 %); not reproduced when an "
+            "effect is shown (the primary test significant: more or fewer trials with the modification); "
+            "inconclusive otherwise, since a wide interval that contains 1 is no evidence of no effect"
         ),
     },
     {
@@ -218,17 +235,14 @@ CLAIMS: tuple[dict[str, str], ...] = (
             "results than the previous one"
         ),
         "rule": (
-            "about the maximum distance travelled forward (the paper's Figure 6); agrees when the "
-            "95 % interval of the ratio original / modified lies below 1 (farther with the "
-            "modification)"
+            "about the maximum distance travelled forward (the paper's Figure 6); reproduced when an "
+            "effect is shown with the modification walking farther (ratio original / modified below 1); "
+            "the opposite when an effect is shown with the original walking farther; not reproduced when "
+            "the 90 % interval's lower end is at least 0.8 (a gain of more than 25 % for the "
+            "modification ruled out by a one-sided test at 5 %); inconclusive otherwise"
         ),
     },
 )
-
-#: Ratios within this band count as equivalent (a common +-20 % margin).
-EQUIVALENCE_BAND = (0.8, 1.25)
-#: "About four times": the band the lateral-variance ratio's interval must reach.
-FOUR_TIMES_BAND = (3.0, 5.0)
 
 
 def smallest_wilcoxon_p(n_pairs: int) -> float:
@@ -239,74 +253,116 @@ def smallest_wilcoxon_p(n_pairs: int) -> float:
     return min(1.0, 2.0 / 2.0**n_pairs) if n_pairs > 0 else 1.0
 
 
-def agrees(metric: str, ci_low: float, ci_high: float) -> bool:
-    """Whether the 95 % interval of the ratio original / modified agrees with the paper's claim on ``metric``.
+def _finite(*values: float) -> bool:
+    return all(v is not None and np.isfinite(v) for v in values)
 
-    - ``lateral_variance``: the interval lies above 1 and reaches the band 3-5;
-    - ``iterations``: the interval contains 1;
-    - ``max_forward``: the interval lies below 1 (higher with the modification).
 
-    An interval with a NaN end agrees with nothing.
+def claim_verdict(
+    metric: str,
+    ratio: float,
+    ci_low: float,
+    ci_high: float,
+    eq_low: float,
+    eq_high: float,
+    shown: bool,
+) -> str:
+    """The verdict (one of :data:`VERDICTS`) of the claim on ``metric``, by its rule in :data:`CLAIMS`.
+
+    Parameters
+    ----------
+    metric : str
+        ``lateral_variance``, ``iterations`` or ``max_forward``.
+    ratio, ci_low, ci_high : float
+        The estimate of the ratio original / modified and its 95 % interval.
+    eq_low, eq_high : float
+        Its 90 % interval (the equivalence test's); NaN where none exists
+        (one map per variant), which shows no equivalence.
+    shown : bool
+        Whether an effect is shown: the primary test is significant (its
+        adjusted p below alpha). The direction is the estimate's.
+
+    Returns
+    -------
+    str
+        ``reproduced``, ``inconclusive``, ``not reproduced`` or
+        ``opposite``; ``inconclusive`` where the estimate or its interval
+        has a NaN.
     """
-    if not (np.isfinite(ci_low) and np.isfinite(ci_high)):
-        return False
+    if not _finite(ratio, ci_low, ci_high):
+        return INCONCLUSIVE
     if metric == "lateral_variance":
         low, high = FOUR_TIMES_BAND
-        return bool(ci_low > 1.0 and ci_high >= low and ci_low <= high)
+        if shown and ratio < 1.0:
+            return OPPOSITE
+        if shown and ratio > 1.0 and low <= ratio <= high and ci_high >= low and ci_low <= high:
+            return REPRODUCED
+        if ci_high < low or ci_low > high:
+            return NOT_REPRODUCED
+        return INCONCLUSIVE
     if metric == "iterations":
-        return bool(ci_low <= 1.0 <= ci_high)
+        low, high = EQUIVALENCE_BAND
+        if _finite(eq_low, eq_high) and low <= eq_low and eq_high <= high:
+            return REPRODUCED
+        if shown:
+            return NOT_REPRODUCED
+        return INCONCLUSIVE
     if metric == "max_forward":
-        return bool(ci_high < 1.0)
+        if shown and ratio < 1.0:
+            return REPRODUCED
+        if shown and ratio > 1.0:
+            return OPPOSITE
+        if _finite(eq_low) and eq_low >= EQUIVALENCE_BAND[0]:
+            return NOT_REPRODUCED
+        return INCONCLUSIVE
     raise ValueError(f"no claim about {metric!r}")
 
 
-def four_times_reading(ci_low: float, ci_high: float) -> str:
-    """Where a lateral-variance interval that does not agree with "about four times" lies, in words.
+def equivalent(eq_low: float, eq_high: float) -> bool:
+    """TOST at 5 %: the 90 % interval ``[eq_low, eq_high]`` lies inside :data:`EQUIVALENCE_BAND`."""
+    low, high = EQUIVALENCE_BAND
+    return bool(_finite(eq_low, eq_high) and low <= eq_low and eq_high <= high)
 
-    Empty when the interval agrees (:func:`agrees`) or has a NaN end.
-    Otherwise one of: above the band 3-5; between 1 and 3 (an effect, smaller
-    than claimed); across 1 but below 3 (four times ruled out, no effect
-    shown); across both 1 and the band (neither shown nor ruled out); below 1
-    (higher with the modification).
+
+def interval_reading(metric: str, ci_low: float, ci_high: float) -> str:
+    """Where a 95 % interval of the ratio original / modified lies, in words (empty with a NaN end).
+
+    Lateral variance: against 1 and the band 3-5 (above the band; inside
+    reach of it; between 1 and 3; across 1 below 3; across both; below 1).
+    Iterations and distance: against 1, in the direction of the trials or
+    the distance.
     """
-    if not (np.isfinite(ci_low) and np.isfinite(ci_high)) or agrees("lateral_variance", ci_low, ci_high):
+    if not _finite(ci_low, ci_high):
         return ""
-    low, high = FOUR_TIMES_BAND
-    band = f"{low:g}-{high:g}"
-    if ci_low > high:
-        return (
-            f"lower with the modification by more than about four times: the whole interval lies above {band}"
-        )
-    if ci_high < 1.0:
-        return "higher with the modification: the whole interval lies below 1"
-    if ci_high < low and ci_low > 1.0:
-        return (
-            "lower with the modification, by less than about four times: the whole interval lies "
-            f"between 1 and {low:g}"
-        )
-    if ci_high < low:
-        return (
-            f"no effect shown, and about four times ruled out: the interval contains 1 and lies below {low:g}"
-        )
-    return (
-        f"neither an effect shown nor about four times ruled out: the interval contains 1 and reaches {band}"
-    )
-
-
-def trials_effect_reading(ci_low: float, ci_high: float) -> str:
-    """Which way the trials moved when an iterations interval misses 1, in words.
-
-    Empty when the interval contains 1 (the claim agrees) or has a NaN end.
-    The ratio is original / modified, so an interval below 1 means the
-    modified map needs more trials.
-    """
-    if not (np.isfinite(ci_low) and np.isfinite(ci_high)) or agrees("iterations", ci_low, ci_high):
-        return ""
-    if ci_high < 1.0:
-        return "an effect detected: the modified map needs more trials (the whole interval lies below 1)"
-    return "an effect detected: the modified map needs fewer trials (the whole interval lies above 1)"
-
-
-def judge(metric: str, row: pd.Series) -> bool:
-    """Whether a statistics row (damage ``all``) agrees with the claim on ``metric`` (:func:`agrees`)."""
-    return agrees(metric, row["ratio_ci_low"], row["ratio_ci_high"])
+    if metric == "lateral_variance":
+        low, high = FOUR_TIMES_BAND
+        band = f"{low:g}-{high:g}"
+        if ci_low > high:
+            return (
+                "lower with the modification by more than about four times: the whole interval lies "
+                f"above {band}"
+            )
+        if ci_high < 1.0:
+            return "higher with the modification: the whole interval lies below 1"
+        if ci_low > 1.0 and ci_high < low:
+            return (
+                "lower with the modification, by less than about four times: the whole interval lies "
+                f"between 1 and {low:g}"
+            )
+        if ci_high < low:
+            return f"the interval contains 1 and lies below {low:g}: about four times ruled out"
+        if ci_low > 1.0:
+            return f"lower with the modification: the interval lies above 1 and meets {band}"
+        return f"the interval contains 1 and reaches {band}: neither an effect nor about four times ruled out"
+    if metric == "iterations":
+        if ci_high < 1.0:
+            return "the modified map needs more trials: the whole interval lies below 1"
+        if ci_low > 1.0:
+            return "the modified map needs fewer trials: the whole interval lies above 1"
+        return "the interval contains 1"
+    if metric == "max_forward":
+        if ci_low > 1.0:
+            return "the original fitness walks farther: the whole interval lies above 1"
+        if ci_high < 1.0:
+            return "the modification walks farther: the whole interval lies below 1"
+        return "the interval contains 1"
+    raise ValueError(f"no claim about {metric!r}")

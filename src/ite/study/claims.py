@@ -4,8 +4,13 @@ For each claim (:data:`ite.study.analysis.CLAIMS`), :func:`assess` gathers what 
 reviewer asks of it:
 
 - the map-level estimate and 95 % interval of the ratio original / modified
-  (:func:`ite.study.inference.map_interval`), which judges the claim where there
-  are two maps per variant or more (:func:`ite.study.analysis.agrees`);
+  (:func:`ite.study.inference.map_interval`) by the primary method, with the
+  paired and the Welch intervals both reported, and the exact sign-flip p;
+- the primary p: the primary method's t-test, adjusted by Holm over the
+  study's three claims (a family that does not grow with the study), which
+  decides whether an effect is shown; the claim's verdict follows its rule
+  (:func:`ite.study.analysis.claim_verdict`) where there are two maps per
+  variant or more;
 - the ratio of pooled means (the paper's "mean variance for all cases") and
   the interval conditional on these maps (the ``statistics.csv`` one),
   which judges it with one map per variant, labelled as such;
@@ -21,7 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import pandas as pd
@@ -30,12 +35,13 @@ from ite.study.analysis import (
     ALL,
     CLAIMS,
     EQUIVALENCE_BAND,
-    agrees,
-    four_times_reading,
+    REPRODUCED,
+    claim_verdict,
+    equivalent,
+    interval_reading,
     paired,
-    trials_effect_reading,
 )
-from ite.study.inference import geometric_ratio, map_interval, per_map_means
+from ite.study.inference import MapLevel, geometric_ratio, holm, map_interval, per_map_means, sign_flip_p
 
 
 def points_the_claims_way(metric: str, ratio: float) -> bool:
@@ -77,7 +83,14 @@ def carried_note(metric: str, carriers: list[str]) -> str:
 
 @dataclass(frozen=True)
 class Assessment:
-    """One claim on one study (see the module's docstring)."""
+    """One claim on one study (see the module's docstring).
+
+    ``ratio``, ``ci_low``, ``ci_high``, ``p_maps``, ``eq_low`` and
+    ``eq_high`` are the primary method's (``method``); ``t_paired`` and
+    ``t_welch`` hold both t intervals whatever the primary; ``p_holm`` is
+    ``p_maps`` adjusted by Holm over the study's three claims, the one p
+    that decides significance (:attr:`shown`).
+    """
 
     claim: str
     metric: str
@@ -100,6 +113,11 @@ class Assessment:
     leave_one_out: Mapping[str, float] = field(default_factory=dict)
     #: Map seed -> (mean original, mean modified, paired experiments): what the map-level interval reads.
     per_map: Mapping[int, tuple[float, float, int]] = field(default_factory=dict)
+    p_holm: float = math.nan
+    p_signflip: float = math.nan
+    t_paired: MapLevel | None = None
+    t_welch: MapLevel | None = None
+    alpha: float = 0.05
 
     @property
     def conditional(self) -> bool:
@@ -107,22 +125,52 @@ class Assessment:
         return self.n_maps < 2
 
     @property
-    def agrees(self) -> bool:
-        """The claim's rule on the map-level interval, or on the conditional one with one map."""
+    def shown(self) -> bool:
+        """Whether an effect is shown: the Holm-adjusted primary p below alpha.
+
+        With one map per variant there is no map-level test: the interval
+        conditional on the maps decides (an effect when it misses 1).
+        """
         if self.conditional:
-            return agrees(self.metric, self.within_low, self.within_high)
-        return agrees(self.metric, self.ci_low, self.ci_high)
+            low, high = self.within_low, self.within_high
+            return bool(np.isfinite(low) and np.isfinite(high) and (low > 1.0 or high < 1.0))
+        return bool(np.isfinite(self.p_holm) and self.p_holm < self.alpha)
+
+    @property
+    def verdict(self) -> str:
+        """The claim's verdict by its rule (:func:`ite.study.analysis.claim_verdict`)."""
+        if self.conditional:
+            nan = math.nan
+            return claim_verdict(
+                self.metric, self.pooled_ratio, self.within_low, self.within_high, nan, nan, self.shown
+            )
+        return claim_verdict(
+            self.metric, self.ratio, self.ci_low, self.ci_high, self.eq_low, self.eq_high, self.shown
+        )
+
+    @property
+    def agrees(self) -> bool:
+        """The verdict is ``reproduced``."""
+        return self.verdict == REPRODUCED
 
     @property
     def agrees_within(self) -> bool:
-        """The claim's rule on the interval conditional on these maps."""
-        return agrees(self.metric, self.within_low, self.within_high)
+        """The claim's rule on the interval conditional on these maps (no equivalence test there)."""
+        within_shown = bool(
+            np.isfinite(self.within_low)
+            and np.isfinite(self.within_high)
+            and (self.within_low > 1.0 or self.within_high < 1.0)
+        )
+        nan = math.nan
+        verdict = claim_verdict(
+            self.metric, self.pooled_ratio, self.within_low, self.within_high, nan, nan, within_shown
+        )
+        return verdict == REPRODUCED
 
     @property
     def equivalent(self) -> bool:
         """TOST at 5 %: the 90 % map-level interval lies inside the equivalence band (False without one)."""
-        low, high = EQUIVALENCE_BAND
-        return bool(np.isfinite(self.eq_low) and low <= self.eq_low and self.eq_high <= high)
+        return equivalent(self.eq_low, self.eq_high)
 
     @property
     def carried_by(self) -> list[str]:
@@ -144,8 +192,13 @@ def _point(pair: pd.DataFrame) -> float:
     return geometric_ratio(mean_original, mean_modified)
 
 
-def assess(summary: pd.DataFrame, statistics: pd.DataFrame, method: str = "t-paired") -> list[Assessment]:
+def assess(
+    summary: pd.DataFrame, statistics: pd.DataFrame, method: str = "t-welch", alpha: float = 0.05
+) -> list[Assessment]:
     """Every claim of :data:`ite.study.analysis.CLAIMS` on one study, in that order.
+
+    The primary p of each claim is its map-level test adjusted by Holm over
+    the study's three claims (``Assessment.p_holm``).
 
     Parameters
     ----------
@@ -156,7 +209,9 @@ def assess(summary: pd.DataFrame, statistics: pd.DataFrame, method: str = "t-pai
         gives the pooled means, the conditional interval and the
         experiment-level test, so that the two files agree.
     method : str
-        The map-level interval (:data:`ite.study.inference.MAP_INTERVALS`).
+        The primary map-level interval (:data:`ite.study.inference.MAP_INTERVALS`).
+    alpha : float
+        The level against which the Holm-adjusted p decides an effect.
     """
     overall = statistics[statistics["damage"] == ALL].set_index("metric")
     out = []
@@ -169,6 +224,8 @@ def assess(summary: pd.DataFrame, statistics: pd.DataFrame, method: str = "t-pai
         )
         main = map_interval(mean_original, mean_modified, method, 0.95)
         tost = map_interval(mean_original, mean_modified, method, 0.90)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            log_ratios = np.log(mean_original) - np.log(mean_modified)
         damages = sorted(pair["damage"].unique())
         out.append(
             Assessment(
@@ -197,48 +254,46 @@ def assess(summary: pd.DataFrame, statistics: pd.DataFrame, method: str = "t-pai
                     int(seed): (float(o), float(m), int(n))
                     for seed, o, m, n in zip(seeds, mean_original, mean_modified, counts, strict=True)
                 },
+                p_signflip=sign_flip_p(log_ratios) if len(log_ratios) > 1 else math.nan,
+                t_paired=map_interval(mean_original, mean_modified, "t-paired", 0.95),
+                t_welch=map_interval(mean_original, mean_modified, "t-welch", 0.95),
+                alpha=alpha,
             )
         )
-    return out
+    adjusted = holm(np.array([a.p_maps for a in out]))
+    return [replace(a, p_holm=float(p)) for a, p in zip(out, adjusted, strict=True)]
 
 
-def conflict_note(assessment: Assessment, alpha: float) -> str:
-    """Why a claim can agree while a test of it is not significant, or the reverse; empty when they match.
+def verdict_note(assessment: Assessment) -> str:
+    """What a claim's verdict rests on, in words: where its interval lies, the primary p, and more.
 
-    The claims on lateral variance and distance need a difference; a
-    non-significant test beside "agrees" needs its reason said. The
-    iterations claim needs the absence of one, which a wide interval also
-    gives: "agrees" there is not evidence of no effect; where its interval
-    misses 1, the note says which way the trials moved.
+    The primary p (Holm over the study's three claims) decides significance;
+    the raw p and the sign-flip p are given beside it, never instead of it.
+    For the iterations claim the note says whether equivalence is shown;
+    the damages that carry a claim are named.
     """
-    p_maps, p_experiments = assessment.p_maps, assessment.p_experiments
-    if assessment.metric == "iterations":
-        if not assessment.agrees:
-            if assessment.conditional:
-                return trials_effect_reading(assessment.within_low, assessment.within_high)
-            return trials_effect_reading(assessment.ci_low, assessment.ci_high)
-        if assessment.conditional:
-            return "no effect detected with one map per variant; this is not a test of equivalence"
-        verdict = "is" if assessment.equivalent else "is not"
-        return (
-            "no effect detected is not evidence of no effect: the 90 % map-level interval "
-            f"[{_g(assessment.eq_low)}, {_g(assessment.eq_high)}] {verdict} inside "
-            f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
-        )
-    if not assessment.agrees:
-        if assessment.metric != "lateral_variance":
-            return ""
-        if assessment.conditional:
-            return four_times_reading(assessment.within_low, assessment.within_high)
-        return four_times_reading(assessment.ci_low, assessment.ci_high)
     notes = []
-    if not assessment.conditional and np.isfinite(p_maps) and p_maps >= alpha:
-        notes.append(f"the map-level test gives p = {_g(p_maps)}")
-    if np.isfinite(p_experiments) and p_experiments >= alpha:
+    if assessment.conditional:
+        reading = interval_reading(assessment.metric, assessment.within_low, assessment.within_high)
+        if reading:
+            notes.append(reading)
+        if assessment.metric == "iterations":
+            notes.append("equivalence is not testable with one map per variant")
+        return "; ".join(notes)
+    reading = interval_reading(assessment.metric, assessment.ci_low, assessment.ci_high)
+    if reading:
+        notes.append(reading)
+    if np.isfinite(assessment.p_holm):
+        word = "an effect shown" if assessment.shown else "no effect shown"
         notes.append(
-            f"the paired Wilcoxon test over experiments gives p = {_g(p_experiments)}, not significant: "
-            "it tests the median of the paired differences, while the interval is of a ratio of means, "
-            "which a few large values can carry"
+            f"{word} (p {_g(assessment.p_holm)}, Holm over the scenario's 3 claims; raw p "
+            f"{_g(assessment.p_maps)}, sign-flip p {_g(assessment.p_signflip)})"
+        )
+    if assessment.metric == "iterations":
+        band = f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
+        verdict = "lies" if assessment.equivalent else "does not lie"
+        notes.append(
+            f"the 90 % interval [{_g(assessment.eq_low)}, {_g(assessment.eq_high)}] {verdict} inside {band}"
         )
     if assessment.carried_by:
         notes.append(carried_note(assessment.metric, assessment.carried_by))

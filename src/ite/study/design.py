@@ -225,6 +225,9 @@ class Plan:
     studies: tuple[Study, ...]
     maps: dict[str, MapSpec]
     scenarios: bool
+    #: The base study's settings and layered config (what every scenario is layered on).
+    base: Settings = field(default_factory=Settings)
+    base_config: dict[str, Any] = field(default_factory=dict)
 
     def study(self, root: str) -> Study:
         for study in self.studies:
@@ -281,4 +284,4 @@ def plan(config: Mapping[str, Any]) -> Plan:
                 names[(variant, seed)] = key
         studies.append(Study(name, root, study_config, settings, seeds, names))
     maps = {key: replace(spec, studies=tuple(users[key])) for key, spec in maps.items()}
-    return Plan(tuple(studies), maps, bool(scenarios))
+    return Plan(tuple(studies), maps, bool(scenarios), base_settings, base)

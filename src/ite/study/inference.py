@@ -19,8 +19,13 @@ ratios, :math:`\\exp(\\bar\\ell)`, and its interval inverts a t-test on the
 - ``t-unpaired``: two-sample t on :math:`\\log \\bar o_r` against
   :math:`\\log \\bar m_r`, pooled variance, 2R - 2 degrees of freedom. Valid
   when the two variants of a seed are independent; narrower at small R.
+- ``t-welch``: the same two samples with their own variances (Welch), the
+  Welch-Satterthwaite degrees of freedom (between R - 1 and 2R - 2). Valid
+  when the two variants of a seed are independent, whatever their spreads.
 
-Both need R >= 2. A simulation with the spreads measured between and within
+All need R >= 2. :func:`sign_flip_p` is the exact sign-flip (permutation)
+test of the per-map log ratios, which needs no normality but cannot go below
+2 / 2^R (0.0625 at R = 5). A simulation with the spreads measured between and within
 maps (``benchmarks/coverage.py``) finds them at their nominal coverage from
 R = 2 on, where a bootstrap that resamples maps then experiments does not.
 
@@ -39,7 +44,7 @@ import numpy as np
 from scipy import stats as scipy_stats
 
 #: The map-level intervals (config key ``statistics.map_interval``).
-MAP_INTERVALS: tuple[str, ...] = ("t-paired", "t-unpaired")
+MAP_INTERVALS: tuple[str, ...] = ("t-paired", "t-unpaired", "t-welch")
 
 
 def per_map_means(
@@ -89,6 +94,8 @@ def map_interval(
     - ``t-paired``: :math:`\\bar\\ell \\pm t_{R-1} \\, s_\\ell / \\sqrt{R}`;
     - ``t-unpaired``: :math:`\\bar\\ell \\pm t_{2R-2} \\, s_p \\sqrt{2/R}`,
       with :math:`s_p^2` the pooled variance of the log means;
+    - ``t-welch``: :math:`\\bar\\ell \\pm t_{\\nu} \\sqrt{(s_o^2 + s_m^2)/R}`, with
+      :math:`\\nu = (R - 1)(s_o^2 + s_m^2)^2 / (s_o^4 + s_m^4)` (Welch-Satterthwaite);
 
     then exponentiated. Arrays may carry leading axes (one study each, for
     simulations); the last axis is the map seeds.
@@ -114,23 +121,56 @@ def map_interval(
     if method == "t-paired":
         df = n - 1
         spread = np.std(log_original - log_modified, axis=-1, ddof=1) / math.sqrt(n)
-    else:
+    elif method == "t-unpaired":
         df = 2 * n - 2
         pooled = (np.var(log_original, axis=-1, ddof=1) + np.var(log_modified, axis=-1, ddof=1)) / 2
         spread = np.sqrt(pooled * 2 / n)
+    else:
+        var_original = np.var(log_original, axis=-1, ddof=1)
+        var_modified = np.var(log_modified, axis=-1, ddof=1)
+        spread = np.sqrt((var_original + var_modified) / n)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            df = (n - 1) * (var_original + var_modified) ** 2 / (var_original**2 + var_modified**2)
+        # Both spreads 0 leave the degrees of freedom undefined; the p is NaN then anyway.
+        df = np.where(np.isfinite(df), df, n - 1)
     quantile = scipy_stats.t.ppf(0.5 + level / 2, df)
     with np.errstate(divide="ignore", invalid="ignore"):
         p = 2 * scipy_stats.t.sf(np.abs(estimate) / spread, df)
     p = np.where(spread > 0, p, math.nan)
     low, high = estimate - quantile * spread, estimate + quantile * spread
     estimate, low, high, p = (np.where(usable, v, math.nan) for v in (estimate, low, high, p))
-    return _level(np.exp(estimate), np.exp(low), np.exp(high), p, n, float(df))
+    return _level(np.exp(estimate), np.exp(low), np.exp(high), p, n, df)
 
 
-def _level(ratio, low, high, p, n: int, df: float) -> MapLevel:
+def _level(ratio, low, high, p, n: int, df) -> MapLevel:
     if np.ndim(ratio) == 0:
-        return MapLevel(float(ratio), float(low), float(high), float(p), n, df)
+        return MapLevel(float(ratio), float(low), float(high), float(p), n, float(df))
     return MapLevel(ratio, low, high, p, n, df)
+
+
+def sign_flip_p(log_ratios: np.ndarray) -> float:
+    """Exact two-sided sign-flip p of mean log ratio = 0, over the R per-map log ratios.
+
+    Under the null each map's log ratio is as likely positive as negative, so
+    the 2^R sign patterns are equally likely; p is the share of them whose
+    absolute mean reaches the observed one. It needs no normality, and its
+    smallest value is 2 / 2^R (:func:`sign_flip_floor`). NaN with a NaN, or
+    with no map.
+    """
+    values = np.asarray(log_ratios, float)
+    n = len(values)
+    if n == 0 or not np.all(np.isfinite(values)):
+        return math.nan
+    signs = 1 - 2 * ((np.arange(2**n)[:, None] >> np.arange(n)) & 1)
+    means = np.abs(signs @ values) / n
+    observed = abs(values.mean())
+    # Sign patterns whose mean equals the observed one up to rounding count as reaching it.
+    return float(np.mean(means >= observed - 1e-12 * max(1.0, observed)))
+
+
+def sign_flip_floor(n_maps: int) -> float:
+    """The smallest two-sided p the sign-flip test can give with ``n_maps`` maps: 2 / 2^R."""
+    return min(1.0, 2.0 / 2.0**n_maps) if n_maps > 0 else 1.0
 
 
 def holm(p_values: np.ndarray) -> np.ndarray:

@@ -3,9 +3,11 @@
 Per scenario (a complete study, see :mod:`ite.study.design`) and claim
 (:data:`ite.study.analysis.CLAIMS`), :func:`claims_table` reports the map-level
 ratio original / modified of the claim's metric over all damages, its 95 %
-interval and test (:mod:`ite.study.claims`, the map as the unit), whether that
-interval agrees with the claim (:func:`ite.study.analysis.agrees`), Holm-adjusted
-p-values over the study's tests, equivalence for the iterations claim, the
+interval and test (:mod:`ite.study.claims`, the map as the unit) by the primary
+method with the paired and the Welch intervals beside it, the exact sign-flip
+p, the primary p (Holm over the scenario's three claims) and the study-wide
+Holm p beside it, the claim's verdict by its rule
+(:func:`ite.study.analysis.claim_verdict`), equivalence for the iterations claim, the
 ratio of pooled means with its interval conditional on the maps and the
 experiment-level test (both read from the scenario's ``statistics.csv`` so
 the two files agree), and what leaving one damage out does. It also gives
@@ -27,12 +29,14 @@ from ite.study.analysis import (
     CLAIMS,
     EQUIVALENCE_BAND,
     FOUR_TIMES_BAND,
-    agrees,
-    four_times_reading,
-    trials_effect_reading,
+    NOT_REPRODUCED,
+    OPPOSITE,
+    REPRODUCED,
+    VERDICTS,
+    interval_reading,
 )
 from ite.study.claims import assess, carried_note
-from ite.study.inference import holm
+from ite.study.inference import holm, sign_flip_floor
 
 CLAIM_COLUMNS: tuple[str, ...] = (
     "scenario",
@@ -61,6 +65,16 @@ CLAIM_COLUMNS: tuple[str, ...] = (
     "loo_low",
     "loo_high",
     "carried_by",
+    # Added with one rule per claim: the verdict, the primary p and both t intervals.
+    "verdict",
+    "p_holm_scenario",
+    "ci_low_paired",
+    "ci_high_paired",
+    "p_paired",
+    "ci_low_welch",
+    "ci_high_welch",
+    "p_welch",
+    "p_signflip",
 )
 REPLICATE_COLUMNS: tuple[str, ...] = (
     "scenario",
@@ -91,7 +105,10 @@ MAP_COLUMNS: tuple[str, ...] = (
 
 
 def claims_table(
-    summaries: Mapping[str, pd.DataFrame], statistics: Mapping[str, pd.DataFrame], method: str = "t-paired"
+    summaries: Mapping[str, pd.DataFrame],
+    statistics: Mapping[str, pd.DataFrame],
+    method: str = "t-welch",
+    alpha: float = 0.05,
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """The claims (:data:`CLAIM_COLUMNS`), per-replicate (:data:`REPLICATE_COLUMNS`) and per-damage tables.
 
@@ -101,8 +118,15 @@ def claims_table(
     the maps, come from each scenario's ``statistics.csv``; ``eq_low`` and
     ``eq_high`` are the 90 % map-level interval, and ``equivalent`` (the
     iterations claim only) whether it lies inside the equivalence band;
-    ``p_replicates_holm`` adjusts the ``p_replicates`` of the whole table,
-    scenarios x claims, by Holm's method; ``loo_low``, ``loo_high`` and
+    ``p_holm_scenario``, the primary p that decides significance, adjusts
+    ``p_replicates`` by Holm's method over the scenario's three claims;
+    ``p_replicates_holm`` adjusts them over the whole table, scenarios x
+    claims (secondary: it moves whenever a scenario is added); ``verdict``
+    is the claim's rule applied (one of
+    :data:`ite.study.analysis.VERDICTS`), and ``agrees`` means
+    ``reproduced``; the ``_paired`` and ``_welch`` columns are both 95 %
+    t intervals and their p, whichever is primary; ``p_signflip`` is the
+    exact sign-flip p over the maps; ``loo_low``, ``loo_high`` and
     ``carried_by`` come from leaving one damage out.
 
     Parameters
@@ -111,11 +135,13 @@ def claims_table(
         Scenario name -> its ``summary.csv`` and ``statistics.csv`` tables.
         Rows come in the order of ``summaries``, then of the claims.
     method : str
-        The map-level interval (:data:`ite.study.inference.MAP_INTERVALS`).
+        The primary map-level interval (:data:`ite.study.inference.MAP_INTERVALS`).
+    alpha : float
+        The level the primary p is compared with.
     """
     rows, replicates, damages = [], [], []
     for scenario, summary in summaries.items():
-        for assessment in assess(summary, statistics[scenario], method):
+        for assessment in assess(summary, statistics[scenario], method, alpha):
             for map_seed, (mean_original, mean_modified, n) in assessment.per_map.items():
                 ratio = mean_original / mean_modified if mean_modified != 0 else math.nan
                 replicates.append(
@@ -156,7 +182,7 @@ def claims_table(
                     "p_replicates": assessment.p_maps,
                     "n_maps": assessment.n_maps,
                     "n_experiments": assessment.n_experiments,
-                    "agrees": agrees(assessment.metric, assessment.ci_low, assessment.ci_high),
+                    "agrees": assessment.agrees,
                     "ci_method": method,
                     "pooled_ratio": assessment.pooled_ratio,
                     "ci_low_within": assessment.within_low,
@@ -169,6 +195,15 @@ def claims_table(
                     "loo_low": low,
                     "loo_high": high,
                     "carried_by": ";".join(assessment.carried_by),
+                    "verdict": assessment.verdict,
+                    "p_holm_scenario": assessment.p_holm,
+                    "ci_low_paired": assessment.t_paired.low,
+                    "ci_high_paired": assessment.t_paired.high,
+                    "p_paired": assessment.t_paired.p,
+                    "ci_low_welch": assessment.t_welch.low,
+                    "ci_high_welch": assessment.t_welch.high,
+                    "p_welch": assessment.t_welch.p,
+                    "p_signflip": assessment.p_signflip,
                 }
             )
     table = pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
@@ -231,53 +266,63 @@ def _p(value: float) -> str:
     return f"{value:.2g}" if np.isfinite(value) else "n/a"
 
 
+def headline(row: pd.Series) -> str:
+    """At most about ten words on a claims row: what its verdict rests on (the README's headline)."""
+    verdict, metric = row["verdict"], row["metric"]
+    if metric == "lateral_variance":
+        low, high = FOUR_TIMES_BAND
+        if verdict == REPRODUCED:
+            return f"lower, within {low:g}-{high:g}"
+        if verdict == OPPOSITE:
+            return "higher with the modification"
+        if row["ci_low"] > high:
+            return f"lower by more than {high:g}-fold"
+        if row["ci_high"] < low:
+            return f"below {low:g}-fold" + (", no effect shown" if row["ci_low"] <= 1 else "")
+        return f"interval reaches {low:g}-{high:g}" + (", no effect shown" if row["ci_low"] <= 1 else "")
+    if metric == "iterations":
+        if verdict == REPRODUCED:
+            return f"equivalent within {EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
+        if verdict == NOT_REPRODUCED:
+            return "more trials with the modification" if row["ratio"] < 1 else "fewer trials with it"
+        return "neither equivalence nor an effect shown"
+    if verdict == REPRODUCED:
+        return "the modification walks farther"
+    if verdict == OPPOSITE:
+        return "the original walks farther"
+    if verdict == NOT_REPRODUCED:
+        return "a gain above 25 % ruled out"
+    return "neither a gain nor its absence shown"
+
+
 def row_note(row: pd.Series, alpha: float = 0.05) -> str:
-    """What a scenario's "yes" or "no" needs beside it: where the interval lies, which tests survive Holm,
-    why a "yes" stands beside a test that disagrees, and the damages that carry it."""
+    """What a claims row's verdict rests on, in words: where the interval lies, the primary p beside the
+    others, equivalence, a significant experiment-level test the map-level one overrules, the carriers."""
     notes = []
-    band = f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
-    if row["metric"] == "lateral_variance" and (reading := four_times_reading(row["ci_low"], row["ci_high"])):
+    if reading := interval_reading(row["metric"], row["ci_low"], row["ci_high"]):
         notes.append(reading)
+    p_primary = row["p_holm_scenario"]
+    if np.isfinite(p_primary):
+        shown = "an effect shown" if p_primary < alpha else "no effect shown"
+        notes.append(
+            f"{shown} (p {_p(p_primary)}, Holm over the scenario's 3 claims; raw {_p(row['p_replicates'])}, "
+            f"study-wide Holm {_p(row['p_replicates_holm'])}, sign-flip {_p(row['p_signflip'])})"
+        )
     if row["metric"] == "iterations":
-        if row["agrees"]:
-            if bool(row["equivalent"]):
-                notes.append(f"no effect detected, and equivalent: the 90 % interval lies inside {band}")
-            else:
-                notes.append(
-                    "no effect detected, which a wide interval also gives; the 90 % interval is not inside "
-                    f"{band}"
-                )
-            if np.isfinite(row["p_experiments"]) and row["p_experiments"] < alpha:
-                notes.append(
-                    f"the experiment-level Wilcoxon test is significant (p {_p(row['p_experiments'])}): it "
-                    "treats the experiments that share a map as independent, the map-level interval does not"
-                )
-        elif reading := trials_effect_reading(row["ci_low"], row["ci_high"]):
-            notes.append(reading)
-    elif row["metric"] == "max_forward" and row["ci_low"] > 1.0:
-        notes.append("the original fitness walks farther")
-    # An interval that misses 1 is a test significant alone; say whether it survives the family.
-    p_raw, p_holm = row["p_replicates"], row["p_replicates_holm"]
-    if np.isfinite(p_raw) and np.isfinite(p_holm) and p_raw < alpha <= p_holm:
+        inside = "lies" if bool(row["equivalent"]) else "does not lie"
         notes.append(
-            f"significant alone (p {_p(p_raw)}) but not after Holm's adjustment over "
-            f"the study's tests (p {_p(p_holm)})"
+            f"the 90 % interval [{row['eq_low']:.3g}, {row['eq_high']:.3g}] {inside} inside "
+            f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
         )
-    elif np.isfinite(p_holm) and p_holm < alpha:
-        notes.append(f"significant after Holm's adjustment over the study's tests (p {_p(p_holm)})")
-    significant_experiments = np.isfinite(row["p_experiments"]) and row["p_experiments"] < alpha
-    if row["metric"] != "iterations" and row["agrees"] and not significant_experiments:
-        notes.append(
-            f"the experiment-level Wilcoxon test is not significant (p {_p(row['p_experiments'])}): "
-            "it tests paired differences' ranks, the interval a ratio of means"
-        )
+    if row["metric"] == "max_forward" and np.isfinite(row["eq_low"]):
+        notes.append(f"the 90 % interval's lower end is {row['eq_low']:.3g}")
     if isinstance(row["carried_by"], str) and row["carried_by"]:
         notes.append(carried_note(row["metric"], row["carried_by"].split(";")))
     return "; ".join(notes)
 
 
 def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> str:
-    """Per claim: the paper's words, the scenarios in which it is reproduced, and those in which not.
+    """Per claim: the paper's words, its rule, and each scenario's verdict with what it rests on.
 
     Parameters
     ----------
@@ -286,10 +331,11 @@ def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> s
     scale : str
         One sentence on the scale of the maps and experiments.
     alpha : float
-        Level of the tests, raw and Holm-adjusted.
+        Level of the tests.
     """
-    low, high = FOUR_TIMES_BAND
-    method = claims["ci_method"].iloc[0] if len(claims) else "t-paired"
+    method = claims["ci_method"].iloc[0] if len(claims) else "t-welch"
+    other = "paired t" if method != "t-paired" else "Welch t"
+    n_maps = int(claims["n_maps"].min()) if len(claims) else 0
     lines = [
         "# Robustness of the verdict: the paper's claims in every scenario",
         "",
@@ -297,29 +343,36 @@ def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> s
         "",
         "The map is the unit of replication. Ratios are original / modified over all damages: the "
         "geometric mean of the per-map ratios with its map-level 95 % interval, a "
-        f"{method} interval on the per-map log ratios; a claim is reproduced in a scenario when "
-        "that interval agrees with it. p (maps) is the t-test the interval inverts, and p (Holm) "
-        f"the same adjusted over all {len(claims)} scenario x claim tests of this study. The ratio "
-        'of pooled means (the paper\'s "mean for all cases") has an interval conditional on these '
-        "maps (experiments resampled within each map seed and damage), which ignores the spread "
-        "between maps. p (experiments) is the paired Wilcoxon test over all experiments, which "
-        "treats experiments sharing a map as independent. 'Leave one out' is the range of the "
-        "ratio with one damage left out.",
+        f"{method} interval on the per-map log means (the primary interval; the {other} interval "
+        "is in claims.csv beside it). **Primary p**: the t-test that interval inverts, adjusted by "
+        "Holm over the scenario's three claims, so that adding a scenario changes no other "
+        f"scenario's p; an effect is shown when it is below {alpha:g}. The raw p, the study-wide "
+        f"Holm p (over all {len(claims)} scenario x claim tests) and the exact sign-flip p are "
+        "reported beside it, never instead of it. With "
+        f"{n_maps} maps the sign-flip test cannot give p below {sign_flip_floor(n_maps):.3g}: a "
+        "smaller p rests on the t-test's normality of the per-map log ratios. Every map of both "
+        "variants meets the same reality-gap robots (one per adaptation seed), so every interval is "
+        "conditional on those robots: noise common to all maps is not in it. The ratio of pooled "
+        'means (the paper\'s "mean for all cases") has an interval conditional on these maps. '
+        "p (experiments) is the paired Wilcoxon test over all experiments, which treats experiments "
+        "sharing a map as independent. 'Leave one out' is the range of the ratio with one damage left "
+        "out.",
+        "",
+        f"Verdicts: {', '.join(VERDICTS)}, each by its claim's rule, stated below.",
         "",
     ]
     for claim in CLAIMS:
         rows = claims[claims["claim"] == claim["claim"]]
-        held = rows[rows["agrees"].astype(bool)]
-        missed = rows[~rows["agrees"].astype(bool)]
         equivalence = claim["metric"] == "iterations"
         header = (
-            "| scenario | ratio [95 % CI] | p (maps) | p (Holm) | pooled ratio [conditional CI] | "
-            "p (experiments) | leave one out | maps | experiments | reproduced |"
+            "| scenario | ratio [95 % CI] | p (primary) | p (raw) | p (study-wide Holm) | p (sign-flip) | "
+            "pooled ratio [conditional CI] | p (experiments) | leave one out | maps | verdict |"
         )
-        rule = "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+        rule = "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
         if equivalence:
-            header = header.replace("| reproduced |", "| 90 % CI | equivalent | reproduced |")
+            header = header.replace("| verdict |", "| 90 % CI | equivalent | verdict |")
             rule += " --- | --- |"
+        counts = ", ".join(f"{(rows['verdict'] == v).sum()} {v}" for v in VERDICTS)
         lines += [
             f"## {claim['metric'].replace('_', ' ')}",
             "",
@@ -327,41 +380,35 @@ def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> s
             "",
             f"Rule: {claim['rule']}.",
             "",
-            f"Reproduced in {len(held)} of {len(rows)} scenarios.",
+            f"Of {len(rows)} scenarios: {counts}.",
             "",
             header,
             rule,
         ]
         for _, row in rows.iterrows():
             note = row_note(row, alpha)
-            reproduced = ("yes" if row["agrees"] else "no") + (f" ({note})" if note else "")
             cells = [
                 row["scenario"],
                 _interval(row),
+                _p(row["p_holm_scenario"]),
                 _p(row["p_replicates"]),
                 _p(row["p_replicates_holm"]),
+                _p(row["p_signflip"]),
                 _interval(row, "ci_low_within", "ci_high_within", "pooled_ratio"),
                 _p(row["p_experiments"]),
                 f"{row['loo_low']:.3g}-{row['loo_high']:.3g}",
                 str(row["n_maps"]),
-                str(row["n_experiments"]),
             ]
             if equivalence:
                 cells += [
                     f"[{row['eq_low']:.3g}, {row['eq_high']:.3g}]",
                     "yes" if row["equivalent"] else "no",
                 ]
-            lines.append("| " + " | ".join([*cells, reproduced]) + " |")
+            lines.append("| " + " | ".join([*cells, f"**{row['verdict']}** ({note})"]) + " |")
         lines.append("")
-        lines.append(f"- reproduced: {', '.join(held['scenario']) or 'in no scenario'}")
-        lines.append(f"- not reproduced: {', '.join(missed['scenario']) or 'none'}")
-        if claim["metric"] == "lateral_variance":
-            lines.append(f"- (the band of 'four times' is {low:g} to {high:g})")
-        if equivalence:
-            both = rows[rows["agrees"].astype(bool) & rows["equivalent"].astype(bool)]
-            lines.append(
-                f"- no effect detected and equivalent within {EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}: "
-                f"{', '.join(both['scenario']) or 'in no scenario'}"
-            )
+        for verdict in VERDICTS:
+            names = rows[rows["verdict"] == verdict]["scenario"]
+            if len(names):
+                lines.append(f"- {verdict}: {', '.join(names)}")
         lines.append("")
     return "\n".join(lines)

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from ite.study.analysis import ALL, CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, paired, smallest_wilcoxon_p
-from ite.study.claims import Assessment, carried_note, conflict_note
+from ite.study.claims import Assessment, carried_note, verdict_note
 
 UNITS = {"lateral_variance": "m^2", "max_forward": "m", "forward_distance": "m", "iterations": "trials"}
 
@@ -102,13 +102,14 @@ def verdict_markdown(
             "",
         ]
     else:
-        method = assessments[0].method if assessments else "t-paired"
+        method = assessments[0].method if assessments else "t-welch"
         lines += [
-            f"Each claim is judged by the map-level 95 % interval of the ratio original / modified: a "
-            f"{method} interval on the {n_maps} per-map log ratios (the map is the unit of "
-            "replication); the point estimate is the geometric mean of the per-map ratios. The ratio "
-            "of pooled means and an interval conditional on these maps (experiments resampled within "
-            "each map seed and damage) are reported beside it.",
+            f"Each claim is judged by its rule on the map-level 95 % interval of the ratio original / "
+            f"modified: a {method} interval on the {n_maps} per-map log means (the map is the unit of "
+            "replication); the point estimate is the geometric mean of the per-map ratios. An effect is "
+            "shown when the primary p, that interval's t-test adjusted by Holm over the three claims, "
+            f"is below {alpha:g}. The ratio of pooled means and an interval conditional on these maps "
+            "(experiments resampled within each map seed and damage) are reported beside it.",
             "",
         ]
     lines += [
@@ -151,8 +152,9 @@ def verdict_markdown(
         else:
             lines += [
                 f"- ratio original / modified, map level: {_format(assessment.ratio)} "
-                f"[95 % CI {_interval(assessment.ci_low, assessment.ci_high)}], p (maps) "
-                f"{_format(assessment.p_maps)}",
+                f"[95 % CI {_interval(assessment.ci_low, assessment.ci_high)}], primary p (Holm over the "
+                f"3 claims) {_format(assessment.p_holm)}, raw p {_format(assessment.p_maps)}, sign-flip p "
+                f"{_format(assessment.p_signflip)}",
                 f"- ratio of pooled means: {_format(assessment.pooled_ratio)} [95 % CI conditional on "
                 f"these maps {_interval(assessment.within_low, assessment.within_high)}]",
             ]
@@ -178,9 +180,9 @@ def verdict_markdown(
                 f"- the band of 'about four times': {FOUR_TIMES_BAND[0]:g} to {FOUR_TIMES_BAND[1]:g}"
             )
         lines += [f"- rule: {claim['rule']}", ""]
-        word = "Agrees" if assessment.agrees else "Does not agree"
+        word = assessment.verdict.capitalize()
         if assessment.conditional:
             word += ", conditional on one map per variant"
-        note = conflict_note(assessment, alpha)
+        note = verdict_note(assessment)
         lines += [f"**{word}.**" + (f" ({note}.)" if note else ""), ""]
     return "\n".join(lines)

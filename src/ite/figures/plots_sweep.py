@@ -1,0 +1,163 @@
+"""Figure S5, the price of straightness: the three claims along eq 7's penalty weight.
+
+Like :mod:`ite.figures.plots`, the function takes data and returns a matplotlib
+Figure built without pyplot. The x axis is ``lambda = s w_v / w_d``
+(:mod:`ite.study.sweep`) on a log scale; each panel is one claim's ratio
+original / modified, with the five (or R) per-map ratios as dots, the
+map-level 95 % interval as a bar coloured by the claim's verdict, and the
+points of the curve (``w_d`` kept) joined by straight segments, no fitted
+curve. A point with other weights is drawn apart, not joined.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter
+
+from ite.study.analysis import EQUIVALENCE_BAND, FOUR_TIMES_BAND, VERDICTS
+
+#: One colour per verdict, shared by Figures S4 and S5.
+VERDICT_COLOURS: dict[str, str] = {
+    "reproduced": "#2e7d32",
+    "inconclusive": "#9e9e9e",
+    "not reproduced": "#ef6c00",
+    "opposite": "#c62828",
+}
+#: The shading of a panel's region of the paper's claim.
+CLAIM_REGION = {"color": "#9bbb59", "alpha": 0.25}
+#: gid of the artists a test looks for.
+BAND_GID, DOTS_GID, INTERVAL_GID, CURVE_GID, STAR_GID = (
+    "claim-band",
+    "per-map",
+    "interval",
+    "curve",
+    "lambda-star",
+)
+
+PANELS: tuple[tuple[str, str], ...] = (
+    ("lateral_variance", "lateral variance, original / modified"),
+    ("iterations", "trials, original / modified"),
+    ("max_forward", "max distance forward, original / modified"),
+)
+
+
+def point_label(row: pd.Series) -> str:
+    """A point's name on the axis: its unit (``m``, ``dm``, ``1/3.16 m``), or its weights off the curve."""
+    if not bool(row["on_curve"]):
+        return f"weights {row['w_distance']:g}/{row['w_variance']:g}"
+    return str(row["length_unit"])
+
+
+def _shade(ax, metric: str) -> str:
+    if metric == "lateral_variance":
+        low, high = FOUR_TIMES_BAND
+        ax.axhspan(low, high, gid=BAND_GID, **CLAIM_REGION, label=f"about four times ({low:g}-{high:g})")
+        return "lower lateral variance with the modification above 1"
+    if metric == "iterations":
+        low, high = EQUIVALENCE_BAND
+        ax.axhspan(low, high, gid=BAND_GID, **CLAIM_REGION, label=f"equivalence margin ({low:g}-{high:g})")
+        return "more trials with the modification below 1"
+    ax.axhspan(1e-3, 1.0, gid=BAND_GID, **CLAIM_REGION, label="the modification walks farther (below 1)")
+    return "the original walks farther above 1"
+
+
+def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame | None = None) -> Figure:
+    """Figure S5 from ``sweep.csv``, ``replicates.csv`` and ``lambda_star.csv`` (:mod:`ite.study.sweep`).
+
+    Parameters
+    ----------
+    sweep : pandas.DataFrame
+        One row per point and metric: ``penalty_weight``, ``on_curve``,
+        ``ratio``, ``ci_low``, ``ci_high``, ``verdict``, and the point's unit
+        and weights.
+    replicates : pandas.DataFrame
+        Per scenario, metric and map seed, ``ratio`` (the per-map ratios).
+    star : pandas.DataFrame, optional
+        The one-row ``lambda_star.csv``: its estimate and interval are drawn
+        on the lateral-variance panel.
+    """
+    points = sweep.drop_duplicates("scenario").sort_values("penalty_weight")
+    fig = Figure(figsize=(8.5, 10.5), layout="constrained")
+    axes = fig.subplots(len(PANELS), 1, sharex=True)
+    spread = 0.06  # in log10 lambda: how far apart a point's per-map dots are set
+    for ax, (metric, label) in zip(axes, PANELS, strict=True):
+        rows = sweep[sweep["metric"] == metric].sort_values("penalty_weight")
+        side = _shade(ax, metric)
+        ax.axhline(1.0, color="black", lw=0.8)
+        curve = rows[rows["on_curve"].astype(bool)]
+        ax.plot(curve["penalty_weight"], curve["ratio"], color="#455a64", lw=1, zorder=2, gid=CURVE_GID)
+        values = []
+        for row in rows.itertuples():
+            dots = replicates[(replicates["scenario"] == row.scenario) & (replicates["metric"] == metric)]
+            offsets = np.linspace(-spread, spread, len(dots)) if len(dots) > 1 else np.zeros(len(dots))
+            x_dots = row.penalty_weight * 10**offsets
+            ax.scatter(x_dots, dots["ratio"], s=12, color="#607d8b", alpha=0.8, zorder=3, gid=DOTS_GID)
+            colour = VERDICT_COLOURS.get(row.verdict, "black")
+            ax.plot(
+                [row.penalty_weight] * 2,
+                [row.ci_low, row.ci_high],
+                color=colour,
+                lw=3,
+                zorder=4,
+                gid=INTERVAL_GID,
+            )
+            marker = "o" if row.on_curve else "D"
+            ax.scatter(
+                [row.penalty_weight],
+                [row.ratio],
+                marker=marker,
+                s=40,
+                color=colour,
+                edgecolor="black",
+                zorder=5,
+            )
+            values += [row.ci_low, row.ci_high, *dots["ratio"]]
+        finite = [v for v in values if np.isfinite(v) and v > 0]
+        if finite:
+            low, high = min([*finite, 0.8]), max([*finite, 1.25])
+            ax.set_ylim(low / 1.25, high * 1.25)
+        ax.set_yscale("log")
+        ax.set_ylabel(label)
+        ax.text(0.01, 0.02, side, transform=ax.transAxes, fontsize=7, color="#37474f", va="bottom")
+        if metric == "lateral_variance" and star is not None and len(star):
+            _draw_star(ax, star.iloc[0])
+        ax.grid(True, which="major", axis="y", alpha=0.3)
+    axes[0].legend(loc="upper left", fontsize=7)
+    top = axes[0].secondary_xaxis("top")
+    top.set_xticks(points["penalty_weight"].to_numpy(float))
+    top.set_xticklabels([point_label(row) for _, row in points.iterrows()], fontsize=7, rotation=30)
+    bottom = axes[-1]
+    bottom.set_xscale("log")
+    bottom.xaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    bottom.set_xlabel("lambda = s w_v / w_d: eq 7's penalty on 1 m^2 of lateral variance against 1 m forward")
+    handles = [bottom.scatter([], [], color=VERDICT_COLOURS[v], marker="s", s=30, label=v) for v in VERDICTS]
+    handles.append(bottom.scatter([], [], color="#607d8b", s=12, label="each map (map seed)"))
+    fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=7, frameon=False)
+    fig.suptitle(
+        "Figure S5: the price of straightness. Ratio original / modified along eq 7's penalty weight\n"
+        "(bars: map-level 95 % intervals coloured by verdict; circles joined: w_d kept; "
+        "diamond: other weights)",
+        fontsize=9,
+    )
+    return fig
+
+
+def _draw_star(ax, star: pd.Series) -> None:
+    """lambda* (where the ratio is 4) and its interval, on the lateral-variance panel."""
+    estimate, low, high = (float(star[k]) for k in ("estimate", "ci_low", "ci_high"))
+    if np.isfinite(low) and np.isfinite(high):
+        ax.axvspan(low, high, color="#1565c0", alpha=0.1, gid=STAR_GID)
+    if math.isfinite(estimate):
+        ax.axvline(estimate, color="#1565c0", ls="--", lw=1, gid=STAR_GID)
+        ax.annotate(
+            f"ratio 4 at lambda {estimate:.3g} [{low:.3g}, {high:.3g}]",
+            (estimate, 4.0),
+            xytext=(6, -14),
+            textcoords="offset points",
+            fontsize=7,
+            color="#1565c0",
+        )

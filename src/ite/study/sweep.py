@@ -1,0 +1,317 @@
+"""Eq 7's penalty weight as one knob: the claims along it, and where "four times" lies.
+
+With lengths in a unit of ``s`` per metre, the modified fitness (eq 7) is
+``w_d s y - w_v s^2 v = w_d s (y - lambda v)``, ``lambda = s w_v / w_d``
+(:attr:`ite.settings.FitnessSettings.penalty_weight`): the penalty on 1 m^2
+of lateral variance against 1 m walked forward. MAP-Elites ranks one
+fitness's values within a cell, so a modified map's elites depend on
+``lambda`` alone; with ``adaptation.gp_units: metres`` M-BOA sees
+``w_d (y - lambda v)``, the same scale at every point where ``w_d`` is kept.
+
+A scenario is a *point* of the sweep when it differs from the base study in
+its ``fitness`` section alone (:func:`penalty_points`). The points that keep
+the base's ``w_d`` lie on one curve (``on_curve``); a point with other
+weights (``weights-0.8-0.2``) differs from the curve's point of the same
+``lambda`` through ``w_d``, so it is shown but not joined to the curve.
+
+:func:`sweep_table` gathers each point's three claims;
+:func:`lambda_star` estimates the ``lambda`` at which the lateral-variance
+ratio original / modified equals 4, with a confidence interval from the
+map-level data, by inverting a t-test along the curve interpolated linearly
+in log ratio against log ``lambda`` between measured points.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+import pandas as pd
+from scipy import stats as scipy_stats
+
+from ite.settings import unit_label
+from ite.study.design import Plan
+
+POINT_COLUMNS: tuple[str, ...] = (
+    "scenario",
+    "length_unit",
+    "unit_scale",
+    "w_distance",
+    "w_variance",
+    "penalty_weight",
+    "on_curve",
+)
+SWEEP_COLUMNS: tuple[str, ...] = (
+    *POINT_COLUMNS,
+    "metric",
+    "ratio",
+    "ci_low",
+    "ci_high",
+    "verdict",
+    "n_maps",
+)
+LAMBDA_STAR_COLUMNS: tuple[str, ...] = (
+    "target",
+    "estimate",
+    "ci_low",
+    "ci_high",
+    "below_range",
+    "above_range",
+    "lambda_min",
+    "lambda_max",
+    "bracket_low",
+    "bracket_high",
+    "crossings",
+    "method",
+    "level",
+    "points",
+)
+
+
+@dataclass(frozen=True)
+class PenaltyPoint:
+    """One point of the sweep: a scenario and its eq 7 settings."""
+
+    scenario: str
+    length_unit: str
+    unit_scale: float
+    w_distance: float
+    w_variance: float
+    penalty_weight: float
+    on_curve: bool
+
+
+def penalty_points(plan: Plan) -> list[PenaltyPoint]:
+    """The scenarios of ``plan`` that differ from its base in their ``fitness`` settings alone, as points.
+
+    A point also keeps the base's damages, seeds and map seeds. The base
+    itself is no point: a study without scenarios has none.
+    """
+    if not plan.scenarios:
+        return []
+    base, base_config = plan.base, plan.base_config
+    points = []
+    for study in plan.studies:
+        name, settings, config = study.name, study.settings, study.config
+        same_rest = replace(settings, fitness=base.fitness) == base
+        same_design = all(config.get(k) == base_config.get(k) for k in ("damages", "seeds", "map_seeds"))
+        if not (same_rest and same_design):
+            continue
+        fitness = settings.fitness
+        points.append(
+            PenaltyPoint(
+                scenario=name,
+                length_unit=unit_label(fitness.length_unit),
+                unit_scale=fitness.unit_scale,
+                w_distance=fitness.w_distance,
+                w_variance=fitness.w_variance,
+                penalty_weight=fitness.penalty_weight,
+                on_curve=fitness.w_distance == base.fitness.w_distance,
+            )
+        )
+    return points
+
+
+def points_frame(points: Sequence[PenaltyPoint]) -> pd.DataFrame:
+    """The points as a table (:data:`POINT_COLUMNS`), sorted by ``lambda``."""
+    frame = pd.DataFrame([asdict(p) for p in points], columns=list(POINT_COLUMNS))
+    return frame.sort_values(["penalty_weight", "scenario"], kind="stable").reset_index(drop=True)
+
+
+def sweep_table(claims: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
+    """Each point's three claims (:data:`SWEEP_COLUMNS`): ratio, 95 % interval and verdict, by ``lambda``."""
+    columns = ["scenario", "metric", "ratio", "ci_low", "ci_high", "verdict", "n_maps"]
+    table = points.merge(claims[columns], on="scenario", how="inner")
+    return table[list(SWEEP_COLUMNS)].reset_index(drop=True)
+
+
+@dataclass(frozen=True)
+class _Point:
+    log_lambda: float
+    scenario: str
+    #: map seed -> log per-map mean of the original and of the modified variant.
+    log_original: Mapping[int, float]
+    log_modified: Mapping[int, float]
+
+
+def _curve_points(replicates: pd.DataFrame, points: pd.DataFrame, metric: str) -> list[_Point]:
+    curve = points[points["on_curve"].astype(bool)].sort_values("penalty_weight")
+    rows = replicates[replicates["metric"] == metric]
+    out = []
+    for point in curve.itertuples():
+        part = rows[rows["scenario"] == point.scenario]
+        if part.empty:
+            continue
+        with np.errstate(divide="ignore"):
+            original = dict(zip(part["map_seed"].astype(int), np.log(part["mean_original"]), strict=True))
+            modified = dict(zip(part["map_seed"].astype(int), np.log(part["mean_modified"]), strict=True))
+        out.append(_Point(math.log(point.penalty_weight), point.scenario, original, modified))
+    return out
+
+
+def _combined(low: np.ndarray, high: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Mean and sample variance of ``(1 - w) low + w high`` over paired samples, for every ``w``."""
+    covariance = np.cov(low, high, ddof=1)
+    mean = (1 - w) * low.mean() + w * high.mean()
+    variance = (1 - w) ** 2 * covariance[0, 0] + w**2 * covariance[1, 1] + 2 * w * (1 - w) * covariance[0, 1]
+    return mean, np.maximum(variance, 0.0)
+
+
+def _segment(a: _Point, b: _Point, w: np.ndarray, method: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Estimate, standard error and degrees of freedom of the interpolated log ratio at weights ``w``."""
+    w = np.asarray(w, float)
+    nan = np.full(w.shape, math.nan)
+    if method == "t-paired":
+        seeds = sorted(set(a.log_original) & set(a.log_modified) & set(b.log_original) & set(b.log_modified))
+        if len(seeds) < 2:
+            return nan, nan, nan
+        low = np.array([a.log_original[s] - a.log_modified[s] for s in seeds])
+        high = np.array([b.log_original[s] - b.log_modified[s] for s in seeds])
+        mean, variance = _combined(low, high, w)
+        return mean, np.sqrt(variance / len(seeds)), np.full(w.shape, len(seeds) - 1.0)
+    # Unpaired: the original maps (shared by the points, or not) combined per map seed, the two
+    # points' modified maps as independent samples; Welch-Satterthwaite degrees of freedom.
+    shared = sorted(set(a.log_original) & set(b.log_original))
+    low = np.array(list(a.log_modified.values()))
+    high = np.array(list(b.log_modified.values()))
+    if min(len(shared), len(low), len(high)) < 2:
+        return nan, nan, nan
+    original = [np.array([p.log_original[s] for s in shared]) for p in (a, b)]
+    mean_original, var_original = _combined(original[0], original[1], w)
+    estimate = mean_original - (1 - w) * low.mean() - w * high.mean()
+    parts = [
+        (var_original / len(shared), len(shared) - 1),
+        ((1 - w) ** 2 * low.var(ddof=1) / len(low), len(low) - 1),
+        (w**2 * high.var(ddof=1) / len(high), len(high) - 1),
+    ]
+    variance = sum(v for v, _ in parts)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        df = variance**2 / sum(v**2 / d for v, d in parts)
+    return estimate, np.sqrt(variance), np.where(np.isfinite(df), df, math.inf)
+
+
+def lambda_star(
+    replicates: pd.DataFrame,
+    points: pd.DataFrame,
+    target: float = 4.0,
+    level: float = 0.95,
+    method: str = "t-welch",
+    metric: str = "lateral_variance",
+    grid: int = 4001,
+) -> dict:
+    """Where the ratio original / modified of ``metric`` equals ``target`` along the curve, with its interval.
+
+    Between two measured points of the curve (``on_curve``) the log ratio is
+    taken as linear in ``log lambda``. The estimate is the first ``lambda``
+    at which the interpolated estimate crosses ``log target``; the interval
+    is the set of ``lambda`` at which a t-test of "interpolated log ratio =
+    log target" is not rejected at ``1 - level``, which accounts for both
+    bracketing points' map-level spread and for the original maps they
+    share. The interpolation itself is assumed, not tested: its error is not
+    in the interval.
+
+    Parameters
+    ----------
+    replicates : pandas.DataFrame
+        ``replicates.csv``: per scenario, claim and map seed, the mean
+        original and mean modified value.
+    points : pandas.DataFrame
+        :func:`points_frame`.
+    target : float
+        The ratio sought (the paper's "four times").
+    level : float
+    method : str
+        ``t-welch`` (the variants' maps as independent samples; the original
+        maps shared by the points) or ``t-paired`` (by map seed).
+    metric : str
+    grid : int
+        Points of the search grid over ``log lambda``.
+
+    Returns
+    -------
+    dict
+        :data:`LAMBDA_STAR_COLUMNS`. ``below_range`` / ``above_range`` say
+        the interval reaches the smallest / largest measured ``lambda`` (it
+        may extend beyond); ``estimate`` is NaN where the curve does not
+        cross the target within the measured range; ``crossings`` counts
+        the crossings (more than one: the measured curve is not monotone).
+    """
+    curve = _curve_points(replicates, points, metric)
+    goal = math.log(target)
+    empty = {
+        "target": target,
+        "estimate": math.nan,
+        "ci_low": math.nan,
+        "ci_high": math.nan,
+        "below_range": False,
+        "above_range": False,
+        "lambda_min": math.nan,
+        "lambda_max": math.nan,
+        "bracket_low": "",
+        "bracket_high": "",
+        "crossings": 0,
+        "method": method,
+        "level": level,
+        "points": ";".join(p.scenario for p in curve),
+    }
+    if len(curve) < 2:
+        return empty
+    logs = np.array([p.log_lambda for p in curve])
+    nodes = [float(_segment(point, point, np.zeros(1), method)[0][0]) for point in curve]
+    crossings = []
+    for k in range(len(curve) - 1):
+        low, high = nodes[k] - goal, nodes[k + 1] - goal
+        if low == 0 or low * high < 0:
+            crossings.append(k)
+    if nodes[-1] == goal:
+        crossings.append(len(curve) - 1)
+    search = np.unique(np.concatenate([np.linspace(logs[0], logs[-1], grid), logs]))
+    segment = np.minimum(np.searchsorted(logs, search, side="right") - 1, len(curve) - 2)
+    accepted = np.zeros(search.shape, bool)
+    for k in range(len(curve) - 1):
+        here = segment == k
+        w = (search[here] - logs[k]) / (logs[k + 1] - logs[k])
+        estimate, error, df = _segment(curve[k], curve[k + 1], w, method)
+        quantile = scipy_stats.t.ppf(0.5 + level / 2, df)
+        with np.errstate(invalid="ignore"):
+            accepted[here] = np.where(
+                error > 0, np.abs(estimate - goal) <= quantile * error, estimate == goal
+            ) & np.isfinite(estimate)
+    accepted = search[accepted]
+    result = dict(empty, lambda_min=float(np.exp(logs[0])), lambda_max=float(np.exp(logs[-1])))
+    result["crossings"] = len(crossings)
+    if crossings:
+        k = crossings[0]
+        if k == len(curve) - 1:
+            star = logs[k]
+        else:
+            span = nodes[k + 1] - nodes[k]
+            star = logs[k] + (goal - nodes[k]) / span * (logs[k + 1] - logs[k]) if span else logs[k]
+        k = min(k, len(curve) - 2)
+        result.update(
+            estimate=float(np.exp(star)), bracket_low=curve[k].scenario, bracket_high=curve[k + 1].scenario
+        )
+    if len(accepted):
+        result.update(
+            ci_low=float(np.exp(min(accepted))),
+            ci_high=float(np.exp(max(accepted))),
+            below_range=bool(min(accepted) <= logs[0]),
+            above_range=bool(max(accepted) >= logs[-1]),
+        )
+    return result
+
+
+def lambda_star_frame(result: Mapping) -> pd.DataFrame:
+    """:func:`lambda_star`'s result as a one-row table (:data:`LAMBDA_STAR_COLUMNS`)."""
+    return pd.DataFrame([dict(result)], columns=list(LAMBDA_STAR_COLUMNS))
+
+
+def nearest_point(points: pd.DataFrame, penalty_weight: float) -> str:
+    """The scenario of the measured curve point nearest ``penalty_weight`` in ``log lambda`` ("" if none)."""
+    curve = points[points["on_curve"].astype(bool)]
+    if curve.empty or not np.isfinite(penalty_weight):
+        return ""
+    distance = np.abs(np.log(curve["penalty_weight"].to_numpy(float)) - math.log(penalty_weight))
+    return str(curve["scenario"].iloc[int(np.argmin(distance))])

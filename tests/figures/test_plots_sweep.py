@@ -1,0 +1,87 @@
+"""Figure S5 on constructed data: the bands, the per-map dots, the verdicts, the curve and lambda*."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.colors import to_hex
+
+from ite.figures import plots_sweep
+
+POINTS = [  # scenario, unit, w_d, w_v, lambda, on the curve
+    ("weights-0.8-0.2", "m", 0.8, 0.2, 0.25, False),
+    ("paper", "m", 0.6, 0.4, 0.667, True),
+    ("unit-dm", "dm", 0.6, 0.4, 6.67, True),
+    ("unit-cm", "cm", 0.6, 0.4, 66.7, True),
+]
+RATIOS = {
+    "lateral_variance": (1.3, 1.55, 4.1, 8.6),
+    "iterations": (1.0, 0.93, 0.9, 0.8),
+    "max_forward": (1.0, 1.04, 1.1, 1.22),
+}
+VERDICTS = {"lateral_variance": ("not reproduced", "not reproduced", "reproduced", "not reproduced"),
+            "iterations": ("reproduced", "inconclusive", "inconclusive", "inconclusive"),
+            "max_forward": ("not reproduced", "not reproduced", "not reproduced", "opposite")}  # fmt: skip
+
+
+def tables():
+    sweep, replicates = [], []
+    for metric, ratios in RATIOS.items():
+        for (scenario, unit, wd, wv, weight, on_curve), ratio, verdict in zip(
+            POINTS, ratios, VERDICTS[metric], strict=True
+        ):
+            sweep.append(
+                {"scenario": scenario, "length_unit": unit, "unit_scale": 1.0, "w_distance": wd,
+                 "w_variance": wv, "penalty_weight": weight, "on_curve": on_curve, "metric": metric,
+                 "ratio": ratio,
+                 "ci_low": ratio / 1.2, "ci_high": ratio * 1.2, "verdict": verdict, "n_maps": 5}
+            )  # fmt: skip
+            for seed in range(5):
+                per_map = ratio * (0.9 + 0.05 * seed)
+                replicates.append(
+                    {"scenario": scenario, "metric": metric, "map_seed": seed, "ratio": per_map}
+                )
+    star = pd.DataFrame([{"estimate": 3.9, "ci_low": 2.5, "ci_high": 6.0}])
+    return pd.DataFrame(sweep), pd.DataFrame(replicates), star
+
+
+def by_gid(ax, gid, kind="lines"):
+    return [artist for artist in getattr(ax, kind) if artist.get_gid() == gid]
+
+
+def test_each_panel_shades_its_claims_region():
+    figure = plots_sweep.plot_sweep(*tables())
+    axes = figure.axes[:3]
+    spans = []
+    for ax in axes:
+        (band,) = by_gid(ax, plots_sweep.BAND_GID, "patches")
+        spans.append((band.get_y(), band.get_y() + band.get_height()))
+    assert spans[0] == pytest.approx((3.0, 5.0)) and spans[1] == pytest.approx((0.8, 1.25))
+    assert spans[2][1] == pytest.approx(1.0)  # the side where the modification walks farther
+    assert all(ax.get_xscale() == "log" and ax.get_yscale() == "log" for ax in axes)
+
+
+def test_each_point_has_its_map_dots_and_an_interval_coloured_by_its_verdict():
+    sweep, replicates, star = tables()
+    figure = plots_sweep.plot_sweep(sweep, replicates, star)
+    for ax, (metric, _) in zip(figure.axes[:3], plots_sweep.PANELS, strict=True):
+        dots = by_gid(ax, plots_sweep.DOTS_GID, "collections")
+        assert len(dots) == 4 and all(len(d.get_offsets()) == 5 for d in dots)
+        intervals = by_gid(ax, plots_sweep.INTERVAL_GID)
+        rows = sweep[sweep.metric == metric].sort_values("penalty_weight")
+        assert [to_hex(line.get_color()) for line in intervals] == [
+            plots_sweep.VERDICT_COLOURS[v] for v in rows.verdict
+        ]
+        ends = [end for line in intervals for end in line.get_ydata()]
+        assert ends == pytest.approx([end for r in rows.ratio for end in (r / 1.2, r * 1.2)])
+
+
+def test_only_the_points_that_keep_w_d_are_joined_and_lambda_star_is_marked():
+    figure = plots_sweep.plot_sweep(*tables())
+    (curve,) = by_gid(figure.axes[0], plots_sweep.CURVE_GID)
+    assert list(curve.get_xdata()) == [0.667, 6.67, 66.7]  # not the weights-0.8-0.2 point
+    lines = by_gid(figure.axes[0], plots_sweep.STAR_GID)
+    assert any(np.allclose(line.get_xdata(), 3.9) for line in lines)
+    assert not by_gid(figure.axes[1], plots_sweep.STAR_GID)  # only on the lateral-variance panel
+    (top,) = figure.axes[0].child_axes  # the named readings above the first panel
+    names = [t.get_text() for t in top.get_xticklabels()]
+    assert names == ["weights 0.8/0.2", "m", "dm", "cm"]
