@@ -115,7 +115,7 @@ def base_table(snapshot: Path) -> list[str]:
     """The base study's table with its header."""
     return [
         "| claim | the paper: ratio original / modified | this replication: original | modified "
-        "| ratio of means [95 % CI, conditional on the maps] | p (paired) "
+        "| ratio of means [95 % CI, conditional on the maps] | p (paired Wilcoxon) "
         "| verdict, conditional on one map |",
         "| --- | --- | --- | --- | --- | --- | --- |",
         *base_rows(snapshot),
@@ -262,7 +262,9 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
         f"**One map per fitness.** From the committed snapshot in [docs/results/]({links}/SNAPSHOT.md). "
         f"{scale} With one map per fitness no map-level interval exists: each interval below is "
         "conditional on these two maps (experiments resampled within each damage) and says nothing "
-        "of another map seed.",
+        "of another map seed. The paired Wilcoxon test tests the median of the paired differences, "
+        "not the ratio of the means, so it can call significant what the interval does not, or the "
+        "reverse.",
         "",
         *base_table(snapshot),
         "",

@@ -1,5 +1,6 @@
 """The claims judged with the map as the unit: assessments, the robustness tables and the verdict pages."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -100,6 +101,19 @@ def test_holm_over_the_three_claims_is_the_primary_p(assessed):
     assert got == pytest.approx(expected)
 
 
+def test_an_effect_is_shown_by_the_primary_p_not_the_raw_one(assessed):
+    # The lateral variance's estimate 1.94 lies between 1 and 3 in both cases; only the p differs.
+    _, _, by_metric = assessed
+    lateral = dataclasses.replace(by_metric["lateral_variance"], ci_low=1.2, ci_high=2.9)
+    raw_only = dataclasses.replace(lateral, p_maps=0.03, p_holm=0.09)  # significant alone, not after Holm
+    assert not raw_only.shown
+    assert dataclasses.replace(lateral, p_maps=0.03, p_holm=0.04).shown
+    # A ratio of 4 [3.2, 5.1]: reproduced only with the primary p below alpha.
+    four = dataclasses.replace(lateral, ratio=4.0, ci_low=3.2, ci_high=5.1, p_maps=0.01)
+    assert dataclasses.replace(four, p_holm=0.06).verdict == "inconclusive"
+    assert dataclasses.replace(four, p_holm=0.03).verdict == "reproduced"
+
+
 def test_equivalence_of_iterations_by_hand(assessed):
     _, _, by_metric = assessed
     iterations = by_metric["iterations"]
@@ -198,6 +212,17 @@ def test_the_claims_table_by_hand():
     assert math.isnan(b.p_replicates) and b.verdict == "inconclusive" and not bool(b.agrees)
     per_map = replicates[(replicates.scenario == "a") & (replicates.metric == "lateral_variance")]
     assert per_map.ratio.tolist() == pytest.approx([2.5, 1.5]) and per_map.n_experiments.tolist() == [6, 6]
+    # The primary p: Holm over each scenario's own three claims, by hand (NaNs stay out of the family).
+    for _, part in table.groupby("scenario"):
+        raw = part.p_replicates.to_numpy(float)
+        finite = np.flatnonzero(np.isfinite(raw))
+        expected = np.full(3, np.nan)
+        order = finite[np.argsort(raw[finite])]
+        expected[order] = np.maximum.accumulate(
+            np.minimum(1, (len(finite) - np.arange(len(finite))) * raw[order])
+        )
+        np.testing.assert_allclose(part.p_holm_scenario.to_numpy(float), expected)
+        assert (part.p_holm_scenario.dropna() > part.p_replicates.dropna()).any()
     iterations = table[table.metric == "iterations"]
     assert iterations.equivalent.tolist() == [False, False]
     assert table[table.metric != "iterations"].equivalent.isna().all()

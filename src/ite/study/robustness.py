@@ -335,6 +335,12 @@ def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> s
     """
     method = claims["ci_method"].iloc[0] if len(claims) else "t-welch"
     other = "paired t" if method != "t-paired" else "Welch t"
+    history = (
+        "; the primary interval was the paired t until a simulation of this design from its real "
+        "experiments chose Welch, docs/replication-notes.md"
+        if method == "t-welch"
+        else ""
+    )
     n_maps = int(claims["n_maps"].min()) if len(claims) else 0
     lines = [
         "# Robustness of the verdict: the paper's claims in every scenario",
@@ -344,7 +350,7 @@ def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> s
         "The map is the unit of replication. Ratios are original / modified over all damages: the "
         "geometric mean of the per-map ratios with its map-level 95 % interval, a "
         f"{method} interval on the per-map log means (the primary interval; the {other} interval "
-        "is in claims.csv beside it). **Primary p**: the t-test that interval inverts, adjusted by "
+        f"is in claims.csv beside it{history}). **Primary p**: the t-test that interval inverts, adjusted by "
         "Holm over the scenario's three claims, so that adding a scenario changes no other "
         f"scenario's p; an effect is shown when it is below {alpha:g}. The raw p, the study-wide "
         f"Holm p (over all {len(claims)} scenario x claim tests) and the exact sign-flip p are "

@@ -32,7 +32,12 @@ def _direction(row: pd.Series, alpha: float) -> str:
         side = "higher" if row["mean_modified"] > row["mean_original"] else "lower"
         side = f"{side} with the modified fitness"
     p = row["p_wilcoxon"]
-    return f"{side} ({'significant' if np.isfinite(p) and p < alpha else 'not significant'} at alpha)"
+    word = "significant" if np.isfinite(p) and p < alpha else "not significant"
+    # The signed-rank test and the ratio's interval answer different questions, and can disagree.
+    return (
+        f"{side} (the paired Wilcoxon test {word} at alpha: it tests the median of the paired "
+        "differences, the interval the ratio of the means)"
+    )
 
 
 def _interval(low: float, high: float) -> str:
