@@ -111,6 +111,13 @@ def base_rows(snapshot: Path) -> list[str]:
     return rows
 
 
+def _method_words(snapshot: Path) -> str:
+    """The primary interval, in words, as claims.csv records it."""
+    method = pd.read_csv(snapshot / "claims.csv")["ci_method"].iloc[0]
+    words = {"t-welch": "Welch t", "t-paired": "a paired t", "t-unpaired": "a pooled two-sample t"}
+    return f"{words.get(method, method)} on the per-map log means"
+
+
 def base_table(snapshot: Path) -> list[str]:
     """The base study's table with its header."""
     return [
@@ -243,8 +250,8 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
         robustness_scale = (snapshot / "robustness-scale.txt").read_text().strip()
         lines += [
             f"**Eq 7's penalty weight is one knob.** {robustness_scale} Each cell: the verdict by the "
-            "claim's rule, the map-level ratio original / modified with its 95 % interval (Welch t on "
-            "the per-map log means), and what it rests on. The rules, the primary p and every "
+            "claim's rule, the map-level ratio original / modified with its 95 % interval "
+            f"({_method_words(snapshot)}), and what it rests on. The rules, the primary p and every "
             f"scenario's explanation: [robustness-verdict.md]({links}/robustness-verdict.md); every "
             f"number: [claims.csv]({links}/claims.csv).",
             "",
@@ -253,7 +260,7 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
             lines += [*sweep_rows(snapshot), "", f"![figS5_sweep]({links}/figS5_sweep.png)", ""]
             lines += [finding(snapshot), ""]
         lines += [
-            "**The other choices of the study**, in metres (the paper's weights):",
+            "**The study's other choices** (eq 7 in metres unless the name says otherwise):",
             "",
             *other_rows(snapshot),
             "",
@@ -314,7 +321,7 @@ def report_results_block(snapshot: Path = SNAPSHOT) -> str:
         "### The sweep of eq 7's penalty weight",
         "",
         "Table 1. Each point of the sweep and claim: the verdict by the claim's rule (Methods), the "
-        "map-level ratio original / modified with its 95 % interval (Welch t on the per-map log means), "
+        f"map-level ratio original / modified with its 95 % interval ({_method_words(snapshot)}), "
         f"and what it rests on ([sweep.csv]({links}/sweep.csv), [claims.csv]({links}/claims.csv)).",
         "",
         *sweep_rows(snapshot),

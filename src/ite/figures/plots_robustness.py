@@ -237,9 +237,12 @@ def plot_robustness(
             part["ci_low_within"].to_numpy(float),
             part["ci_high_within"].to_numpy(float),
         )
-        ax.hlines(rows - 0.25, within_low, within_high, color="0.6", lw=1.0)
-        ax.plot(part["pooled_ratio"].to_numpy(float), rows - 0.25, "|", color="0.6", ms=7,
-                label="ratio of pooled means, interval conditional on the maps")  # fmt: skip
+        pooled = part["pooled_ratio"].to_numpy(float)
+        # An error bar, so that the legend shows the glyph the panel draws: a square on its line.
+        ax.errorbar(
+            pooled, rows - 0.25, xerr=[pooled - within_low, within_high - pooled], fmt="s", color="0.6",
+            ms=4, lw=1.0, capsize=0, label="ratio of pooled means, interval conditional on the maps",
+        )  # fmt: skip
         if dots is not None:
             position = dict(zip(order, rows, strict=True))
             keep = dots["scenario"].isin(position)
@@ -279,7 +282,7 @@ def plot_robustness(
                          textcoords="offset points", ha="right", va="bottom", fontsize=8, fontweight="bold",
                          gid=S4_GROUP_GID)  # fmt: skip
     fig.suptitle(
-        "Figure S4. The paper's claims per scenario: map-level 95 % intervals coloured by verdict, "
-        "each map seed's ratio, and (grey) the pooled ratio conditional on the maps"
+        "Figure S4. The paper's claims per scenario: map-level 95 % intervals coloured by verdict,\n"
+        "each map seed's ratio, and (grey) the pooled ratio with its interval conditional on the maps"
     )
     return fig

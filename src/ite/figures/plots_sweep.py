@@ -16,7 +16,7 @@ import math
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
-from matplotlib.ticker import FuncFormatter
+from matplotlib.ticker import FixedFormatter, FixedLocator, FuncFormatter, NullLocator
 
 from ite.study.analysis import EQUIVALENCE_BAND, FOUR_TIMES_BAND, VERDICTS
 
@@ -127,13 +127,21 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
             _draw_star(ax, star.iloc[0])
         ax.grid(True, which="major", axis="y", alpha=0.3)
     axes[0].legend(loc="upper left", fontsize=7)
-    top = axes[0].secondary_xaxis("top")
-    top.set_xticks(points["penalty_weight"].to_numpy(float))
-    top.set_xticklabels([point_label(row) for _, row in points.iterrows()], fontsize=7, rotation=30)
+    for ax in axes:
+        ax.set_xscale("log")
+        # Plain numbers on the log axes: 0.6, 1, 2, not 6 x 10^-1.
+        ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+        ax.yaxis.set_minor_formatter(FuncFormatter(_minor_label))
+        ax.tick_params(axis="y", which="minor", labelsize=7)
     bottom = axes[-1]
-    bottom.set_xscale("log")
     bottom.xaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
     bottom.set_xlabel("lambda = s w_v / w_d: eq 7's penalty on 1 m^2 of lateral variance against 1 m forward")
+    # The named readings above the first panel, made after the log scale so that they sit right.
+    top = axes[0].secondary_xaxis("top")
+    top.xaxis.set_major_locator(FixedLocator(points["penalty_weight"].to_numpy(float)))
+    top.xaxis.set_major_formatter(FixedFormatter([point_label(row) for _, row in points.iterrows()]))
+    top.xaxis.set_minor_locator(NullLocator())
+    top.tick_params(axis="x", labelsize=7, labelrotation=30)
     handles = [bottom.scatter([], [], color=VERDICT_COLOURS[v], marker="s", s=30, label=v) for v in VERDICTS]
     handles.append(bottom.scatter([], [], color="#607d8b", s=12, label="each map (map seed)"))
     fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=7, frameon=False)
@@ -144,6 +152,14 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
         fontsize=9,
     )
     return fig
+
+
+def _minor_label(value: float, _position: int) -> str:
+    """2 and 5 of each decade get their number, the other minor ticks none."""
+    if value <= 0:
+        return ""
+    leading = round(value / 10 ** np.floor(np.log10(value)))
+    return f"{value:g}" if leading in (2, 5) else ""
 
 
 def _draw_star(ax, star: pd.Series) -> None:
