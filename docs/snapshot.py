@@ -90,7 +90,7 @@ def _ratio(ratio: float, low: float, high: float) -> str:
 
 
 def _lambda(value: float) -> str:
-    return f"{value:.3g}"
+    return f"{value:#.3g}".rstrip(".")
 
 
 def base_rows(snapshot: Path) -> list[str]:
@@ -229,12 +229,30 @@ def finding(snapshot: Path) -> str:
     together = {3: "all three claims hold there", 0: "none of the three claims holds there"}.get(
         held, f"{held} of the three claims hold there"
     )
+    readings = "; ".join(
+        f"{_point_label(p)} {_ratio(p['ratio'], p['ci_low'], p['ci_high'])}"
+        for _, p in sweep[sweep["metric"] == "lateral_variance"].iterrows()
+        if bool(p["on_curve"])
+    )
+    counts = []
+    for metric, name in (
+        ("lateral_variance", "claim 1"),
+        ("iterations", "claim 2"),
+        ("max_forward", "claim 3"),
+    ):
+        rows_of = sweep[(sweep["metric"] == metric) & sweep["on_curve"].astype(bool)]
+        held = rows_of[rows_of["verdict"] == REPRODUCED]["length_unit"].tolist()
+        counts.append(f"{name} at {', '.join(held) if held else 'none'}")
+    summary = (
+        f" The lateral-variance ratio original / modified at each point: {readings}; reproduced along the "
+        f"curve: {'; '.join(counts)}."
+    )
     return (
         f"**Where four-fold lies.** {scale}, the lateral-variance ratio original / modified reaches the "
         f"paper's four at **lambda = {_lambda(star['estimate'])} [95 % interval {low}, {high}]**{times} "
         f"(interpolated between {star['bracket_low']} and {star['bracket_high']}; {method}). At the measured "
         f"point nearest it, {nearest} ({_point_label(point)}, lambda {_lambda(point['penalty_weight'])}): "
-        f"{'; '.join(parts)}: {together}."
+        f"{'; '.join(parts)}: {together}.{summary}"
     )
 
 
