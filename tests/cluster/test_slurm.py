@@ -57,23 +57,36 @@ def on_slurm(workdir: Path, *args: str, check: bool = True, **kwargs) -> subproc
     return snakemake(workdir, "--workflow-profile", str(PROFILE), *args, check=check, **kwargs)
 
 
+# The smoke study's tables and the maps they come from: every rule that is a Slurm job
+# (maps, adaptation, baselines) runs for them, and none of the figures, which run alike anywhere.
+TABLES = ["summary.csv", "baselines.csv", "statistics.csv", "verdict.md"]
+TARGETS = [f"results/{name}" for name in TABLES]
+
+
+@pytest.fixture(scope="module")
+def local_smoke(tmp_path_factory) -> Path:
+    """The same targets run locally on 2 cores; returns its results/ folder."""
+    work = tmp_path_factory.mktemp("local-smoke")
+    snakemake(work, "--configfile", str(SMOKE), "--cores", "2", "--", *TARGETS)
+    return work / "results"
+
+
 @pytest.fixture(scope="module")
 def slurm_smoke(tmp_path_factory):
     work = tmp_path_factory.mktemp("slurm-smoke")
     started = time.monotonic()
-    result = on_slurm(work, "--configfile", str(SMOKE), check=False)
+    result = on_slurm(work, "--configfile", str(SMOKE), "--", *TARGETS, check=False)
     elapsed = time.monotonic() - started
     assert result.returncode == 0, result.stderr[-4000:]
     print(f"smoke workflow through Slurm: {elapsed:.0f} s")
     return work, result.stdout + result.stderr
 
 
-def test_the_smoke_workflow_through_slurm_gives_the_local_bytes(slurm_smoke, smoke_run):
+def test_the_smoke_workflow_through_slurm_gives_the_local_bytes(slurm_smoke, local_smoke):
     work, _ = slurm_smoke
-    names = [f"maps/{variant}/{MAP_FILE}" for variant in ("original", "modified")]
-    names += ["summary.csv", "baselines.csv", "statistics.csv", "verdict.md"]
+    names = [f"maps/{variant}/{MAP_FILE}" for variant in ("original", "modified")] + TABLES
     for name in names:
-        assert (work / "results" / name).read_bytes() == (smoke_run / name).read_bytes(), name
+        assert (work / "results" / name).read_bytes() == (local_smoke / name).read_bytes(), name
 
 
 def test_every_job_but_the_local_rules_ran_as_a_slurm_job(slurm_smoke):
@@ -89,7 +102,7 @@ def test_every_job_but_the_local_rules_ran_as_a_slurm_job(slurm_smoke):
 
 def test_a_map_job_cancelled_mid_build_resumes_from_its_checkpoint(tmp_path):
     extra = tmp_path / "longer.yaml"
-    extra.write_text("map_elites:\n  evaluations: 4000\n  checkpoint_every: 500\n")
+    extra.write_text("map_elites:\n  evaluations: 3000\n  checkpoint_every: 500\n")
     target = f"results/maps/original/{MAP_FILE}"
     argv = [*sys_snakemake(tmp_path), "--configfile", str(SMOKE), str(extra), "--", target]
     process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

@@ -113,7 +113,11 @@ def test_killed_workflow_resumes_to_the_same_bytes_on_one_core(smoke_run, tmp_pa
     print(f"killed the workflow with the {running} map at its checkpoint of {resumed_at} evaluations")
 
     snakemake(work, "--configfile", str(SMOKE), "--unlock")
-    resumed = snakemake(work, "--configfile", str(SMOKE), "--cores", "1", "--rerun-incomplete", check=False)
+    # The tables, not the figures: what a kill could corrupt is the maps and what is computed from them.
+    tables = [f"results/{table}" for table in ("summary.csv", "baselines.csv", "statistics.csv")]
+    resumed = snakemake(
+        work, "--configfile", str(SMOKE), "--cores", "1", "--rerun-incomplete", "--", *tables, check=False
+    )
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     log = (work / "results" / "logs" / "build_map" / f"{running}.log").read_text()
     assert f"resuming from {checkpoint.resolve()} at {resumed_at} evaluations" in log

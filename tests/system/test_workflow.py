@@ -7,6 +7,7 @@ every test that inspects its outputs shares it.
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 
@@ -263,6 +264,9 @@ def test_the_workflow_runs_as_a_module_of_another_project(smoke_run, tmp_path):
     (project / "config").mkdir(parents=True)
     (project / "Snakefile").write_text(DEPLOYED.format(snakefile=ROOT / "Snakefile"))
     (project / "config" / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text())
+    # The original map copied from the smoke run, times kept, so that only one map is built
+    # through the module: the module's build_map still runs, on half the evaluations.
+    shutil.copytree(smoke_run / "maps" / "original", project / "results" / "maps" / "original")
     command = [
         sys.executable,
         "-m",
@@ -275,12 +279,15 @@ def test_the_workflow_runs_as_a_module_of_another_project(smoke_run, tmp_path):
     ]
     run = subprocess.run(command, cwd=project, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr[-3000:]
+    said = run.stdout + run.stderr
+    built = re.findall(r"^(?:local)?rule build_map:\n(?:    .*\n)*?    wildcards: variant=(\w+)", said, re.M)
+    assert built == ["modified"], built
     report = subprocess.run(
         [*command, "--report", "results/report.html"], cwd=project, capture_output=True, text=True
     )
     assert report.returncode == 0, report.stderr[-3000:]
     assert (project / "results" / "report.html").stat().st_size > 100_000
-    for name in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md"):
+    for name in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md", "maps/modified/map.csv"):
         assert (project / "results" / name).read_bytes() == (smoke_run / name).read_bytes(), name
     for name in ("fig2_map.png", "fig5_iterations.png"):
         assert (project / "results" / "figures" / name).exists()
