@@ -505,7 +505,8 @@ def run(mutation: Mutation, timeout: int) -> tuple[bool, float, str]:
         source = checkout / "src"
         env = {**os.environ, "PYTHONPATH": f"{source}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
         tests = [str(checkout / "tests" / t) for t in mutation.tests]
-        command = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests]
+        # One process: the first failing test is then the first in file order.
+        command = [sys.executable, "-m", "pytest", "-x", "-q", "-n", "0", "-p", "no:cacheprovider", *tests]
         started = time.monotonic()
         try:
             result = subprocess.run(

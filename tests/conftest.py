@@ -1,5 +1,6 @@
 """Shared fixtures: the smoke workflow and a small map, each made once per test session."""
 
+import os
 import shutil
 import subprocess
 import sys
@@ -15,6 +16,29 @@ from ite.qd.maps import LOG_FILE, MAP_FILE
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
 SMOKE = ROOT / "config" / "smoke.yaml"
+
+
+#: Session fixtures that run a whole workflow: every test using one goes to one worker, so it runs once.
+WORKFLOW_FIXTURES = frozenset({"smoke_run", "rendered_smoke_run"})
+#: At most this many workers for ``-n auto``: the critical path is the smoke run's group.
+MAX_WORKERS = 4
+
+
+def pytest_xdist_auto_num_workers(config) -> int:
+    """Workers for ``-n auto``: PYTEST_XDIST_AUTO_NUM_WORKERS if set, else the CPUs, at most MAX_WORKERS."""
+    if os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS"):
+        return int(os.environ["PYTEST_XDIST_AUTO_NUM_WORKERS"])
+    return max(1, min(MAX_WORKERS, len(os.sched_getaffinity(0))))
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    """Group tests for ``--dist loadgroup``: the workflow fixtures' users together, the rest by module.
+
+    A module's tests stay together so that its module-scoped fixtures run once.
+    """
+    for item in items:
+        group = "workflow" if WORKFLOW_FIXTURES & set(item.fixturenames) else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))
 
 
 def snakemake(workdir: Path, *args: str, check: bool = True, **kwargs) -> subprocess.CompletedProcess:

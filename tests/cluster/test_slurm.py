@@ -179,9 +179,13 @@ def test_the_real_profile_stops_at_once_where_its_map_jobs_cannot_fit(tmp_path):
 
 def test_the_real_profile_runs_once_sized_to_the_nodes(tmp_path):
     target = f"results/maps/original/{MAP_FILE}"
+    # What is tested is the job's fit, not the map: a small one.
+    small = tmp_path / "small.yaml"
+    small.write_text("map_elites:\n  evaluations: 600\n  random_init: 200\n")
     result = snakemake(
         tmp_path, "--workflow-profile", str(REAL_PROFILE), *FAST_POLLING, "--set-threads",
-        f"build_map={os.cpu_count()}", "--latency-wait", "5", "--configfile", str(SMOKE), "--", target,
+        f"build_map={os.cpu_count()}", "--latency-wait", "5", "--configfile", str(SMOKE), str(small),
+        "--", target,
         check=False, timeout=600,
     )  # fmt: skip
     assert result.returncode == 0, (result.stdout + result.stderr)[-3000:]

@@ -234,6 +234,8 @@ def test_without_chromium_the_test_skips_with_the_reason_and_fails_where_require
             "pytest",
             "-p",
             "no:cacheprovider",
+            "-n",
+            "0",
             "-rs",
             "--basetemp",
             str(tmp_path / "t"),
