@@ -82,6 +82,12 @@ def slurm_smoke(tmp_path_factory):
     return work, result.stdout + result.stderr
 
 
+# The smoke run's tests on one worker, the others on the second: the Slurm jobs of both wait
+# on polling more than on the CPUs.
+SMOKE_GROUP = pytest.mark.xdist_group("slurm-smoke")
+
+
+@SMOKE_GROUP
 def test_the_smoke_workflow_through_slurm_gives_the_local_bytes(slurm_smoke, local_smoke):
     work, _ = slurm_smoke
     names = [f"maps/{variant}/{MAP_FILE}" for variant in ("original", "modified")] + TABLES
@@ -89,6 +95,7 @@ def test_the_smoke_workflow_through_slurm_gives_the_local_bytes(slurm_smoke, loc
         assert (work / "results" / name).read_bytes() == (local_smoke / name).read_bytes(), name
 
 
+@SMOKE_GROUP
 def test_every_job_but_the_local_rules_ran_as_a_slurm_job(slurm_smoke):
     _, output = slurm_smoke
     rules = {jobid: rule for rule, jobid in RULE.findall(output)}
@@ -102,7 +109,7 @@ def test_every_job_but_the_local_rules_ran_as_a_slurm_job(slurm_smoke):
 
 def test_a_map_job_cancelled_mid_build_resumes_from_its_checkpoint(tmp_path):
     extra = tmp_path / "longer.yaml"
-    extra.write_text("map_elites:\n  evaluations: 3000\n  checkpoint_every: 500\n")
+    extra.write_text("map_elites:\n  evaluations: 1500\n  checkpoint_every: 250\n")
     target = f"results/maps/original/{MAP_FILE}"
     argv = [*sys_snakemake(tmp_path), "--configfile", str(SMOKE), str(extra), "--", target]
     process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -111,8 +118,12 @@ def test_a_map_job_cancelled_mid_build_resumes_from_its_checkpoint(tmp_path):
     while not checkpoint.exists() and process.poll() is None and time.monotonic() < deadline:
         time.sleep(0.2)
     assert checkpoint.exists(), "the map job wrote no checkpoint"
-    jobs = subprocess.run(["squeue", "-h", "-o", "%i %k"], capture_output=True, text=True, check=True).stdout
-    (slurm_id,) = [line.split()[0] for line in jobs.splitlines() if "rule_build_map" in line]
+    # Other tests' jobs may be queued beside this one: this test's job is the one run in its folder.
+    squeue = ["squeue", "-h", "-o", "%i %k %Z"]
+    listed = subprocess.run(squeue, capture_output=True, text=True, check=True).stdout
+    jobs = [line.split() for line in listed.splitlines()]
+    here = tmp_path.resolve()
+    (slurm_id,) = [job[0] for job in jobs if "rule_build_map" in job[1] and Path(job[2]) == here]
     subprocess.run(["scancel", slurm_id], check=True)
     output, _ = process.communicate(timeout=300)
     assert process.returncode != 0, output[-3000:]
