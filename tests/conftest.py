@@ -28,7 +28,8 @@ def pytest_xdist_auto_num_workers(config) -> int:
     """Workers for ``-n auto``: PYTEST_XDIST_AUTO_NUM_WORKERS if set, else the CPUs, at most MAX_WORKERS."""
     if os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS"):
         return int(os.environ["PYTEST_XDIST_AUTO_NUM_WORKERS"])
-    return max(1, min(MAX_WORKERS, len(os.sched_getaffinity(0))))
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+    return max(1, min(MAX_WORKERS, cpus))
 
 
 def pytest_collection_modifyitems(config, items) -> None:
