@@ -17,3 +17,7 @@ scenarios:
   unit-cm-raw-gp:
     fitness: {length_unit: cm}
     adaptation: {gp_units: fitness}
+  # Eq 7 in decimetres (lambda 6.67), as in config/robustness.yaml: the
+  # sweep's point nearest four-fold, five modified maps of its own.
+  unit-dm:
+    fitness: {length_unit: dm}
