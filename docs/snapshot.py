@@ -55,6 +55,10 @@ SHORT_NAMES = {
     "max_forward": "farther with the modification",
 }
 #: What the paper reports for each claim, as a ratio original / modified.
+#: The finding's word for each claim's measure, in the claims' order.
+MEASURE_WORDS = {"lateral_variance": "lateral variance", "iterations": "trials", "max_forward": "distance"}
+#: A map-level interval's method, as claims.csv and lambda_star.csv name it, in words.
+METHOD_WORDS = {"t-welch": "Welch t", "t-paired": "paired t", "t-unpaired": "pooled two-sample t"}
 PAPER_SAYS = {
     "lateral_variance": "about 4 (the project's band 3-5)",
     "iterations": "about 1 (no significant change)",
@@ -114,8 +118,7 @@ def base_rows(snapshot: Path) -> list[str]:
 def _method_words(snapshot: Path) -> str:
     """The primary interval, in words, as claims.csv records it."""
     method = pd.read_csv(snapshot / "claims.csv")["ci_method"].iloc[0]
-    words = {"t-welch": "Welch t", "t-paired": "a paired t", "t-unpaired": "a pooled two-sample t"}
-    return f"{words.get(method, method)} on the per-map log means"
+    return f"{METHOD_WORDS.get(method, method)} on the per-map log means"
 
 
 def base_table(snapshot: Path) -> list[str]:
@@ -211,38 +214,28 @@ def finding(snapshot: Path) -> str:
     if len(metre):
         factor = star["estimate"] / float(metre["penalty_weight"].iloc[0])
         times = f", {factor:.3g} times the metre reading's"
-    method = "Welch t" if star["method"] == "t-welch" else "paired t"
+    method = METHOD_WORDS.get(star["method"], star["method"])
     nearest = nearest_point(points, float(star["estimate"]))
     rows = sweep[sweep["scenario"] == nearest].set_index("metric")
     point = points[points["scenario"] == nearest].iloc[0]
     parts = []
-    for metric, name in (
-        ("lateral_variance", "lateral variance"),
-        ("iterations", "trials"),
-        ("max_forward", "distance"),
-    ):
+    for metric, name in MEASURE_WORDS.items():
         row = rows.loc[metric]
         parts.append(f"{name} {_ratio(row['ratio'], row['ci_low'], row['ci_high'])} ({row['verdict']})")
-    held = sum(
-        rows.loc[m, "verdict"] == REPRODUCED for m in ("lateral_variance", "iterations", "max_forward")
-    )
+    held = sum(rows.loc[m, "verdict"] == REPRODUCED for m in MEASURE_WORDS)
     together = {3: "all three claims hold there", 0: "none of the three claims holds there"}.get(
         held, f"{held} of the three claims hold there"
     )
+    on_curve = sweep[sweep["on_curve"].astype(bool)]
     readings = "; ".join(
         f"{_point_label(p)} {_ratio(p['ratio'], p['ci_low'], p['ci_high'])}"
-        for _, p in sweep[sweep["metric"] == "lateral_variance"].iterrows()
-        if bool(p["on_curve"])
+        for _, p in on_curve[on_curve["metric"] == "lateral_variance"].iterrows()
     )
     counts = []
-    for metric, name in (
-        ("lateral_variance", "claim 1"),
-        ("iterations", "claim 2"),
-        ("max_forward", "claim 3"),
-    ):
-        rows_of = sweep[(sweep["metric"] == metric) & sweep["on_curve"].astype(bool)]
-        held = rows_of[rows_of["verdict"] == REPRODUCED]["length_unit"].tolist()
-        counts.append(f"{name} at {', '.join(held) if held else 'none'}")
+    for number, metric in enumerate(MEASURE_WORDS, start=1):
+        of_claim = on_curve[on_curve["metric"] == metric]
+        units = of_claim[of_claim["verdict"] == REPRODUCED]["length_unit"].tolist()
+        counts.append(f"claim {number} at {', '.join(units) if units else 'none'}")
     summary = (
         f" The lateral-variance ratio original / modified at each point: {readings}; reproduced along the "
         f"curve: {'; '.join(counts)}."
