@@ -16,6 +16,8 @@ from ite.qd.maps import LOG_FILE, MAP_FILE
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile")]
 SMOKE = ROOT / "config" / "smoke.yaml"
+#: The tables every study writes into its folder, from the maps' experiments.
+STUDY_TABLES = ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md")
 
 
 #: Session fixtures that run a whole workflow: every test using one goes to one worker, so it runs once.

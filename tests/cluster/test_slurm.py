@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import ROOT, SMOKE, SNAKEMAKE, snakemake
+from conftest import ROOT, SMOKE, SNAKEMAKE, STUDY_TABLES, snakemake
 
 from ite.qd.checkpoint import CHECKPOINT_FILE, checkpoint_dir
 from ite.qd.maps import MAP_FILE
@@ -59,8 +59,7 @@ def on_slurm(workdir: Path, *args: str, check: bool = True, **kwargs) -> subproc
 
 # The smoke study's tables and the maps they come from: every rule that is a Slurm job
 # (maps, adaptation, baselines) runs for them, and none of the figures, which run alike anywhere.
-TABLES = ["summary.csv", "baselines.csv", "statistics.csv", "verdict.md"]
-TARGETS = [f"results/{name}" for name in TABLES]
+TARGETS = [f"results/{name}" for name in STUDY_TABLES]
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +89,7 @@ SMOKE_GROUP = pytest.mark.xdist_group("slurm-smoke")
 @SMOKE_GROUP
 def test_the_smoke_workflow_through_slurm_gives_the_local_bytes(slurm_smoke, local_smoke):
     work, _ = slurm_smoke
-    names = [f"maps/{variant}/{MAP_FILE}" for variant in ("original", "modified")] + TABLES
+    names = [f"maps/{variant}/{MAP_FILE}" for variant in ("original", "modified")] + list(STUDY_TABLES)
     for name in names:
         assert (work / "results" / name).read_bytes() == (local_smoke / name).read_bytes(), name
 

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT, SMOKE, snakemake
+from conftest import ROOT, SMOKE, STUDY_TABLES, snakemake
 
 from ite.study import analysis, robustness
 
@@ -25,7 +25,7 @@ def tiny(tmp_path_factory):
 def test_each_scenario_is_a_complete_study(tiny):
     for name in SCENARIOS:
         root = tiny / "scenarios" / name
-        for table in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md"):
+        for table in STUDY_TABLES:
             assert (root / table).stat().st_size > 0, (name, table)
         for figure in ("fig5_iterations", "fig6_distance", "fig7_variance"):
             assert (root / "figures" / f"{figure}.png").exists()

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import ROOT, SMOKE, snakemake
+from conftest import ROOT, SMOKE, STUDY_TABLES, snakemake
 
 from ite.qd.checkpoint import CHECKPOINT_FILE, checkpoint_dir
 from ite.qd.map_build import build_map
@@ -114,7 +114,7 @@ def test_killed_workflow_resumes_to_the_same_bytes_on_one_core(smoke_run, tmp_pa
 
     snakemake(work, "--configfile", str(SMOKE), "--unlock")
     # The tables, not the figures: what a kill could corrupt is the maps and what is computed from them.
-    tables = [f"results/{table}" for table in ("summary.csv", "baselines.csv", "statistics.csv")]
+    tables = [f"results/{table}" for table in STUDY_TABLES]
     resumed = snakemake(
         work, "--configfile", str(SMOKE), "--cores", "1", "--rerun-incomplete", "--", *tables, check=False
     )
@@ -124,7 +124,7 @@ def test_killed_workflow_resumes_to_the_same_bytes_on_one_core(smoke_run, tmp_pa
     for variant in ("original", "modified"):
         name = Path("maps") / variant / MAP_FILE
         assert (work / "results" / name).read_bytes() == (smoke_run / name).read_bytes(), variant
-    for table in ("summary.csv", "baselines.csv", "statistics.csv"):
+    for table in STUDY_TABLES:
         assert (work / "results" / table).read_bytes() == (smoke_run / table).read_bytes(), table
 
 

@@ -14,7 +14,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT, SMOKE, snakemake
+from conftest import ROOT, SMOKE, STUDY_TABLES, snakemake
 from conftest import SNAKEMAKE as SNAKEMAKE_CMD
 
 from ite.study import analysis
@@ -287,7 +287,7 @@ def test_the_workflow_runs_as_a_module_of_another_project(smoke_run, tmp_path):
     )
     assert report.returncode == 0, report.stderr[-3000:]
     assert (project / "results" / "report.html").stat().st_size > 100_000
-    for name in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md", "maps/modified/map.csv"):
+    for name in (*STUDY_TABLES, "maps/modified/map.csv"):
         assert (project / "results" / name).read_bytes() == (smoke_run / name).read_bytes(), name
     for name in ("fig2_map.png", "fig5_iterations.png"):
         assert (project / "results" / "figures" / name).exists()
