@@ -177,6 +177,41 @@ def test_no_crossing_within_the_range_gives_no_estimate():
     assert math.isnan(one["estimate"]) and one["points"] == "a"
 
 
+def curve_of(ratios, weights, on_curve=None, deviations=(-0.1, 0.0, 0.1)):
+    # One point per ratio: its scenario "p{k}", per-map ratios ratio * exp(d), modified means 1.
+    d = np.array(deviations)
+    names = [f"p{k}" for k in range(len(ratios))]
+    replicates = pd.concat(
+        [per_map_rows(f"p{k}", ratio * np.exp(d), np.ones(len(d))) for k, ratio in enumerate(ratios)]
+    )
+    on_curve = [True] * len(ratios) if on_curve is None else on_curve
+    points = pd.DataFrame({"scenario": names, "penalty_weight": weights, "on_curve": on_curve})
+    return replicates, points
+
+
+def test_lambda_star_brackets_the_segment_it_crosses_and_leaves_off_curve_points_out():
+    # Ratios 2, 3, 6 at lambda 1, 10, 100: four-fold lies between 3 and 6, at
+    # log10 lambda* = 1 + log(4/3) / log 2. The off-curve point (ratio 8 at lambda 0.5) would
+    # put a crossing below lambda 1 if it were joined to the curve.
+    replicates, points = curve_of([8.0, 2.0, 3.0, 6.0], [0.5, 1.0, 10.0, 100.0], [False, True, True, True])
+    star = sweep.lambda_star(replicates, points, method="t-paired")
+    assert star["estimate"] == pytest.approx(10 ** (1 + math.log(4 / 3) / math.log(2)))
+    assert (star["bracket_low"], star["bracket_high"], star["crossings"]) == ("p2", "p3", 1)
+    assert star["points"] == "p1;p2;p3" and star["lambda_min"] == pytest.approx(1.0)
+    assert star["ci_low"] < star["estimate"] < star["ci_high"]
+    assert not star["below_range"] and not star["above_range"]
+
+
+def test_a_curve_that_crosses_four_fold_more_than_once_gives_the_first_crossing_and_counts_them():
+    # Ratios 2, 8, 2, 8 at lambda 1, 10, 100, 1000 cross log 4 halfway along each segment.
+    replicates, points = curve_of([2.0, 8.0, 2.0, 8.0], [1.0, 10.0, 100.0, 1000.0])
+    star = sweep.lambda_star(replicates, points, method="t-welch")
+    assert star["estimate"] == pytest.approx(10**0.5)
+    assert (star["bracket_low"], star["bracket_high"], star["crossings"]) == ("p0", "p1", 3)
+    # The interval is the hull of every accepted lambda: it runs past the last crossing.
+    assert star["ci_high"] > 10**2.5
+
+
 def test_the_sweep_table_and_the_nearest_point():
     points = pd.DataFrame(
         {
