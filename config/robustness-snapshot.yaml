@@ -21,3 +21,9 @@ scenarios:
   # sweep's point nearest four-fold, five modified maps of its own.
   unit-dm:
     fitness: {length_unit: dm}
+  # Eq 7 with weights 0.8 / 0.2 in metres (lambda 0.25), as in
+  # config/robustness.yaml: five modified maps of its own. Drawn apart from
+  # the curve: it differs from the curve's point of that lambda through w_d
+  # (0.8, not 0.6).
+  weights-0.8-0.2:
+    fitness: {w_distance: 0.8, w_variance: 0.2}
