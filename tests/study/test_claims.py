@@ -342,7 +342,7 @@ def test_a_row_names_the_damages_that_carry_a_claim_and_how():
         ("lateral_variance", 0.86, 2.8, "not reproduced", "below 3-fold, no effect shown"),
         ("lateral_variance", 0.7, 3.97, "inconclusive", "interval reaches 3-5, no effect shown"),
         ("lateral_variance", 0.2, 0.5, "opposite", "higher with the modification"),
-        ("iterations", 0.85, 1.2, "reproduced", "equivalent within 0.8-1.25"),
+        ("iterations", 0.85, 1.2, "reproduced", "equivalent: 90 % interval 0.89-1.14 inside 0.8-1.25"),
         ("iterations", 0.5, 0.94, "not reproduced", "more trials with the modification"),
         ("iterations", 0.63, 1.03, "inconclusive", "neither equivalence nor an effect shown"),
         ("max_forward", 1.14, 1.31, "opposite", "the original walks farther"),

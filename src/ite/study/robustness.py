@@ -282,7 +282,12 @@ def headline(row: pd.Series) -> str:
         return f"interval reaches {low:g}-{high:g}" + (", no effect shown" if row["ci_low"] <= 1 else "")
     if metric == "iterations":
         if verdict == REPRODUCED:
-            return f"equivalent within {EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
+            # The 95 % interval beside these words may reach past the band; the equivalence test's
+            # 90 % interval is what lies inside it, so the words name that one.
+            return (
+                f"equivalent: 90 % interval {row['eq_low']:.2f}-{row['eq_high']:.2f} "
+                f"inside {EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"
+            )
         if verdict == NOT_REPRODUCED:
             return "more trials with the modification" if row["ratio"] < 1 else "fewer trials with it"
         return "neither equivalence nor an effect shown"
