@@ -97,7 +97,7 @@ def test_the_headline_table_has_each_points_three_verdicts_in_its_own_cells():
     headline = table_with(block(README, snapshot.START, snapshot.END), "point of eq 7")
     assert len(headline) - 1 == len(sweep) >= 3
     for row, point in zip(headline[1:], sweep.itertuples(), strict=True):
-        assert row[0].startswith(point.scenario) and row[1] == f"{point.penalty_weight:.3g}"
+        assert row[0].startswith(point.scenario) and row[1] == snapshot._lambda(point.penalty_weight)
         for cell, metric in zip(row[3:], ("lateral_variance", "iterations", "max_forward"), strict=True):
             claim = claims.loc[(point.scenario, metric)]
             assert cell.startswith(f"**{claim['verdict']}**, "), (point.scenario, metric)
@@ -111,6 +111,8 @@ def test_ratios_keep_three_significant_digits_from_one_to_the_millimetre_reading
     assert snapshot._ratio(68.26, 53.31, 87.41) == "68.3 [53.3, 87.4]"
     assert snapshot._ratio(63.9, 9.97, 110.4) == "63.9 [9.97, 110]"
     assert snapshot._ratio(68.26, 58.2, 80.0) == "68.3 [58.2, 80.0]"
+    # lambda, from the weights point's 0.25 to millimetres' 667: three significant digits each.
+    assert [snapshot._lambda(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3)] == ["0.250", "0.667", "21.1", "667"]
 
 
 def test_the_snapshot_names_its_commit_runs_and_machine():
