@@ -54,11 +54,11 @@ SHORT_NAMES = {
     "iterations": "trials about the same",
     "max_forward": "farther with the modification",
 }
-#: What the paper reports for each claim, as a ratio original / modified.
 #: The finding's word for each claim's measure, in the claims' order.
 MEASURE_WORDS = {"lateral_variance": "lateral variance", "iterations": "trials", "max_forward": "distance"}
 #: A map-level interval's method, as claims.csv and lambda_star.csv name it, in words.
 METHOD_WORDS = {"t-welch": "Welch t", "t-paired": "paired t", "t-unpaired": "pooled two-sample t"}
+#: What the paper reports for each claim, as a ratio original / modified.
 PAPER_SAYS = {
     "lateral_variance": "about 4 (the project's band 3-5)",
     "iterations": "about 1 (no significant change)",

@@ -182,7 +182,10 @@ def curve_of(ratios, weights, on_curve=None, deviations=(-0.1, 0.0, 0.1)):
     d = np.array(deviations)
     names = [f"p{k}" for k in range(len(ratios))]
     replicates = pd.concat(
-        [per_map_rows(f"p{k}", ratio * np.exp(d), np.ones(len(d))) for k, ratio in enumerate(ratios)]
+        [
+            per_map_rows(name, ratio * np.exp(d), np.ones(len(d)))
+            for name, ratio in zip(names, ratios, strict=True)
+        ]
     )
     on_curve = [True] * len(ratios) if on_curve is None else on_curve
     points = pd.DataFrame({"scenario": names, "penalty_weight": weights, "on_curve": on_curve})
