@@ -198,7 +198,8 @@ def finding(snapshot: Path) -> str:
     points = sweep.drop_duplicates("scenario")
     curve = points[points["on_curve"].astype(bool)]
     maps = " or ".join(map(str, sorted(set(sweep["n_maps"]))))
-    named = ", ".join(f"{_point_label(p)} {_lambda(p.penalty_weight)}" for _, p in curve.iterrows())
+    # "at" keeps a numeric unit's label (1/31.6 m) apart from its lambda.
+    named = ", ".join(f"{_point_label(p)} at {_lambda(p.penalty_weight)}" for _, p in curve.iterrows())
     scale = (
         f"Along eq 7's penalty weight lambda = s w_v / w_d ({len(curve)} points: {named}; {maps} maps of "
         "300,000 evaluations per fitness at each)"
@@ -228,13 +229,13 @@ def finding(snapshot: Path) -> str:
     )
     on_curve = sweep[sweep["on_curve"].astype(bool)]
     readings = "; ".join(
-        f"{_point_label(p)} {_ratio(p['ratio'], p['ci_low'], p['ci_high'])}"
+        f"{_point_label(p)}: {_ratio(p['ratio'], p['ci_low'], p['ci_high'])}"
         for _, p in on_curve[on_curve["metric"] == "lateral_variance"].iterrows()
     )
     counts = []
     for number, metric in enumerate(MEASURE_WORDS, start=1):
         of_claim = on_curve[on_curve["metric"] == metric]
-        units = of_claim[of_claim["verdict"] == REPRODUCED]["length_unit"].tolist()
+        units = [_point_label(p) for _, p in of_claim[of_claim["verdict"] == REPRODUCED].iterrows()]
         counts.append(f"claim {number} at {', '.join(units) if units else 'none'}")
     summary = (
         f" The lateral-variance ratio original / modified at each point: {readings}; reproduced along the "
