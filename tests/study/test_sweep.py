@@ -242,6 +242,7 @@ def test_the_sweep_table_and_the_nearest_point():
     assert list(table.columns) == list(sweep.SWEEP_COLUMNS)
     assert table["scenario"].tolist() == ["paper", "unit-dm"]  # "w" has no claims; "other" is no point
     assert sweep.nearest_point(points, 8.5) == "unit-dm"
+    assert sweep.nearest_point(points, 3.0) == "unit-dm"  # nearer in log lambda, nearer "paper" in lambda
     assert sweep.nearest_point(points, 0.3) == "paper"  # the off-curve point is never the nearest
     assert sweep.nearest_point(points, math.nan) == ""
 
