@@ -21,6 +21,11 @@ scenarios:
   # sweep's point nearest four-fold, five modified maps of its own.
   unit-dm:
     fitness: {length_unit: dm}
+  # The half-decade point between decimetres and centimetres, 31.6 units per
+  # metre (lambda 21.1), as in config/robustness.yaml: five modified maps of
+  # its own.
+  unit-31.6:
+    fitness: {length_unit: 31.6}
   # Eq 7 with weights 0.8 / 0.2 in metres (lambda 0.25), as in
   # config/robustness.yaml: five modified maps of its own. Drawn apart from
   # the curve: it differs from the curve's point of that lambda through w_d
