@@ -336,7 +336,7 @@ def test_a_row_names_the_damages_that_carry_a_claim_and_how():
 @pytest.mark.parametrize(
     ("metric", "low", "high", "verdict", "words"),
     [
-        ("lateral_variance", 3.2, 5.1, "reproduced", "lower, within 3-5"),
+        ("lateral_variance", 3.2, 5.1, "reproduced", "effect shown, estimate within 3-5"),
         ("lateral_variance", 8.1, 9.2, "not reproduced", "lower by more than 5-fold"),
         ("lateral_variance", 1.05, 2.3, "not reproduced", "below 3-fold"),
         ("lateral_variance", 0.86, 2.8, "not reproduced", "below 3-fold, no effect shown"),

@@ -272,7 +272,8 @@ def headline(row: pd.Series) -> str:
     if metric == "lateral_variance":
         low, high = FOUR_TIMES_BAND
         if verdict == REPRODUCED:
-            return f"lower, within {low:g}-{high:g}"
+            # The rule reads the estimate against the band; the interval beside it may reach past it.
+            return f"effect shown, estimate within {low:g}-{high:g}"
         if verdict == OPPOSITE:
             return "higher with the modification"
         if row["ci_low"] > high:
