@@ -223,10 +223,16 @@ def finding(snapshot: Path) -> str:
     for metric, name in MEASURE_WORDS.items():
         row = rows.loc[metric]
         parts.append(f"{name} {_ratio(row['ratio'], row['ci_low'], row['ci_high'])} ({row['verdict']})")
-    held = sum(rows.loc[m, "verdict"] == REPRODUCED for m in MEASURE_WORDS)
-    together = {3: "all three claims hold there", 0: "none of the three claims holds there"}.get(
-        held, f"{held} of the three claims hold there"
-    )
+    held = [name for metric, name in MEASURE_WORDS.items() if rows.loc[metric, "verdict"] == REPRODUCED]
+    missing = [name for name in MEASURE_WORDS.values() if name not in held]
+    if len(held) == len(MEASURE_WORDS):
+        together = "all three claims hold there"
+    elif not held:
+        together = "none of the three claims holds there"
+    elif len(held) == 1:
+        together = f"only the {held[0]} claim holds there"
+    else:
+        together = f"the {held[0]} and {held[1]} claims hold there, not the {missing[0]} one"
     on_curve = sweep[sweep["on_curve"].astype(bool)]
     readings = "; ".join(
         f"{_point_label(p)}: {_ratio(p['ratio'], p['ci_low'], p['ci_high'])}"

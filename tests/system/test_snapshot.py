@@ -69,16 +69,20 @@ def test_the_readmes_and_the_reports_blocks_are_the_snapshots_own_numbers():
 
 def test_the_finding_keeps_a_numeric_units_label_apart_from_its_numbers(tmp_path):
     snapshot = snapshot_module()
-    sweep = pd.read_csv(RESULTS / "sweep.csv")
+    sweep = pd.read_csv(RESULTS / "sweep.csv").assign(verdict="inconclusive")
+    star = pd.read_csv(RESULTS / "lambda_star.csv").iloc[0]["estimate"]
+    # An added point at lambda* itself, so that it is the nearest; only its lateral-variance claim holds.
     point = sweep[sweep["scenario"] == "unit-dm"].copy()
-    point["scenario"], point["length_unit"], point["penalty_weight"] = "unit-31.6", "1/31.6 m", 21.07
-    point["verdict"] = "reproduced"
+    point["scenario"], point["length_unit"], point["penalty_weight"] = "unit-x", "1/23.7 m", star
+    point["verdict"] = np.where(point["metric"] == "lateral_variance", "reproduced", "opposite")
     pd.concat([sweep, point]).to_csv(tmp_path / "sweep.csv", index=False)
     shutil.copy(RESULTS / "lambda_star.csv", tmp_path)
     finding = snapshot.finding(tmp_path)
-    assert "1/31.6 m at 21.1" in finding and "m at 0.667" in finding
-    assert f"1/31.6 m: {snapshot._ratio(*point.iloc[0][['ratio', 'ci_low', 'ci_high']])}" in finding
-    assert "claim 1 at 1/31.6 m;" in finding
+    assert f"1/23.7 m at {snapshot._lambda(star)}" in finding and "m at 0.667" in finding
+    assert f"1/23.7 m: {snapshot._ratio(*point.iloc[0][['ratio', 'ci_low', 'ci_high']])}" in finding
+    assert "claim 1 at 1/23.7 m; claim 2 at none" in finding
+    assert "At the measured point nearest it, unit-x (1/23.7 m, " in finding
+    assert "only the lateral variance claim holds there" in finding
 
 
 def test_the_reports_abstract_states_the_finding_with_numbers():
