@@ -216,6 +216,8 @@ def finding(snapshot: Path) -> str:
         factor = star["estimate"] / float(metre["penalty_weight"].iloc[0])
         times = f", {factor:.3g} times the metre reading's"
     method = METHOD_WORDS.get(star["method"], star["method"])
+    labels = {p["scenario"]: _point_label(p) for _, p in curve.iterrows()}
+    bracket = [labels.get(star[end], star[end]) for end in ("bracket_low", "bracket_high")]
     nearest = nearest_point(points, float(star["estimate"]))
     rows = sweep[sweep["scenario"] == nearest].set_index("metric")
     point = points[points["scenario"] == nearest].iloc[0]
@@ -234,8 +236,8 @@ def finding(snapshot: Path) -> str:
     else:
         together = f"the {held[0]} and {held[1]} claims hold there, not the {missing[0]} one"
     on_curve = sweep[sweep["on_curve"].astype(bool)]
-    readings = "; ".join(
-        f"{_point_label(p)}: {_ratio(p['ratio'], p['ci_low'], p['ci_high'])}"
+    readings = ", ".join(
+        f"{_ratio(p['ratio'], p['ci_low'], p['ci_high'])} ({_point_label(p)})"
         for _, p in on_curve[on_curve["metric"] == "lateral_variance"].iterrows()
     )
     counts = []
@@ -244,13 +246,13 @@ def finding(snapshot: Path) -> str:
         units = [_point_label(p) for _, p in of_claim[of_claim["verdict"] == REPRODUCED].iterrows()]
         counts.append(f"claim {number} at {', '.join(units) if units else 'none'}")
     summary = (
-        f" The lateral-variance ratio original / modified at each point: {readings}; reproduced along the "
+        f" The lateral-variance ratio original / modified at each point is {readings}; reproduced along the "
         f"curve: {'; '.join(counts)}."
     )
     return (
         f"**Where four-fold lies.** {scale}, the lateral-variance ratio original / modified reaches the "
         f"paper's four at **lambda = {_lambda(star['estimate'])} [95 % interval {low}, {high}]**{times} "
-        f"(interpolated between {star['bracket_low']} and {star['bracket_high']}; {method}). At the measured "
+        f"(interpolated between {bracket[0]} and {bracket[1]}; {method}). At the measured "
         f"point nearest it, {nearest} ({_point_label(point)}, lambda {_lambda(point['penalty_weight'])}): "
         f"{'; '.join(parts)}: {together}.{summary}"
     )

@@ -322,6 +322,18 @@ def test_a_scenario_row_says_what_its_interval_and_its_primary_p_show():
     assert "does not lie inside 0.8-1.25" in wide
 
 
+def test_a_lateral_variance_row_whose_interval_meets_the_band_says_where_its_estimate_lies():
+    # The rule reads the estimate once the interval meets 3-5: 4.7 [3.38, 6.52] is reproduced,
+    # 2.45 [1.64, 3.64] is not, though both intervals lie above 1 and meet the band.
+    inside = claims_row("lateral_variance", 3.38, 6.52, "reproduced", ratio=4.7)
+    below = claims_row("lateral_variance", 1.64, 3.64, ratio=2.45)
+    assert "the estimate 4.7 lies in 3-5" in robustness.row_note(inside)
+    assert "the estimate 2.45 lies below 3-5" in robustness.row_note(below)
+    assert "above 3-5" in robustness.row_note(claims_row("lateral_variance", 2.9, 9.0, ratio=5.5))
+    assert "the estimate" not in robustness.row_note(claims_row("lateral_variance", 7.07, 10.5, ratio=8.6))
+    assert "the estimate" not in robustness.row_note(claims_row("iterations", 0.64, 1.06, ratio=0.83))
+
+
 def test_a_row_names_the_damages_that_carry_a_claim_and_how():
     several = claims_row("iterations", 0.625, 1.03, carried_by="leg-1;leg-2;leg-4")
     assert (

@@ -67,22 +67,49 @@ def test_the_readmes_and_the_reports_blocks_are_the_snapshots_own_numbers():
     assert snapshot.finding(RESULTS) in README
 
 
-def test_the_finding_keeps_a_numeric_units_label_apart_from_its_numbers(tmp_path):
+def finding_with_a_point_at_lambda_star(tmp_path, verdicts):
+    """The snapshot's finding with one point added at lambda* itself (so the nearest), its verdicts given."""
     snapshot = snapshot_module()
     sweep = pd.read_csv(RESULTS / "sweep.csv").assign(verdict="inconclusive")
     star = pd.read_csv(RESULTS / "lambda_star.csv").iloc[0]["estimate"]
-    # An added point at lambda* itself, so that it is the nearest; only its lateral-variance claim holds.
     point = sweep[sweep["scenario"] == "unit-dm"].copy()
     point["scenario"], point["length_unit"], point["penalty_weight"] = "unit-x", "1/23.7 m", star
-    point["verdict"] = np.where(point["metric"] == "lateral_variance", "reproduced", "opposite")
+    point["verdict"] = point["metric"].map(verdicts)
     pd.concat([sweep, point]).to_csv(tmp_path / "sweep.csv", index=False)
     shutil.copy(RESULTS / "lambda_star.csv", tmp_path)
-    finding = snapshot.finding(tmp_path)
+    return snapshot.finding(tmp_path), point.set_index("metric"), star
+
+
+def test_the_finding_keeps_a_numeric_units_label_apart_from_its_numbers(tmp_path):
+    snapshot = snapshot_module()
+    verdicts = {"lateral_variance": "reproduced", "iterations": "opposite", "max_forward": "opposite"}
+    finding, point, star = finding_with_a_point_at_lambda_star(tmp_path, verdicts)
     assert f"1/23.7 m at {snapshot._lambda(star)}" in finding and "m at 0.667" in finding
-    assert f"1/23.7 m: {snapshot._ratio(*point.iloc[0][['ratio', 'ci_low', 'ci_high']])}" in finding
+    lateral = point.loc["lateral_variance"]
+    assert f"{snapshot._ratio(lateral['ratio'], lateral['ci_low'], lateral['ci_high'])} (1/23.7 m)" in finding
     assert "claim 1 at 1/23.7 m; claim 2 at none" in finding
     assert "At the measured point nearest it, unit-x (1/23.7 m, " in finding
-    assert "only the lateral variance claim holds there" in finding
+    # The bracketing points by their labels, as the rest of the sentence names them.
+    assert re.search(r"\(interpolated between [^;]* and [^;]*; ", finding) and "between unit-" not in finding
+
+
+@pytest.mark.parametrize(
+    ("held", "words"),
+    [
+        ((), "none of the three claims holds there"),
+        (("iterations",), "only the trials claim holds there"),
+        (
+            ("lateral_variance", "max_forward"),
+            "the lateral variance and distance claims hold there, not the trials one",
+        ),
+        (("lateral_variance", "iterations", "max_forward"), "all three claims hold there"),
+    ],
+)
+def test_the_finding_names_the_claims_that_hold_at_the_nearest_point(tmp_path, held, words):
+    metrics = ("lateral_variance", "iterations", "max_forward")
+    verdicts = {m: "reproduced" if m in held else "not reproduced" for m in metrics}
+    finding, _, _ = finding_with_a_point_at_lambda_star(tmp_path, verdicts)
+    assert f": {words}." in finding
 
 
 def test_the_reports_abstract_states_the_finding_with_numbers():

@@ -307,6 +307,12 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
     notes = []
     if reading := interval_reading(row["metric"], row["ci_low"], row["ci_high"]):
         notes.append(reading)
+    if row["metric"] == "lateral_variance" and np.isfinite(row["ratio"]):
+        low, high = FOUR_TIMES_BAND
+        # Where the interval meets the band, the rule reads the estimate: say where it lies.
+        if row["ci_high"] >= low and row["ci_low"] <= high:
+            where = "in" if low <= row["ratio"] <= high else ("below" if row["ratio"] < low else "above")
+            notes.append(f"the estimate {row['ratio']:.3g} lies {where} {low:g}-{high:g}")
     p_primary = row["p_holm_scenario"]
     if np.isfinite(p_primary):
         shown = "an effect shown" if p_primary < alpha else "no effect shown"
