@@ -459,6 +459,13 @@ MUTATIONS: tuple[Mutation, ...] = (
         ("system/test_snapshot.py::test_the_finding_keeps_a_numeric_units_label_apart_from_its_numbers",),
     ),
     Mutation(
+        "the verdict page puts every lateral-variance estimate in the band",
+        "src/ite/study/robustness.py",
+        'where = "in" if low <= row["ratio"] <= high else ("below" if row["ratio"] < low else "above")',
+        'where = "in"',
+        ("study/test_claims.py",),
+    ),
+    Mutation(
         "Figure S5 joins the point of other weights to the curve",
         "src/ite/figures/plots_sweep.py",
         'curve = rows[rows["on_curve"].astype(bool)]',
