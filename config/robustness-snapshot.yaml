@@ -26,6 +26,11 @@ scenarios:
   # its own.
   unit-31.6:
     fitness: {length_unit: 31.6}
+  # The half-decade point between metres and decimetres, 3.16 units per metre
+  # (lambda 2.11), as in config/robustness.yaml: five modified maps of its
+  # own.
+  unit-3.16:
+    fitness: {length_unit: 3.16}
   # Eq 7 with weights 0.8 / 0.2 in metres (lambda 0.25), as in
   # config/robustness.yaml: five modified maps of its own. Drawn apart from
   # the curve: it differs from the curve's point of that lambda through w_d
