@@ -373,7 +373,8 @@ def report_results_block(snapshot: Path = SNAPSHOT) -> str:
         f"![Figure S3]({links}/figS3_map_measures.png)",
         "",
         "Figure S3. What each fitness does to the map itself: the elites' lateral variance (density per "
-        "decade) and maximum forward distance, original against modified maps, one column per unit.",
+        "decade) and maximum forward distance, original against modified maps, one column per unit, "
+        "ordered by units per metre.",
         END,
     ]
     return "\n".join(lines)

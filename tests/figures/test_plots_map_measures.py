@@ -105,3 +105,19 @@ def test_figure_s3_draws_kinds_a_decade_apart_a_decade_apart():
         modes[colour] = np.log10(np.sqrt(edges[:-1] * edges[1:])[np.argmax(values)])
         assert density_at(values, edges, median) >= 0.8 * values.max()
     assert sorted(modes.values()) == pytest.approx([-4.0, -3.0], abs=0.3)
+
+
+def test_figure_s3_orders_its_columns_by_units_per_metre_and_names_numeric_units():
+    rng = np.random.default_rng(4)
+    frames = []
+    for variant, unit in (("original", "m"), ("modified", "cm"), ("modified", 31.6), ("modified", 3.16)):
+        frame = pd.DataFrame(
+            {"lateral_variance": 10 ** rng.normal(-3.0, 0.5, 200), "max_forward": rng.uniform(0.0, 0.6, 200)}
+        )
+        frame.attrs.update(
+            fitness=variant, length_unit=unit, fitness_weights={"w_distance": 0.6, "w_variance": 0.4}
+        )
+        frames.append(frame)
+    figure = plot_map_measures(frames)
+    titles = [ax.get_title() for ax in figure.axes[:3]]
+    assert titles == ["fitness lengths in 1/3.16 m", "fitness lengths in 1/31.6 m", "fitness lengths in cm"]

@@ -14,13 +14,13 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
 from ite.figures.plots import VARIANT_COLOURS, VARIANT_LABELS
+from ite.settings import FitnessSettings, unit_label
 from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND
 
 #: Colour of a modified map built with other eq 7 weights than the default.
 OTHER_WEIGHTS_COLOUR = "#8064a2"
 #: How the paper's claim is drawn in Figure S4.
 PAPER = {"color": "#9bbb59", "alpha": 0.25}
-_UNIT_ORDER = ("m", "cm", "mm")
 
 
 def _map_group(frame: pd.DataFrame) -> tuple[str, str, str]:
@@ -84,7 +84,8 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
         for key, frame in shared:
             originals.setdefault(key, []).append(frame)
         groups[unit] = {**originals, **groups[unit]}
-    units = sorted(groups, key=lambda u: _UNIT_ORDER.index(u) if u in _UNIT_ORDER else len(_UNIT_ORDER))
+    # Left to right by units per metre, which is eq 7's penalty weight at w_d = 0.6.
+    units = sorted(groups, key=lambda u: FitnessSettings(length_unit=u).unit_scale)
     # One column is widened to hold the title's second line.
     fig = Figure(figsize=(max(4.6 * len(units), 6.2), 7.2), layout="constrained")
     axes = fig.subplots(2, len(units), squeeze=False)
@@ -109,7 +110,7 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
             bottom.axvline(np.median(distances), color=colour, ls=":", lw=1)
         top.set_xscale("log")
         top.set(
-            title=f"fitness lengths in {unit}",
+            title=f"fitness lengths in {unit_label(unit)}",
             xlabel="lateral variance of an elite, mean x^2 (m^2; log scale)",
             ylabel="share of elites per decade",
         )
