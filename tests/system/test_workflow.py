@@ -177,8 +177,9 @@ def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
     config = ROOT / "config" / "robustness.yaml"
     counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(config)).stdout)
     # 5 replicates of: 1 original map for every unit, modified at the 7 points of eq 7 (m, dm, cm,
-    # mm, 3.16 and 31.6 units per metre, weights 0.8 / 0.2); the shipped ones restored, the rest built.
-    assert counts["build_map"] + counts.get("restore_map", 0) == 40
+    # mm, 3.16 and 31.6 units per metre, weights 0.8 / 0.2); the shipped ones restored, the rest built
+    # (maps/ now holds all 40, so a dry run may plan no build at all).
+    assert counts.get("build_map", 0) + counts.get("restore_map", 0) == 40
     assert counts["adapt"] == 12 * 2 * 5 and counts["baseline"] == 12 * 2 * 5 * 3
     assert counts["statistics"] == 12 and counts["robustness"] == 1 and counts["figure_sweep"] == 1
     quick = ROOT / "config" / "robustness-quick.yaml"
