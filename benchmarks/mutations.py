@@ -356,8 +356,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "claim 1 reproduced without its estimate in 3-5",
         "src/ite/study/analysis.py",
-        "if shown and ratio > 1.0 and low <= ratio <= high and ci_high >= low and ci_low <= high:",
-        "if shown and ratio > 1.0 and ci_high >= low and ci_low <= high:",
+        "if shown and ratio > 1.0 and low <= ratio <= high and meets_four_times(ci_low, ci_high):",
+        "if shown and ratio > 1.0 and meets_four_times(ci_low, ci_high):",
         ("study/test_analysis.py",),
     ),
     Mutation(

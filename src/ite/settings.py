@@ -177,6 +177,12 @@ def length_unit(value: Any) -> str | float:
     return scale
 
 
+def units_per_metre(unit: str | float) -> float:
+    """``s``, how many of a length unit make a metre: 100 for ``cm``, 3.16 for 3.16."""
+    unit = length_unit(unit)
+    return LENGTH_UNITS[unit] if isinstance(unit, str) else unit
+
+
 def unit_label(unit: str | float) -> str:
     """How a length unit is written on an axis: ``cm``, or ``1/3.16 m`` for 3.16 units per metre."""
     unit = length_unit(unit)
@@ -216,8 +222,7 @@ class FitnessSettings:
     @property
     def unit_scale(self) -> float:
         """Factor from metres to the configured length unit (``s``, units per metre)."""
-        unit = self.length_unit
-        return LENGTH_UNITS[unit] if isinstance(unit, str) else unit
+        return units_per_metre(self.length_unit)
 
     @property
     def penalty_weight(self) -> float:

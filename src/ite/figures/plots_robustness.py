@@ -14,7 +14,7 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
 from ite.figures.plots import VARIANT_COLOURS, VARIANT_LABELS
-from ite.settings import FitnessSettings, unit_label
+from ite.settings import unit_label, units_per_metre
 from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND
 
 #: Colour of a modified map built with other eq 7 weights than the default.
@@ -85,7 +85,7 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
             originals.setdefault(key, []).append(frame)
         groups[unit] = {**originals, **groups[unit]}
     # Left to right by units per metre, which is eq 7's penalty weight at w_d = 0.6.
-    units = sorted(groups, key=lambda u: FitnessSettings(length_unit=u).unit_scale)
+    units = sorted(groups, key=units_per_metre)
     # One column is widened to hold the title's second line.
     fig = Figure(figsize=(max(4.6 * len(units), 6.2), 7.2), layout="constrained")
     axes = fig.subplots(2, len(units), squeeze=False)

@@ -294,9 +294,9 @@ def claim_verdict(
         low, high = FOUR_TIMES_BAND
         if shown and ratio < 1.0:
             return OPPOSITE
-        if shown and ratio > 1.0 and low <= ratio <= high and ci_high >= low and ci_low <= high:
+        if shown and ratio > 1.0 and low <= ratio <= high and meets_four_times(ci_low, ci_high):
             return REPRODUCED
-        if ci_high < low or ci_low > high:
+        if not meets_four_times(ci_low, ci_high):
             return NOT_REPRODUCED
         return INCONCLUSIVE
     if metric == "iterations":
@@ -315,6 +315,12 @@ def claim_verdict(
             return NOT_REPRODUCED
         return INCONCLUSIVE
     raise ValueError(f"no claim about {metric!r}")
+
+
+def meets_four_times(ci_low: float, ci_high: float) -> bool:
+    """Whether a lateral-variance interval meets the band 3-5, where claim 1's rule reads the estimate."""
+    low, high = FOUR_TIMES_BAND
+    return ci_high >= low and ci_low <= high
 
 
 def equivalent(eq_low: float, eq_high: float) -> bool:

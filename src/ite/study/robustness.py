@@ -34,6 +34,7 @@ from ite.study.analysis import (
     REPRODUCED,
     VERDICTS,
     interval_reading,
+    meets_four_times,
 )
 from ite.study.claims import assess, carried_note
 from ite.study.inference import holm, sign_flip_floor
@@ -310,7 +311,7 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
     if row["metric"] == "lateral_variance" and np.isfinite(row["ratio"]):
         low, high = FOUR_TIMES_BAND
         # Where the interval meets the band, the rule reads the estimate: say where it lies.
-        if row["ci_high"] >= low and row["ci_low"] <= high:
+        if meets_four_times(row["ci_low"], row["ci_high"]):
             where = "in" if low <= row["ratio"] <= high else ("below" if row["ratio"] < low else "above")
             notes.append(f"the estimate {row['ratio']:.3g} lies {where} {low:g}-{high:g}")
     p_primary = row["p_holm_scenario"]
