@@ -196,7 +196,8 @@ def finding(snapshot: Path) -> str:
     sweep = pd.read_csv(snapshot / "sweep.csv")
     star = pd.read_csv(snapshot / "lambda_star.csv").iloc[0]
     points = sweep.drop_duplicates("scenario")
-    curve = points[points["on_curve"].astype(bool)]
+    on_curve = sweep[sweep["on_curve"].astype(bool)]
+    curve = on_curve.drop_duplicates("scenario")
     maps = " or ".join(map(str, sorted(set(sweep["n_maps"]))))
     # "at" keeps a numeric unit's label (1/31.6 m) apart from its lambda.
     named = ", ".join(f"{_point_label(p)} at {_lambda(p.penalty_weight)}" for _, p in curve.iterrows())
@@ -235,7 +236,6 @@ def finding(snapshot: Path) -> str:
         together = f"only the {held[0]} claim holds there"
     else:
         together = f"the {held[0]} and {held[1]} claims hold there, not the {missing[0]} one"
-    on_curve = sweep[sweep["on_curve"].astype(bool)]
     readings = ", ".join(
         f"{_ratio(p['ratio'], p['ci_low'], p['ci_high'])} ({_point_label(p)})"
         for _, p in on_curve[on_curve["metric"] == "lateral_variance"].iterrows()
