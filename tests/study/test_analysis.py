@@ -90,11 +90,12 @@ def test_statistics_are_seeded(four_times):
 
 def test_verdict_reproduces_when_the_data_say_so(four_times):
     text = page(four_times, 2000)
-    # One map per variant: judged on the interval conditional on it, and said so. The lateral
-    # variance is exactly 4x lower and the modification walks farther: both reproduced; the
-    # trials are the same in every pair, but equivalence needs a map-level interval.
-    assert text.count("**Reproduced, conditional on one map per variant.**") == 2
-    assert text.count("**Inconclusive, conditional on one map per variant.**") == 1
+    # One map per variant: judged on the interval conditional on it, and said so. The modification
+    # walks farther: reproduced. The lateral variance is exactly 4x lower and the trials are the
+    # same in every pair, but "about four times" and equivalence both need a map-level interval.
+    assert text.count("**Reproduced, conditional on one map per variant.**") == 1
+    assert text.count("**Inconclusive, conditional on one map per variant.**") == 2
+    assert "about four times (90 % interval inside 3-5): not testable with one map per variant" in text
     assert "no map-level interval exists" in text
     assert "improved by four times" in text and "not significantly affected" in text
 
@@ -170,8 +171,16 @@ NAN = math.nan
 @pytest.mark.parametrize(
     ("metric", "ratio", "low", "high", "eq", "shown", "expected"),
     [
-        # Claim 1: an effect, the estimate in 3-5, the interval meeting the band.
+        # Claim 1: about four times shown, the 90 % interval inside 3-5 (two one-sided tests).
         ("lateral_variance", 4.0, 3.2, 5.1, (3.4, 4.8), True, "reproduced"),
+        # The TOST on its edges: inside 3-5 closed, a hair outside is not.
+        ("lateral_variance", 3.9, 2.8, 5.3, (3.0, 5.0), True, "reproduced"),
+        ("lateral_variance", 3.9, 2.8, 5.3, (2.999, 4.9), True, "inconclusive"),
+        # The effect against 1 is reported beside the verdict, not needed by it.
+        ("lateral_variance", 4.0, 2.9, 5.4, (3.05, 4.95), False, "reproduced"),
+        # The 1/31.6 m point at five maps: an effect, the estimate in 3-5, the 95 % interval meeting
+        # the band, but the 90 % interval reaching past 5: four-fold not shown.
+        ("lateral_variance", 4.70, 3.38, 6.52, (3.62, 6.08), True, "inconclusive"),
         ("lateral_variance", 4.0, 1.1, 14.0, (1.3, 12.0), False, "inconclusive"),  # no effect shown
         # The audit's lenient case: an effect, an interval that just reaches 3, an estimate of 1.8.
         ("lateral_variance", 1.8, 1.05, 3.0, (1.1, 2.8), True, "inconclusive"),
@@ -213,12 +222,12 @@ def test_every_verdict_is_one_of_four_words():
 @pytest.mark.parametrize(
     ("low", "high", "words"),
     [
-        (5.5, 8.0, "more than about four times: the whole interval lies above 3-5"),
-        (1.05, 2.30, "by less than about four times: the whole interval lies between 1 and 3"),
-        (0.86, 2.82, "the interval contains 1 and lies below 3: about four times ruled out"),
+        (5.5, 8.0, "more than about four times: the unadjusted 95 % interval lies above 3-5"),
+        (1.05, 2.30, "by less than about four times: the unadjusted 95 % interval lies between 1 and 3"),
+        (0.86, 2.82, "the unadjusted 95 % interval contains 1 and lies below 3: about four times ruled out"),
         (0.51, 4.70, "neither an effect nor about four times ruled out"),
         (0.2, 0.9, "higher with the modification"),
-        (1.5, 3.6, "the interval lies above 1 and meets 3-5"),
+        (1.5, 3.6, "the unadjusted 95 % interval lies above 1 and meets 3-5"),
         (np.nan, 3.6, ""),
     ],
 )
@@ -230,6 +239,18 @@ def test_a_lateral_variance_interval_says_where_it_lies(low, high, words):
 def test_a_trials_or_distance_interval_says_which_way_it_lies():
     assert "needs more trials" in analysis.interval_reading("iterations", 0.5, 0.94)
     assert "needs fewer trials" in analysis.interval_reading("iterations", 1.1, 1.5)
-    assert analysis.interval_reading("iterations", 0.8, 1.2) == "the interval contains 1"
+    assert analysis.interval_reading("iterations", 0.8, 1.2) == "the unadjusted 95 % interval contains 1"
     assert "original fitness walks farther" in analysis.interval_reading("max_forward", 1.1, 1.3)
     assert "modification walks farther" in analysis.interval_reading("max_forward", 0.7, 0.9)
+
+
+@pytest.mark.parametrize("metric", ["lateral_variance", "iterations", "max_forward"])
+@pytest.mark.parametrize(("low", "high"), [(1.05, 2.3), (5.5, 8.0), (0.2, 0.9), (1.5, 3.6), (0.6, 0.95)])
+def test_an_interval_that_misses_1_is_no_effect_where_the_adjusted_test_shows_none(metric, low, high):
+    # Unadjusted, an interval that misses 1 reads as an effect; with no effect shown after Holm's
+    # adjustment, the words say it misses 1 before the adjustment only.
+    shown = analysis.interval_reading(metric, low, high, shown=True)
+    hidden = analysis.interval_reading(metric, low, high, shown=False)
+    assert "Holm" not in shown and "Holm's adjustment" in hidden
+    for effect in ("lower with the modification", "higher with the modification", "walks farther", "needs"):
+        assert effect not in hidden

@@ -108,10 +108,17 @@ def test_an_effect_is_shown_by_the_primary_p_not_the_raw_one(assessed):
     raw_only = dataclasses.replace(lateral, p_maps=0.03, p_holm=0.09)  # significant alone, not after Holm
     assert not raw_only.shown
     assert dataclasses.replace(lateral, p_maps=0.03, p_holm=0.04).shown
-    # A ratio of 4 [3.2, 5.1]: reproduced only with the primary p below alpha.
-    four = dataclasses.replace(lateral, ratio=4.0, ci_low=3.2, ci_high=5.1, p_maps=0.01)
-    assert dataclasses.replace(four, p_holm=0.06).verdict == "inconclusive"
+    # A ratio of 4 [3.2, 5.1] with its 90 % interval inside 3-5: four-fold is shown by the two
+    # one-sided tests, whatever the test against 1 says.
+    four = dataclasses.replace(
+        lateral, ratio=4.0, ci_low=3.2, ci_high=5.1, eq_low=3.4, eq_high=4.8, p_maps=0.01
+    )
+    assert dataclasses.replace(four, p_holm=0.06).verdict == "reproduced"
     assert dataclasses.replace(four, p_holm=0.03).verdict == "reproduced"
+    # The opposite is an effect the other way, which the primary p decides: 0.5 [0.3, 0.8].
+    higher = dataclasses.replace(lateral, ratio=0.5, ci_low=0.3, ci_high=0.8, eq_low=0.33, eq_high=0.75)
+    assert dataclasses.replace(higher, p_maps=0.01, p_holm=0.06).verdict == "not reproduced"
+    assert dataclasses.replace(higher, p_maps=0.01, p_holm=0.03).verdict == "opposite"
 
 
 def test_equivalence_of_iterations_by_hand(assessed):
@@ -208,8 +215,13 @@ def test_the_claims_table_by_hand():
     assert (
         b.ratio == pytest.approx(4.0) and b.ci_low == pytest.approx(4.0) and b.ci_high == pytest.approx(4.0)
     )
-    # A zero spread gives no t p: no effect can be *shown* by the test, so not reproduced either.
-    assert math.isnan(b.p_replicates) and b.verdict == "inconclusive" and not bool(b.agrees)
+    # A zero spread gives no t p, so no effect against 1 is shown; but the 90 % interval is the
+    # point 4, inside 3-5, so about four times is.
+    assert math.isnan(b.p_replicates) and not bool(b.effect_shown)
+    assert (b.eq_low, b.eq_high) == (pytest.approx(4.0), pytest.approx(4.0))
+    assert b.verdict == "reproduced" and bool(b.agrees) and b.verdict_study_wide == "reproduced"
+    # effect_shown is the primary p below alpha, row by row.
+    assert table.effect_shown.tolist() == [bool(p < 0.05) for p in table.p_holm_scenario.fillna(1.0)]
     per_map = replicates[(replicates.scenario == "a") & (replicates.metric == "lateral_variance")]
     assert per_map.ratio.tolist() == pytest.approx([2.5, 1.5]) and per_map.n_experiments.tolist() == [6, 6]
     # The primary p: Holm over each scenario's own three claims, by hand (NaNs stay out of the family).
@@ -249,7 +261,8 @@ def test_the_robustness_verdict_states_the_primary_p_and_every_verdict():
     assert "**Primary p**" in text and "Holm over the scenario's three claims" in text
     assert "cannot give p below 0.5" in text  # two maps: the sign-flip floor 2 / 2^2
     assert "conditional on those robots" in text
-    iterations_row = next(line for line in text.splitlines() if line.startswith("| a |") and "90 %" in line)
+    section = text[text.index("## iterations") :]
+    iterations_row = next(line for line in section.splitlines() if line.startswith("| a |"))
     assert "**inconclusive**" in iterations_row and "does not lie inside 0.8-1.25" in iterations_row
     for claim in analysis.CLAIMS:
         assert f"Rule: {claim['rule']}." in text
@@ -278,15 +291,17 @@ def test_the_maps_table_by_hand():
     records = [
         robustness.MapRecord("modified-seed0-b", ["unit-cm"], frame("modified", 0, "cm", forward=(0.1, 0.3))),
         robustness.MapRecord("original", ["paper", "unit-cm"], frame("original", 0)),
+        robustness.MapRecord("modified-seed0-c", ["unit-3.16"], frame("modified", 0, 3.16)),
         robustness.MapRecord("modified", ["paper"], frame("modified", 0)),
     ]
     table = robustness.maps_table(records)
     assert list(table.columns) == list(robustness.MAP_COLUMNS)
-    # Sorted by variant, unit, weights, seed: modified (cm, then m), then original.
-    assert table["map"].tolist() == ["modified-seed0-b", "modified", "original"]
-    assert table["best_max_forward"].tolist() == [0.3, 0.5, 0.5]
+    # Sorted by variant, then eq 7's penalty weight: m (0.667), 3.16 (2.11), cm (66.7); then the
+    # original. As text the units would run 3.16, cm, m.
+    assert table["map"].tolist() == ["modified", "modified-seed0-c", "modified-seed0-b", "original"]
+    assert table["best_max_forward"].tolist() == [0.5, 0.5, 0.3, 0.5]
     assert table.set_index("map").loc["original", "scenarios"] == "paper;unit-cm"
-    assert table["w_distance"].tolist() == [0.6, 0.6, 0.6] and (table.evaluations == 300).all()
+    assert table["w_distance"].tolist() == [0.6] * 4 and (table.evaluations == 300).all()
 
 
 def test_a_lateral_variance_far_beyond_four_times_says_so():
@@ -313,25 +328,30 @@ def test_a_scenario_row_says_what_its_interval_and_its_primary_p_show():
     lateral = claims_row("lateral_variance", 1.16, 2.07, p_replicates=0.011, p_holm_scenario=0.032)
     note = robustness.row_note(lateral)
     assert "between 1 and 3" in note
-    assert "an effect shown (p 0.032, Holm over the scenario's 3 claims; raw 0.011" in note
+    assert "an effect shown against 1 (p 0.032, Holm over the scenario's 3 claims; raw 0.011" in note
+    assert "lower with the modification" in note
+    # An unadjusted interval above 1 whose adjusted p shows no effect: said to miss 1 before the
+    # adjustment only, never as an effect.
     weak = robustness.row_note(claims_row("lateral_variance", 1.05, 2.30, p_holm_scenario=0.11))
-    assert "no effect shown (p 0.11" in weak
+    assert "no effect shown against 1 (p 0.11" in weak
+    assert "above 1 before Holm's adjustment only" in weak and "lower with the modification" not in weak
+    distance = robustness.row_note(claims_row("max_forward", 1.01, 1.13, p_holm_scenario=0.07))
+    assert "lies above 1, but no effect is shown after Holm's adjustment" in distance
+    assert "walks farther" not in distance
     equivalent = robustness.row_note(claims_row("iterations", 0.82, 1.32, equivalent=True))
     assert "lies inside 0.8-1.25" in equivalent
     wide = robustness.row_note(claims_row("iterations", 0.7, 1.23))
     assert "does not lie inside 0.8-1.25" in wide
 
 
-def test_a_lateral_variance_row_whose_interval_meets_the_band_says_where_its_estimate_lies():
-    # The rule reads the estimate once the interval meets 3-5: 4.7 [3.38, 6.52] is reproduced,
-    # 2.45 [1.64, 3.64] is not, though both intervals lie above 1 and meet the band.
-    inside = claims_row("lateral_variance", 3.38, 6.52, "reproduced", ratio=4.7)
-    below = claims_row("lateral_variance", 1.64, 3.64, ratio=2.45)
-    assert "the estimate 4.7 lies in 3-5" in robustness.row_note(inside)
-    assert "the estimate 2.45 lies below 3-5" in robustness.row_note(below)
-    assert "above 3-5" in robustness.row_note(claims_row("lateral_variance", 2.9, 9.0, ratio=5.5))
-    assert "the estimate" not in robustness.row_note(claims_row("lateral_variance", 7.07, 10.5, ratio=8.6))
-    assert "the estimate" not in robustness.row_note(claims_row("iterations", 0.64, 1.06, ratio=0.83))
+def test_a_lateral_variance_row_says_where_its_90_interval_lies_against_the_band():
+    # The rule reads the 90 % interval against 3-5 (two one-sided tests): 4.7 [3.38, 6.52] at five
+    # maps has its 90 % interval [3.62, 6.08] reach past 5, so four-fold is not shown.
+    past = claims_row("lateral_variance", 3.38, 6.52, ratio=4.7, eq_low=3.62, eq_high=6.08)
+    inside = claims_row("lateral_variance", 3.2, 5.1, "reproduced", ratio=4.0, eq_low=3.4, eq_high=4.8)
+    assert "the 90 % interval [3.62, 6.08] does not lie inside 3-5" in robustness.row_note(past)
+    assert "the 90 % interval [3.4, 4.8] lies inside 3-5" in robustness.row_note(inside)
+    assert "inside 3-5" not in robustness.row_note(claims_row("iterations", 0.64, 1.06, ratio=0.83))
 
 
 def test_a_row_names_the_damages_that_carry_a_claim_and_how():
@@ -348,11 +368,12 @@ def test_a_row_names_the_damages_that_carry_a_claim_and_how():
 @pytest.mark.parametrize(
     ("metric", "low", "high", "verdict", "words"),
     [
-        ("lateral_variance", 3.2, 5.1, "reproduced", "effect shown, estimate within 3-5"),
+        ("lateral_variance", 3.2, 5.1, "reproduced", "four-fold: 90 % interval 3.36-4.86 inside 3-5"),
         ("lateral_variance", 8.1, 9.2, "not reproduced", "lower by more than 5-fold"),
-        ("lateral_variance", 1.05, 2.3, "not reproduced", "below 3-fold"),
+        # The primary p (0.9 here) decides "no effect shown", not the unadjusted interval above 1.
+        ("lateral_variance", 1.05, 2.3, "not reproduced", "below 3-fold, no effect shown"),
         ("lateral_variance", 0.86, 2.8, "not reproduced", "below 3-fold, no effect shown"),
-        ("lateral_variance", 0.7, 3.97, "inconclusive", "interval reaches 3-5, no effect shown"),
+        ("lateral_variance", 0.7, 3.97, "inconclusive", "90 % interval not inside 3-5, no effect shown"),
         ("lateral_variance", 0.2, 0.5, "opposite", "higher with the modification"),
         ("iterations", 0.85, 1.2, "reproduced", "equivalent: 90 % interval 0.89-1.14 inside 0.8-1.25"),
         ("iterations", 0.5, 0.94, "not reproduced", "more trials with the modification"),
@@ -365,3 +386,55 @@ def test_a_row_names_the_damages_that_carry_a_claim_and_how():
 def test_the_headline_says_in_a_few_words_what_the_verdict_rests_on(metric, low, high, verdict, words):
     text = robustness.headline(claims_row(metric, low, high, verdict))
     assert text == words and len(text.split()) <= 10
+
+
+def test_the_headline_reads_the_effect_from_the_primary_p_at_the_level_given():
+    row = claims_row("lateral_variance", 1.05, 2.3, "not reproduced", p_holm_scenario=0.03)
+    assert robustness.headline(row) == "below 3-fold, effect shown"
+    assert robustness.headline(row, alpha=0.01) == "below 3-fold, no effect shown"
+    # An interval that contains 1 with a primary p below alpha (a paired test may disagree): shown.
+    assert robustness.headline(claims_row("lateral_variance", 0.9, 2.3, p_holm_scenario=0.01)).endswith(
+        ", effect shown"
+    )
+
+
+def test_the_study_wide_verdict_lets_the_study_wide_holm_p_decide_the_effect():
+    # unit-mm's trials at five maps: an effect after Holm within the scenario, none study-wide.
+    row = claims_row("iterations", 0.57, 0.81, "not reproduced", ratio=0.68, eq_low=0.59, eq_high=0.8)
+    row = pd.concat([row, pd.Series({"p_holm_scenario": 0.01, "p_replicates_holm": 0.2, "n_maps": 5})])
+    row = row[~row.index.duplicated(keep="last")]
+    assert robustness._study_wide_verdict(row, 0.05) == "inconclusive"
+    assert robustness._study_wide_verdict(row, 0.25) == "not reproduced"
+
+
+def test_the_verdict_page_says_where_the_study_wide_verdict_differs_and_which_maps_are_shared():
+    summaries = {"a": summary_of(), "b": summary_of()}
+    statistics = {name: analysis.statistics_table(s, resamples=300) for name, s in summaries.items()}
+    table, _, _ = robustness.claims_table(summaries, statistics)
+    table["verdict_study_wide"] = table["verdict"]
+    plain = robustness.verdict_markdown(table, "a test scale.")
+    assert "deciding instead of the primary" not in plain and "## Maps shared" not in plain
+    changed = table.copy()
+    at = changed.index[(changed.scenario == "b") & (changed.metric == "iterations")][0]
+    changed.loc[at, ["verdict", "verdict_study_wide", "p_replicates_holm"]] = [
+        "not reproduced",
+        "inconclusive",
+        0.2,
+    ]
+    maps = pd.DataFrame(
+        {
+            "map": ["original", "original-seed1-x", "modified", "modified-seed1-y", "modified-seed0-z"],
+            "variant": ["original", "original", "modified", "modified", "modified"],
+            "map_seed": [0, 1, 0, 1, 0],
+            "scenarios": ["a;b;c", "a;b;c", "a;b", "a;b", "c"],
+        }
+    )
+    text = robustness.verdict_markdown(changed, "a test scale.", maps=maps)
+    primary = robustness._p(changed.loc[at, "p_holm_scenario"])
+    assert (
+        f"With the study-wide Holm p (0.2) deciding instead of the primary one ({primary}), b would be "
+        "**inconclusive**, not not reproduced."
+    ) in text
+    assert "- The same 2 original maps (map seeds 0, 1) serve every scenario (3)" in text
+    assert "- The same 2 modified maps (map seeds 0, 1) serve a, b:" in text
+    assert "serve c" not in text  # a map of one scenario alone is shared with none

@@ -38,5 +38,5 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
         "largest scenario."
     )
     with open(outputs.verdict, "w") as out:
-        out.write(robustness.verdict_markdown(claims, scale, options["alpha"]))
+        out.write(robustness.verdict_markdown(claims, scale, options["alpha"], maps))
     print(f"{len(claims)} claims rows, {len(replicates)} replicate rows, {len(maps)} maps")

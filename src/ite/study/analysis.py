@@ -206,11 +206,12 @@ CLAIMS: tuple[dict[str, str], ...] = (
             "we will notice that the algorithm was improved by four times"
         ),
         "rule": (
-            "reproduced when an effect is shown (the primary test significant) with a lower lateral "
-            "variance under the modification, the estimate of the ratio original / modified lies in the "
-            "band 3 to 5 and its 95 % interval meets that band; the opposite when an effect is shown the "
-            "other way; not reproduced when the 95 % interval lies wholly outside the band (about four "
-            "times ruled out); inconclusive otherwise"
+            "reproduced when about four times is shown (the 90 % interval of the ratio original / "
+            "modified lies inside the band 3 to 5: two one-sided tests at 5 %); not reproduced when the "
+            "95 % interval lies wholly outside the band (about four times ruled out); the opposite when an "
+            "effect is shown (the primary test significant) with a higher lateral variance under the "
+            "modification; inconclusive otherwise. Whether an effect against 1 is shown is reported "
+            "beside the verdict, not in it"
         ),
     },
     {
@@ -275,8 +276,9 @@ def claim_verdict(
     ratio, ci_low, ci_high : float
         The estimate of the ratio original / modified and its 95 % interval.
     eq_low, eq_high : float
-        Its 90 % interval (the equivalence test's); NaN where none exists
-        (one map per variant), which shows no equivalence.
+        Its 90 % interval (the two one-sided tests' of claims 1 and 2); NaN
+        where none exists (one map per variant), which shows neither
+        equivalence nor about four times.
     shown : bool
         Whether an effect is shown: the primary test is significant (its
         adjusted p below alpha). The direction is the estimate's.
@@ -291,10 +293,9 @@ def claim_verdict(
     if not _finite(ratio, ci_low, ci_high):
         return INCONCLUSIVE
     if metric == "lateral_variance":
-        low, high = FOUR_TIMES_BAND
         if shown and ratio < 1.0:
             return OPPOSITE
-        if shown and ratio > 1.0 and low <= ratio <= high and meets_four_times(ci_low, ci_high):
+        if four_times_shown(eq_low, eq_high):
             return REPRODUCED
         if not meets_four_times(ci_low, ci_high):
             return NOT_REPRODUCED
@@ -318,7 +319,7 @@ def claim_verdict(
 
 
 def meets_four_times(ci_low: float, ci_high: float) -> bool:
-    """Whether a lateral-variance interval meets the band 3-5, where claim 1's rule reads the estimate."""
+    """Whether a lateral-variance 95 % interval meets the band 3-5 (if not, four-fold is ruled out)."""
     low, high = FOUR_TIMES_BAND
     return ci_high >= low and ci_low <= high
 
@@ -329,46 +330,72 @@ def equivalent(eq_low: float, eq_high: float) -> bool:
     return bool(_finite(eq_low, eq_high) and low <= eq_low and eq_high <= high)
 
 
-def interval_reading(metric: str, ci_low: float, ci_high: float) -> str:
-    """Where a 95 % interval of the ratio original / modified lies, in words (empty with a NaN end).
+def four_times_shown(eq_low: float, eq_high: float) -> bool:
+    """TOST at 5 %: the 90 % interval ``[eq_low, eq_high]`` lies inside :data:`FOUR_TIMES_BAND`.
 
-    Lateral variance: against 1 and the band 3-5 (above the band; inside
-    reach of it; between 1 and 3; across 1 below 3; across both; below 1).
-    Iterations and distance: against 1, in the direction of the trials or
-    the distance.
+    The paper's "about four times" tested as "about the same" is: both one-sided
+    tests (ratio above 3, ratio below 5) reject at 5 %. False without a 90 %
+    interval (one map per variant).
+    """
+    low, high = FOUR_TIMES_BAND
+    return bool(_finite(eq_low, eq_high) and low <= eq_low and eq_high <= high)
+
+
+def interval_reading(metric: str, ci_low: float, ci_high: float, shown: bool | None = None) -> str:
+    """Where an unadjusted 95 % interval of the ratio original / modified lies, in words.
+
+    Empty with a NaN end. Lateral variance: against 1 and the band 3-5;
+    iterations and distance: against 1, in the direction of the trials or
+    the distance. The words name the interval as unadjusted: the test that
+    decides whether an effect is shown is adjusted for multiplicity, so with
+    ``shown`` False an interval that misses 1 is said to do so before the
+    adjustment only, never as an effect (``shown`` None: not said).
     """
     if not _finite(ci_low, ci_high):
         return ""
+    misses_one = ci_low > 1.0 or ci_high < 1.0
+    only_unadjusted = shown is False and misses_one
+    unadjusted = "the unadjusted 95 % interval"
     if metric == "lateral_variance":
         low, high = FOUR_TIMES_BAND
         band = f"{low:g}-{high:g}"
         if ci_low > high:
-            return (
-                "lower with the modification by more than about four times: the whole interval lies "
-                f"above {band}"
-            )
+            direction = "lower with the modification by more than about four times"
+            if only_unadjusted:
+                direction = "about four times ruled out (no effect shown after Holm's adjustment)"
+            return f"{direction}: {unadjusted} lies above {band}"
         if ci_high < 1.0:
-            return "higher with the modification: the whole interval lies below 1"
+            if only_unadjusted:
+                return f"{unadjusted} lies below 1, but no effect is shown after Holm's adjustment"
+            return f"higher with the modification: {unadjusted} lies below 1"
         if ci_low > 1.0 and ci_high < low:
+            if only_unadjusted:
+                return (
+                    f"{unadjusted} lies between 1 and {low:g} (about four times ruled out; above 1 "
+                    "before Holm's adjustment only)"
+                )
             return (
-                "lower with the modification, by less than about four times: the whole interval lies "
-                f"between 1 and {low:g}"
+                "lower with the modification, by less than about four times: "
+                f"{unadjusted} lies between 1 and {low:g}"
             )
         if ci_high < low:
-            return f"the interval contains 1 and lies below {low:g}: about four times ruled out"
+            return f"{unadjusted} contains 1 and lies below {low:g}: about four times ruled out"
         if ci_low > 1.0:
-            return f"lower with the modification: the interval lies above 1 and meets {band}"
-        return f"the interval contains 1 and reaches {band}: neither an effect nor about four times ruled out"
-    if metric == "iterations":
-        if ci_high < 1.0:
-            return "the modified map needs more trials: the whole interval lies below 1"
+            if only_unadjusted:
+                return f"{unadjusted} lies above 1 before Holm's adjustment only, and meets {band}"
+            return f"lower with the modification: {unadjusted} lies above 1 and meets {band}"
+        return f"{unadjusted} contains 1 and reaches {band}: neither an effect nor about four times ruled out"
+    if metric in ("iterations", "max_forward"):
+        if not misses_one:
+            return f"{unadjusted} contains 1"
+        if only_unadjusted:
+            side = "above" if ci_low > 1.0 else "below"
+            return f"{unadjusted} lies {side} 1, but no effect is shown after Holm's adjustment"
+        if metric == "iterations":
+            if ci_high < 1.0:
+                return f"the modified map needs more trials: {unadjusted} lies below 1"
+            return f"the modified map needs fewer trials: {unadjusted} lies above 1"
         if ci_low > 1.0:
-            return "the modified map needs fewer trials: the whole interval lies above 1"
-        return "the interval contains 1"
-    if metric == "max_forward":
-        if ci_low > 1.0:
-            return "the original fitness walks farther: the whole interval lies above 1"
-        if ci_high < 1.0:
-            return "the modification walks farther: the whole interval lies below 1"
-        return "the interval contains 1"
+            return f"the original fitness walks farther: {unadjusted} lies above 1"
+        return f"the modification walks farther: {unadjusted} lies below 1"
     raise ValueError(f"no claim about {metric!r}")

@@ -35,9 +35,12 @@ from ite.study.analysis import (
     ALL,
     CLAIMS,
     EQUIVALENCE_BAND,
+    FOUR_TIMES_BAND,
+    NOT_REPRODUCED,
     REPRODUCED,
     claim_verdict,
     equivalent,
+    four_times_shown,
     interval_reading,
     paired,
 )
@@ -274,13 +277,17 @@ def verdict_note(assessment: Assessment) -> str:
     """
     notes = []
     if assessment.conditional:
-        reading = interval_reading(assessment.metric, assessment.within_low, assessment.within_high)
+        reading = interval_reading(
+            assessment.metric, assessment.within_low, assessment.within_high, assessment.shown
+        )
         if reading:
             notes.append(reading)
         if assessment.metric == "iterations":
             notes.append("equivalence is not testable with one map per variant")
+        if assessment.metric == "lateral_variance" and assessment.verdict != NOT_REPRODUCED:
+            notes.append("about four times is not testable with one map per variant")
         return "; ".join(notes)
-    reading = interval_reading(assessment.metric, assessment.ci_low, assessment.ci_high)
+    reading = interval_reading(assessment.metric, assessment.ci_low, assessment.ci_high, assessment.shown)
     if reading:
         notes.append(reading)
     if np.isfinite(assessment.p_holm):
@@ -288,6 +295,13 @@ def verdict_note(assessment: Assessment) -> str:
         notes.append(
             f"{word} (p {_g(assessment.p_holm)}, Holm over the scenario's 3 claims; raw p "
             f"{_g(assessment.p_maps)}, sign-flip p {_g(assessment.p_signflip)})"
+        )
+    if assessment.metric == "lateral_variance":
+        low, high = FOUR_TIMES_BAND
+        verdict = "lies" if four_times_shown(assessment.eq_low, assessment.eq_high) else "does not lie"
+        notes.append(
+            f"the 90 % interval [{_g(assessment.eq_low)}, {_g(assessment.eq_high)}] {verdict} inside "
+            f"{low:g}-{high:g}"
         )
     if assessment.metric == "iterations":
         band = f"{EQUIVALENCE_BAND[0]}-{EQUIVALENCE_BAND[1]}"

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from ite.settings import FitnessSettings
 from ite.study.analysis import (
     CLAIMS,
     EQUIVALENCE_BAND,
@@ -33,8 +34,9 @@ from ite.study.analysis import (
     OPPOSITE,
     REPRODUCED,
     VERDICTS,
+    claim_verdict,
+    four_times_shown,
     interval_reading,
-    meets_four_times,
 )
 from ite.study.claims import assess, carried_note
 from ite.study.inference import holm, sign_flip_floor
@@ -76,6 +78,10 @@ CLAIM_COLUMNS: tuple[str, ...] = (
     "ci_high_welch",
     "p_welch",
     "p_signflip",
+    # Added with claim 1 tested as "about four times": whether an effect against 1 is shown (the
+    # primary p below alpha), and the verdict with the study-wide Holm p deciding that instead.
+    "effect_shown",
+    "verdict_study_wide",
 )
 REPLICATE_COLUMNS: tuple[str, ...] = (
     "scenario",
@@ -128,7 +134,11 @@ def claims_table(
     ``reproduced``; the ``_paired`` and ``_welch`` columns are both 95 %
     t intervals and their p, whichever is primary; ``p_signflip`` is the
     exact sign-flip p over the maps; ``loo_low``, ``loo_high`` and
-    ``carried_by`` come from leaving one damage out.
+    ``carried_by`` come from leaving one damage out; ``effect_shown`` says
+    whether the primary p is below ``alpha`` (an effect against 1, which
+    claim 1's verdict does not need); ``verdict_study_wide`` applies the
+    same rule with ``p_replicates_holm`` deciding whether an effect is
+    shown (the primary verdict is ``verdict``).
 
     Parameters
     ----------
@@ -209,10 +219,24 @@ def claims_table(
             )
     table = pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
     table["p_replicates_holm"] = holm(table["p_replicates"].to_numpy(float))
+    table["effect_shown"] = [bool(np.isfinite(p) and p < alpha) for p in table["p_holm_scenario"]]
+    table["verdict_study_wide"] = [
+        _study_wide_verdict(row, alpha) if row["n_maps"] >= 2 else row["verdict"]
+        for _, row in table.iterrows()
+    ]
     return (
         table,
         pd.DataFrame(replicates, columns=list(REPLICATE_COLUMNS)),
         pd.DataFrame(damages, columns=list(DAMAGE_COLUMNS)),
+    )
+
+
+def _study_wide_verdict(row: pd.Series, alpha: float) -> str:
+    """A map-level row's verdict by its rule, the study-wide Holm p deciding whether an effect is shown."""
+    p = row["p_replicates_holm"]
+    shown = bool(np.isfinite(p) and p < alpha)
+    return claim_verdict(
+        row["metric"], row["ratio"], row["ci_low"], row["ci_high"], row["eq_low"], row["eq_high"], shown
     )
 
 
@@ -255,8 +279,55 @@ def maps_table(records: Sequence[MapRecord]) -> pd.DataFrame:
             }
         )
     table = pd.DataFrame(rows, columns=list(MAP_COLUMNS))
-    order = ["variant", "length_unit", "w_distance", "map_seed", "map"]
-    return table.sort_values(order).reset_index(drop=True)
+    # In the order of eq 7's penalty weight, as Figure S3 and the sweep are (text would put 3.16 before m).
+    weight = [
+        FitnessSettings(float(row.w_distance), float(row.w_variance), row.length_unit).penalty_weight
+        if row.variant == "modified"
+        else 0.0
+        for row in table.itertuples()
+    ]
+    table["_weight"] = weight
+    order = ["variant", "_weight", "w_distance", "map_seed", "map"]
+    return table.sort_values(order).drop(columns="_weight").reset_index(drop=True)
+
+
+def _seeds(seeds: Sequence[int]) -> str:
+    """Map seeds in words: '0-4' for a run, else a list."""
+    seeds = sorted(int(s) for s in seeds)
+    if len(seeds) > 2 and seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ", ".join(map(str, seeds))
+
+
+def shared_maps(maps: pd.DataFrame) -> list[str]:
+    """Which scenarios adapt the same maps (from ``maps.csv``), one sentence per group of them.
+
+    Scenarios that share every map of a variant are not independent replications of each other:
+    the same maps adapted again under other settings.
+    """
+    lines = []
+    for variant in ("original", "modified"):
+        rows = maps[maps["variant"] == variant]
+        by_scenario: dict[str, set[str]] = {}
+        for row in rows.itertuples():
+            for scenario in str(row.scenarios).split(";"):
+                by_scenario.setdefault(scenario, set()).add(row.map)
+        groups: dict[frozenset[str], list[str]] = {}
+        for scenario, names in by_scenario.items():
+            groups.setdefault(frozenset(names), []).append(scenario)
+        for names, scenarios in groups.items():
+            if len(scenarios) < 2:
+                continue
+            seeds = _seeds(rows[rows["map"].isin(names)]["map_seed"])
+            if len(scenarios) == len(by_scenario):
+                who = f"every scenario ({len(scenarios)})"
+            else:
+                who = ", ".join(scenarios)
+            lines.append(
+                f"- The same {len(names)} {variant} maps (map seeds {seeds}) serve {who}: across "
+                "these scenarios they are the same maps adapted again, not independent replications."
+            )
+    return lines
 
 
 def _interval(row: pd.Series, low: str = "ci_low", high: str = "ci_high", ratio: str = "ratio") -> str:
@@ -267,21 +338,32 @@ def _p(value: float) -> str:
     return f"{value:.2g}" if np.isfinite(value) else "n/a"
 
 
-def headline(row: pd.Series) -> str:
-    """At most about ten words on a claims row: what its verdict rests on (the README's headline)."""
+def effect_shown(row: pd.Series, alpha: float = 0.05) -> bool:
+    """Whether a claims row shows an effect against 1: its primary p (Holm in the scenario) below alpha."""
+    p = row["p_holm_scenario"]
+    return bool(np.isfinite(p) and p < alpha)
+
+
+def headline(row: pd.Series, alpha: float = 0.05) -> str:
+    """At most about ten words on a claims row: what its verdict rests on (the README's headline).
+
+    Whether an effect against 1 is shown is read from the row's primary p
+    (:func:`effect_shown`), never from its unadjusted interval.
+    """
     verdict, metric = row["verdict"], row["metric"]
     if metric == "lateral_variance":
         low, high = FOUR_TIMES_BAND
+        band = f"{low:g}-{high:g}"
+        effect = "effect shown" if effect_shown(row, alpha) else "no effect shown"
         if verdict == REPRODUCED:
-            # The rule reads the estimate against the band; the interval beside it may reach past it.
-            return f"effect shown, estimate within {low:g}-{high:g}"
+            return f"four-fold: 90 % interval {row['eq_low']:.2f}-{row['eq_high']:.2f} inside {band}"
         if verdict == OPPOSITE:
             return "higher with the modification"
         if row["ci_low"] > high:
             return f"lower by more than {high:g}-fold"
         if row["ci_high"] < low:
-            return f"below {low:g}-fold" + (", no effect shown" if row["ci_low"] <= 1 else "")
-        return f"interval reaches {low:g}-{high:g}" + (", no effect shown" if row["ci_low"] <= 1 else "")
+            return f"below {low:g}-fold, {effect}"
+        return f"90 % interval not inside {band}, {effect}"
     if metric == "iterations":
         if verdict == REPRODUCED:
             # The 95 % interval beside these words may reach past the band; the equivalence test's
@@ -306,20 +388,23 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
     """What a claims row's verdict rests on, in words: where the interval lies, the primary p beside the
     others, equivalence, a significant experiment-level test the map-level one overrules, the carriers."""
     notes = []
-    if reading := interval_reading(row["metric"], row["ci_low"], row["ci_high"]):
+    shown = effect_shown(row, alpha) if np.isfinite(row["p_holm_scenario"]) else None
+    if reading := interval_reading(row["metric"], row["ci_low"], row["ci_high"], shown):
         notes.append(reading)
-    if row["metric"] == "lateral_variance" and np.isfinite(row["ratio"]):
+    if row["metric"] == "lateral_variance" and np.isfinite(row["eq_low"]):
         low, high = FOUR_TIMES_BAND
-        # Where the interval meets the band, the rule reads the estimate: say where it lies.
-        if meets_four_times(row["ci_low"], row["ci_high"]):
-            where = "in" if low <= row["ratio"] <= high else ("below" if row["ratio"] < low else "above")
-            notes.append(f"the estimate {row['ratio']:.3g} lies {where} {low:g}-{high:g}")
+        # The rule reads the 90 % interval against the band (two one-sided tests): say where it lies.
+        inside = "lies" if four_times_shown(row["eq_low"], row["eq_high"]) else "does not lie"
+        notes.append(
+            f"the 90 % interval [{row['eq_low']:.3g}, {row['eq_high']:.3g}] {inside} inside {low:g}-{high:g}"
+        )
     p_primary = row["p_holm_scenario"]
     if np.isfinite(p_primary):
-        shown = "an effect shown" if p_primary < alpha else "no effect shown"
+        words = "an effect shown" if p_primary < alpha else "no effect shown"
         notes.append(
-            f"{shown} (p {_p(p_primary)}, Holm over the scenario's 3 claims; raw {_p(row['p_replicates'])}, "
-            f"study-wide Holm {_p(row['p_replicates_holm'])}, sign-flip {_p(row['p_signflip'])})"
+            f"{words} against 1 (p {_p(p_primary)}, Holm over the scenario's 3 claims; raw "
+            f"{_p(row['p_replicates'])}, study-wide Holm {_p(row['p_replicates_holm'])}, sign-flip "
+            f"{_p(row['p_signflip'])})"
         )
     if row["metric"] == "iterations":
         inside = "lies" if bool(row["equivalent"]) else "does not lie"
@@ -334,8 +419,14 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
     return "; ".join(notes)
 
 
-def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> str:
+def verdict_markdown(
+    claims: pd.DataFrame, scale: str, alpha: float = 0.05, maps: pd.DataFrame | None = None
+) -> str:
     """Per claim: the paper's words, its rule, and each scenario's verdict with what it rests on.
+
+    Where the study-wide Holm p would give another verdict than the primary
+    one (Holm within the scenario), a sentence says so; with ``maps``, a
+    section says which scenarios share which maps.
 
     Parameters
     ----------
@@ -345,6 +436,8 @@ def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> s
         One sentence on the scale of the maps and experiments.
     alpha : float
         Level of the tests.
+    maps : pandas.DataFrame, optional
+        :func:`maps_table`'s table.
     """
     method = claims["ci_method"].iloc[0] if len(claims) else "t-welch"
     other = "paired t" if method != "t-paired" else "Welch t"
@@ -430,4 +523,15 @@ def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> s
             if len(names):
                 lines.append(f"- {verdict}: {', '.join(names)}")
         lines.append("")
+        differ = rows[rows["verdict_study_wide"] != rows["verdict"]]
+        for _, row in differ.iterrows():
+            lines.append(
+                f"With the study-wide Holm p ({_p(row['p_replicates_holm'])}) deciding instead of the "
+                f"primary one ({_p(row['p_holm_scenario'])}), {row['scenario']} would be "
+                f"**{row['verdict_study_wide']}**, not {row['verdict']}."
+            )
+        if len(differ):
+            lines.append("")
+    if maps is not None and (shared := shared_maps(maps)):
+        lines += ["## Maps shared between scenarios", "", *shared, ""]
     return "\n".join(lines)

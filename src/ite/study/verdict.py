@@ -11,7 +11,15 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ite.study.analysis import ALL, CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, paired, smallest_wilcoxon_p
+from ite.study.analysis import (
+    ALL,
+    CLAIMS,
+    EQUIVALENCE_BAND,
+    FOUR_TIMES_BAND,
+    four_times_shown,
+    paired,
+    smallest_wilcoxon_p,
+)
 from ite.study.claims import Assessment, carried_note, verdict_note
 
 UNITS = {"lateral_variance": "m^2", "max_forward": "m", "forward_distance": "m", "iterations": "trials"}
@@ -181,9 +189,19 @@ def verdict_markdown(
                     f"{'lies' if assessment.equivalent else 'does not lie'} inside it"
                 )
         if metric == "lateral_variance":
-            lines.append(
-                f"- the band of 'about four times': {FOUR_TIMES_BAND[0]:g} to {FOUR_TIMES_BAND[1]:g}"
-            )
+            low, high = FOUR_TIMES_BAND
+            lines.append(f"- the band of 'about four times': {low:g} to {high:g}")
+            if assessment.conditional:
+                lines.append(
+                    f"- about four times (90 % interval inside {low:g}-{high:g}): not testable with one map "
+                    "per variant; it is ruled out when the 95 % interval lies wholly outside the band"
+                )
+            else:
+                inside = "lies" if four_times_shown(assessment.eq_low, assessment.eq_high) else "does not lie"
+                lines.append(
+                    f"- about four times (two one-sided tests at 5 %): the 90 % map-level interval "
+                    f"{_interval(assessment.eq_low, assessment.eq_high)} {inside} inside {low:g}-{high:g}"
+                )
         lines += [f"- rule: {claim['rule']}", ""]
         word = assessment.verdict.capitalize()
         if assessment.conditional:
