@@ -56,7 +56,8 @@ import numpy as np
 import pandas as pd
 from scipy import stats as scipy_stats
 
-from ite.study.analysis import CLAIMS, INCONCLUSIVE, NOT_REPRODUCED, OPPOSITE, REPRODUCED, claim_verdict
+from ite.study import analysis
+from ite.study.analysis import CLAIMS, INCONCLUSIVE, NOT_REPRODUCED, OPPOSITE, REPRODUCED
 from ite.study.inference import MAP_INTERVALS, holm, map_interval
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -182,7 +183,8 @@ def verdicts(
         for k, metric in enumerate(METRICS):
             ratio, low, high, eq_low, eq_high = (float(column[k][study]) for column in columns)
             shown = bool(np.isfinite(adjusted[k]) and adjusted[k] < alpha)
-            out[study, k] = claim_verdict(metric, ratio, low, high, eq_low, eq_high, shown)
+            # Looked up on the module at each call: the rule is the project's, whatever it is now.
+            out[study, k] = analysis.claim_verdict(metric, ratio, low, high, eq_low, eq_high, shown)
     return out
 
 

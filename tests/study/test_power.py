@@ -123,7 +123,9 @@ def test_the_same_seed_gives_the_same_numbers_and_another_seed_others(power, tmp
         )
         outputs.append((tmp_path / name).read_text())
     assert outputs[0] == outputs[1]
-    assert outputs[0] != outputs[2]
+    # Another seed, other shares (not only another seed column).
+    shares = [pd.read_csv(tmp_path / name)["share"] for name in ("a.csv", "c.csv")]
+    assert not shares[0].equals(shares[1])
     frame = pd.read_csv(tmp_path / "a.csv")
     assert list(frame.columns) == list(power.CSV_COLUMNS)
     assert len(frame) == 3 * 2 * 4
@@ -176,6 +178,25 @@ def test_each_simulated_study_gets_the_verdicts_assess_gives_it(power):
     # The check means something only if the studies disagree among themselves.
     kinds = [len(set(judged[:, k])) for k in range(3)]
     assert kinds[0] == 4 and min(kinds) >= 3, kinds
+
+
+def test_the_verdicts_follow_the_projects_rule_whatever_it_says(power, monkeypatch):
+    # A stand-in rule with the same signature: claim 1 reproduced when its 90 % interval lies inside
+    # 3-5, inconclusive otherwise; the script's shares follow it, not a rule of its own.
+    calls = []
+
+    def rule(metric, ratio, ci_low, ci_high, eq_low, eq_high, shown):
+        calls.append(metric)
+        if metric == "lateral_variance" and 3.0 <= eq_low and eq_high <= 5.0:
+            return analysis.REPRODUCED
+        return analysis.INCONCLUSIVE
+
+    monkeypatch.setattr(analysis, "claim_verdict", rule)
+    ten = power.scenario_model(replicates_of("synthetic", 10.0, TINY), "synthetic")
+    four = power.scenario_model(replicates_of("synthetic", 10.0, TINY), "synthetic", target_ratio=4.0)
+    assert power.decisive(power.cell(ten, 5, 100, seed=1)["lateral-variance"]) == 0.0
+    assert power.cell(four, 5, 100, seed=1)["lateral-variance"][analysis.REPRODUCED] >= 0.99
+    assert set(calls) == set(power.METRICS) and len(calls) == 2 * 100 * 3
 
 
 @pytest.mark.parametrize(
