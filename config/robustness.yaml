@@ -2,11 +2,12 @@
 # reading of the paper's open choices or a larger reality gap change the
 # verdict? Layered on the main config:
 #   snakemake --cores all --configfile config/robustness.yaml
-# 5 maps per variant and point of eq 7: 40 distinct maps of 300,000
-# evaluations (5 original maps, stored in metres and read in every unit, and
-# 5 modified maps for each of the 7 points: m, dm, cm, mm, 3.16 and 31.6
-# units per metre, and weights 0.8 / 0.2; 20-40 minutes each on 2 cores,
-# so about 13-27 hours to build them all), 6 legs x 10 seeds per map.
+# 5 maps per variant and point of eq 7, and 10 where the claims are decided
+# (the metre reading and s = 24): 65 distinct maps of 300,000 evaluations
+# (10 original maps, stored in metres and read in every unit; 10 modified
+# maps in metres and 10 at s = 24; 5 for each of the other points: dm, cm,
+# mm, 3.16 and 31.6 units per metre, weights 0.8 / 0.2 and no penalty),
+# 6 legs x 10 seeds per map. docs/performance.md has the build times.
 # The maps the project ships in maps/ are restored instead of built
 # (maps/README.md lists them). Results: results/scenarios/{name}/ and
 # results/robustness/. config/README.md explains every key.
@@ -14,8 +15,11 @@ map_seeds: 5
 shipped_maps:
   restore: true
 scenarios:
-  # The paper's settings as the main config reads them.
-  paper: {}
+  # The paper's settings as the main config reads them, at ten maps per
+  # fitness (map seeds 0-9): one of the two points where the claims are
+  # decided.
+  paper:
+    map_seeds: 10
   # Eq 7 in centimetres and millimetres: the 0.4 mean x^2 penalty weighs 100
   # and 1,000 times more against 0.6 max y than in metres. The GP keeps
   # seeing metres (adaptation.gp_units), so only the fitness's shape changes.
@@ -34,6 +38,21 @@ scenarios:
     fitness: {length_unit: 3.16}
   unit-31.6:
     fitness: {length_unit: 31.6}
+  # The measured four-fold point: 24 units per metre (lambda 16.0, where the
+  # sweep's interpolation put a ratio of 4), at ten maps per fitness.
+  unit-24:
+    fitness: {length_unit: 24}
+    map_seeds: 10
+  # The zero dose: eq 7 without its penalty (0.6 max y, lambda 0). The
+  # original fitness is y at 5 s, not max y, so this separates the switch
+  # from y_T to max y from the penalty itself.
+  no-penalty:
+    fitness: {w_variance: 0}
+  # The placebo: the original fitness against itself, the original maps of
+  # seeds 0-4 against those of seeds 5-9 through the same experiments and
+  # rules. There is no true difference; it shows what the rules say then.
+  placebo:
+    placebo: {map_seed: 5}
   # Centimetres with the GP on the raw fitness: noise 0.01, kappa and the
   # signal variance of 1 then mean 100 times less.
   unit-cm-raw-gp:

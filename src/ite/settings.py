@@ -394,6 +394,7 @@ WORKFLOW_KEYS: tuple[str, ...] = (
     "baselines",
     "map_seed",
     "map_seeds",
+    "placebo",
     "scenarios",
     "statistics",
     "figures",

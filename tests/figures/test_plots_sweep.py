@@ -85,3 +85,29 @@ def test_only_the_points_that_keep_w_d_are_joined_and_lambda_star_is_marked():
     (top,) = figure.axes[0].child_axes  # the named readings above the first panel
     names = [t.get_text() for t in top.get_xticklabels()]
     assert names == ["weights 0.8/0.2", "m", "dm", "cm"]
+
+
+def test_the_zero_dose_sits_left_of_the_curve_past_a_break_labelled_no_penalty():
+    sweep, replicates, star = tables()
+    zero = sweep[sweep.scenario == "weights-0.8-0.2"].assign(
+        scenario="no-penalty", w_distance=0.6, w_variance=0.0, penalty_weight=0.0
+    )
+    replicates = pd.concat(
+        [replicates, replicates[replicates.scenario == "weights-0.8-0.2"].assign(scenario="no-penalty")]
+    )
+    figure = plots_sweep.plot_sweep(pd.concat([sweep, zero]), replicates, star)
+    (top,) = figure.axes[0].child_axes
+    assert [t.get_text() for t in top.get_xticklabels()] == ["no penalty", "weights 0.8/0.2", "m", "dm", "cm"]
+    # Half a decade below the smallest lambda (0.25), the break between it and the rest.
+    ticks = top.get_xticks()
+    assert ticks[0] == pytest.approx(0.25 / 10**0.5) and ticks[1] == pytest.approx(0.25)
+    for ax in figure.axes[:3]:
+        (gap,) = by_gid(ax, plots_sweep.BREAK_GID)
+        assert ticks[0] < gap.get_xdata()[0] < ticks[1]
+        (curve,) = by_gid(ax, plots_sweep.CURVE_GID)
+        assert min(curve.get_xdata()) == pytest.approx(0.667)  # not joined to the curve
+    intervals = by_gid(figure.axes[0], plots_sweep.INTERVAL_GID)
+    assert any(np.allclose(line.get_xdata(), ticks[0]) for line in intervals)
+    assert "square: no penalty" in figure._suptitle.get_text()
+    # Without a zero dose there is no break.
+    assert not by_gid(plots_sweep.plot_sweep(*tables()).axes[0], plots_sweep.BREAK_GID)

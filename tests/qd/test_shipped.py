@@ -311,11 +311,12 @@ def test_the_workflow_restores_instead_of_building_only_when_asked(tmp_path):
 
 @pytest.mark.parametrize(
     ("config", "maps"),
-    [("robustness.yaml", 40), ("robustness-quick.yaml", 24), ("robustness-shared-maps.yaml", 4)],
+    [("robustness.yaml", 65), ("robustness-quick.yaml", 24), ("robustness-shared-maps.yaml", 4)],
 )
 def test_the_robustness_configs_plan_each_distinct_map_once(tmp_path, config, maps):
-    # Original maps serve every length unit: 5 original maps and 5 modified maps at each of
-    # the 7 points of eq 7 (m, dm, cm, mm, s = 3.16 and 31.6, weights 0.8 / 0.2) at R = 5.
+    # Original maps serve every length unit: 10 original maps (seeds 0-9), 10 modified maps in
+    # metres and at s = 24, and 5 at each other point of eq 7 (dm, cm, mm, s = 3.16 and 31.6,
+    # weights 0.8 / 0.2, no penalty).
     path = str(ROOT / "config" / config)
     planned = snakemake(tmp_path, "--configfile", path, "-n", check=False)
     assert planned.returncode == 0, planned.stdout[-3000:]

@@ -254,3 +254,24 @@ def test_an_interval_that_misses_1_is_no_effect_where_the_adjusted_test_shows_no
     assert "Holm" not in shown and "Holm's adjustment" in hidden
     for effect in ("lower with the modification", "higher with the modification", "walks farther", "needs"):
         assert effect not in hidden
+
+
+def test_a_result_is_summarised_under_its_arm_and_a_placebo_second_arm_is_relabelled(tmp_path):
+    (path,) = write_results(tmp_path, {("original", "leg-1", 0): (10, 0.5, 0.01)}, map_seed=7)
+    result = analysis.read_result(path)
+    # A placebo's second arm: an original map of seed 7, summarised as the 'modified' arm of replicate 2.
+    arm = analysis.arm_of(result, {"variant": "modified", "map_seed": 2}, placebo=True)
+    assert arm == {"variant": "modified", "map_seed": 2}
+    row = analysis.summary_row(result, **arm)
+    assert (row["variant"], row["map_seed"], row["damage"]) == ("modified", 2, "leg-1")
+    assert analysis.arm_of(result, {"variant": "original", "map_seed": 7}) == {
+        "variant": "original",
+        "map_seed": 7,
+    }
+    # Outside a placebo a result must be what its job was for.
+    with pytest.raises(
+        analysis.ArmError, match="original map of seed 7 lies where the modified map of seed 2"
+    ):
+        analysis.arm_of(result, {"variant": "modified", "map_seed": 2})
+    with pytest.raises(analysis.ArmError, match="lies where the original map of seed 3"):
+        analysis.arm_of(result, {"variant": "original", "map_seed": 3})

@@ -1,6 +1,7 @@
 """The study a config describes (ite.study.design): layering, scenario checks, map identity and sharing."""
 
 import copy
+import re
 from pathlib import Path
 
 import pytest
@@ -91,17 +92,78 @@ def test_maps_are_shared_by_what_they_depend_on(base):
     assert by_name["legs"].root == "results/scenarios/legs" and by_name["legs"].seeds == [0, 1]
 
 
-def test_the_robustness_study_builds_40_maps():
+def test_the_robustness_study_builds_65_maps():
     config = read_config(ROOT / "config" / "config.yaml")
     overrides = read_config(ROOT / "config" / "robustness.yaml")
     config.update(overrides)
     plan = study.plan(config)
-    # 5 map seeds x (1 original; modified at m, dm, cm, mm, 3.16 and 31.6 units per metre, and
-    # with the weights 0.8 / 0.2).
-    assert len(plan.studies) == 12 and len(plan.maps) == 40
+    # 10 original maps (seeds 0-9: the metre and s = 24 points have ten, the placebo's second arm
+    # is seeds 5-9); modified: 10 in metres, 10 at s = 24, and 5 each at dm, cm, mm, 3.16, 31.6,
+    # weights 0.8 / 0.2 and no penalty.
+    assert len(plan.studies) == 15 and len(plan.maps) == 65
     names = list(plan.maps)
-    assert len(set(names)) == 40 and not any(n.endswith(".checkpoint") or "/" in n for n in names)
-    assert sum(spec.variant == "original" for spec in plan.maps.values()) == 5
+    assert len(set(names)) == 65 and not any(n.endswith(".checkpoint") or "/" in n for n in names)
+    assert sorted(spec.seed for spec in plan.maps.values() if spec.variant == "original") == list(range(10))
+    seeds = {s.name: s.map_seeds for s in plan.studies}
+    assert seeds["paper"] == seeds["unit-24"] == tuple(range(10)) and seeds["unit-dm"] == tuple(range(5))
+    # The five modified maps paper shares with the settings scenarios are its first five.
+    paper, rho = plan.study("results/scenarios/paper"), plan.study("results/scenarios/rho-0.4")
+    assert all(paper.maps[("modified", seed)] == rho.maps[("modified", seed)] for seed in range(5))
+
+
+def test_a_scenario_may_start_its_map_seeds_elsewhere(base):
+    plan = study.plan(with_scenarios(base, {"a": {}, "b": {"map_seed": 3, "map_seeds": 2}}, map_seeds=2))
+    a, b = plan.studies
+    assert a.map_seeds == (0, 1) and b.map_seeds == (3, 4)
+    assert {plan.maps[name].seed for name in b.maps.values()} == {3, 4}
+    assert b.replicate(3) == "" and b.replicate(4) == "map-seed4/"
+
+
+def test_a_placebo_adapts_its_second_arm_with_original_maps_of_other_seeds(base):
+    plan = study.plan(
+        with_scenarios(base, {"paper": {}, "placebo": {"placebo": {"map_seed": 5}}}, map_seeds=3)
+    )
+    paper, placebo = plan.studies
+    assert placebo.placebo and not paper.placebo
+    second = [plan.maps[placebo.maps[("modified", seed)]] for seed in placebo.map_seeds]
+    assert [(spec.variant, spec.seed) for spec in second] == [
+        ("original", 5),
+        ("original", 6),
+        ("original", 7),
+    ]
+    # Its first arm is paper's original arm: the same maps.
+    assert all(placebo.maps[("original", s)] == paper.maps[("original", s)] for s in paper.map_seeds)
+    assert len(plan.maps) == 3 + 3 + 3  # original 0-2, modified 0-2 (paper), original 5-7
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (
+            {"placebo": {"map_seed": 1}},
+            "the placebo's original maps (map seeds 1-3) overlap the first arm's (0-2)",
+        ),
+        ({"placebo": {"map_seed": -1}}, "placebo.map_seed must be an integer >= 0, got -1"),
+        ({"placebo": {"map_seed": 2.5}}, "placebo.map_seed must be an integer >= 0, got 2.5"),
+        ({"placebo": {"seed": 5}}, "placebo must be {map_seed: P}"),
+        ({"placebo": 5}, "placebo must be {map_seed: P}"),
+        ({"map_seed": -2}, "scenario 'a': map_seed must be an integer >= 0, got -2"),
+        ({"map_seed": 1.5}, "scenario 'a': map_seed must be an integer >= 0, got 1.5"),
+        ({"map_seeds": -1}, "scenario 'a': map_seeds must be an integer >= 1, got -1"),
+        ({"map_seeds": True}, "scenario 'a': map_seeds must be an integer >= 1, got True"),
+    ],
+)
+def test_bad_map_seed_settings_are_refused_naming_the_scenario(base, overrides, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        study.plan(with_scenarios(base, {"a": overrides}, map_seeds=3))
+
+
+def test_maps_neither_shipped_nor_built_are_named_by_study_and_seed(base):
+    plan = study.plan(with_scenarios(base, {"a": {}, "b": {"map_seeds": 3}}, map_seeds=2))
+    shipped = {name for name, spec in plan.maps.items() if spec.seed < 2}
+    words = study.unavailable_maps(plan, shipped, lambda spec: False)
+    assert words == "b (map seeds 0-2) lacks modified seed 2, original seed 2"
+    assert study.unavailable_maps(plan, shipped, lambda spec: spec.seed == 2) == ""
 
 
 def test_map_names_are_pinned():

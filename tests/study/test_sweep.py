@@ -88,20 +88,24 @@ def test_every_shipped_map_is_found_by_the_identity_its_config_asks_for():
 
 def test_the_points_are_the_scenarios_that_change_only_the_fitness():
     points = sweep.points_frame(sweep.penalty_points(design.plan(config_of("robustness.yaml"))))
+    # The placebo changes no fitness but is no point; paper and unit-24 have ten maps, the rest five.
     assert points["scenario"].tolist() == [
+        "no-penalty",
         "weights-0.8-0.2",
         "paper",
         "unit-3.16",
         "unit-dm",
+        "unit-24",
         "unit-31.6",
         "unit-cm",
         "unit-mm",
     ]
     assert points["penalty_weight"].tolist() == pytest.approx(
-        [0.25, 2 / 3, 2.1067, 20 / 3, 21.067, 66.67, 666.7], rel=1e-3
+        [0.0, 0.25, 2 / 3, 2.1067, 20 / 3, 16.0, 21.067, 66.67, 666.7], rel=1e-3
     )
-    assert points["on_curve"].tolist() == [False] + [True] * 6
-    assert points["length_unit"].tolist()[2:4] == ["1/3.16 m", "dm"]
+    # The zero dose keeps w_d but has no log lambda; the weights point has another w_d.
+    assert points["on_curve"].tolist() == [False, False] + [True] * 7
+    assert points["length_unit"].tolist()[3:6] == ["1/3.16 m", "dm", "1/24 m"]
     # No scenarios, no points: the base is no point of a sweep.
     assert sweep.penalty_points(design.plan(config_of())) == []
 

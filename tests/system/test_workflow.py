@@ -176,12 +176,14 @@ def test_quick_config_layers_on_the_main_one(tmp_path):
 def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
     config = ROOT / "config" / "robustness.yaml"
     counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(config)).stdout)
-    # 5 replicates of: 1 original map for every unit, modified at the 7 points of eq 7 (m, dm, cm,
-    # mm, 3.16 and 31.6 units per metre, weights 0.8 / 0.2); the shipped ones restored, the rest built
-    # (maps/ now holds all 40, so a dry run may plan no build at all).
-    assert counts.get("build_map", 0) + counts.get("restore_map", 0) == 40
-    assert counts["adapt"] == 12 * 2 * 5 and counts["baseline"] == 12 * 2 * 5 * 3
-    assert counts["statistics"] == 12 and counts["robustness"] == 1 and counts["figure_sweep"] == 1
+    # Original maps for every unit (seeds 0-9), modified at the 9 points of eq 7 (m and 24 units
+    # per metre at ten maps; dm, cm, mm, 3.16, 31.6, weights 0.8 / 0.2 and no penalty at five), the
+    # placebo's second arm the original seeds 5-9; the shipped ones restored, the rest built (maps/
+    # may come to hold all 65, so a dry run may plan no build at all).
+    assert counts.get("build_map", 0) + counts.get("restore_map", 0) == 65
+    replicates = 13 * 5 + 2 * 10  # paper and unit-24 at ten maps, the other 13 scenarios at five
+    assert counts["adapt"] == 2 * replicates and counts["baseline"] == 2 * replicates * 3
+    assert counts["statistics"] == 15 and counts["robustness"] == 1 and counts["figure_sweep"] == 1
     quick = ROOT / "config" / "robustness-quick.yaml"
     counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(quick)).stdout)
     assert counts["build_map"] == 8 * 3 and counts["adapt"] == 12 * 2 * 3
@@ -212,6 +214,18 @@ def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
         ("scenarios:\n  a:\n    fitness: {length_unit: -3.16}\n", "units per metre > 0, got -3.16"),
         ("scenarios:\n  a:\n    fitness: {length_unit: ten}\n", "scenario 'a': fitness.length_unit"),
         ("fitness:\n  length_unit: furlong\n", "or a number of units per metre > 0, got 'furlong'"),
+        # Map seeds per scenario: bad values, a placebo compared with itself, more maps than exist.
+        ("scenarios:\n  a: {map_seeds: 0}\n", "map_seeds"),
+        ("scenarios:\n  a: {map_seed: -1}\n", "map_seed"),
+        ("scenarios:\n  a: {map_seeds: 2.5}\n", "map_seeds"),
+        (
+            "scenarios:\n  a: {placebo: {map_seed: 0}}\n",
+            "the placebo's original maps (map seeds 0-0) overlap",
+        ),
+        (
+            "scenarios:\n  a: {map_seeds: 30}\nshipped_maps: {restore: true, build: false}\n",
+            "shipped_maps.build is false, but a (map seeds 0-29) lacks modified seed",
+        ),
     ],
 )
 def test_bad_config_fails_before_any_job_naming_the_key(tmp_path, text, message):

@@ -16,6 +16,8 @@ rule summarize:
     threads: 1
     params:
         files=lambda wildcards, input: result_files(study_of(wildcards), input),
+        arms=lambda wildcards, input: arm_labels(study_of(wildcards), input),
+        placebo=lambda wildcards: study_of(wildcards).placebo,
     script:
         "../scripts/summarize.py"
 
@@ -38,6 +40,8 @@ rule summarize_baselines:
     threads: 1
     params:
         files=lambda wildcards, input: result_files(study_of(wildcards), input),
+        arms=lambda wildcards, input: arm_labels(study_of(wildcards), input),
+        placebo=lambda wildcards: study_of(wildcards).placebo,
     script:
         "../scripts/summarize.py"
 

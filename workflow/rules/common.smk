@@ -136,6 +136,18 @@ if config["shipped_maps"]["restore"]:
             f"{error}; or set shipped_maps.restore: false to build every map"
         ) from None
 
+# With shipped_maps.build false, every map must be shipped or built already: a
+# map seed beyond what maps/ holds stops the run now, naming the studies.
+if not config["shipped_maps"]["build"]:
+    _missing = ite_study.unavailable_maps(
+        PLAN, set(SHIPPED), lambda spec: os.path.exists(spec.path)
+    )
+    if _missing:
+        raise WorkflowError(
+            f"invalid config: shipped_maps.build is false, but {_missing}; ship those maps, "
+            "lower map_seeds, or set shipped_maps.build: true"
+        )
+
 
 if not PLAN.scenarios:
     if config["figures"]["video_seed"] >= config["seeds"]:
@@ -337,6 +349,20 @@ def baseline_dirs(study):
         for variant in VARIANTS
         for seed in study.map_seeds
     ]
+
+
+def arm_labels(study, directories):
+    """Each job directory's arm and replicate key, which the summary gives its results."""
+    labels = {}
+    for directory in directories:
+        for variant in VARIANTS:
+            for seed in study.map_seeds:
+                if directory in (
+                    study.adaptation_dir(variant, seed),
+                    *(study.baseline_dir(m, variant, seed) for m in BASELINES),
+                ):
+                    labels[directory] = {"variant": variant, "map_seed": seed}
+    return labels
 
 
 def result_files(study, directories):

@@ -143,6 +143,12 @@ properties:
     default: {}
     properties:
       restore: {type: boolean, default: false}
+      build:
+        description: >-
+          build the maps no shipped map restores; false stops the run before any job when a
+          map seed asks for a map that is neither shipped nor built already
+        type: boolean
+        default: true
       folder:
         description: the shipped-map folder, relative to the workflow's own folder (the repository)
         type: string

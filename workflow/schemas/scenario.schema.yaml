@@ -14,4 +14,15 @@ properties:
   adaptation: {$ref: "config.schema.yaml#/properties/adaptation"}
   damages: {$ref: "config.schema.yaml#/properties/damages"}
   seeds: {$ref: "config.schema.yaml#/properties/seeds"}
+  map_seed: {$ref: "config.schema.yaml#/properties/map_seed"}
   map_seeds: {$ref: "config.schema.yaml#/properties/map_seeds"}
+  placebo:
+    description: >-
+      compare the original fitness with itself: the second arm (modified, in every path and
+      table) adapts with the original maps of map seeds map_seed .. map_seed + map_seeds - 1,
+      which must not overlap the first arm's
+    type: object
+    additionalProperties: false
+    required: [map_seed]
+    properties:
+      map_seed: {type: integer, minimum: 0}

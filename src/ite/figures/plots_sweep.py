@@ -6,7 +6,10 @@ Figure built without pyplot. The x axis is ``lambda = s w_v / w_d``
 original / modified, with the five (or R) per-map ratios as dots, the
 map-level 95 % interval as a bar coloured by the claim's verdict, and the
 points of the curve (``w_d`` kept) joined by straight segments, no fitted
-curve. A point with other weights is drawn apart, not joined.
+curve. A point with other weights is drawn apart, not joined. The zero dose
+(``w_v = 0``: eq 7 without its penalty, ``lambda = 0``) has no place on a log
+axis: it is drawn at the curve's left end, half a decade before its first
+point, past a dotted break, and labelled "no penalty".
 """
 
 from __future__ import annotations
@@ -30,13 +33,16 @@ VERDICT_COLOURS: dict[str, str] = {
 #: The shading of a panel's region of the paper's claim.
 CLAIM_REGION = {"color": "#9bbb59", "alpha": 0.25}
 #: gid of the artists a test looks for.
-BAND_GID, DOTS_GID, INTERVAL_GID, CURVE_GID, STAR_GID = (
+BAND_GID, DOTS_GID, INTERVAL_GID, CURVE_GID, STAR_GID, BREAK_GID = (
     "claim-band",
     "per-map",
     "interval",
     "curve",
     "lambda-star",
+    "zero-dose-break",
 )
+#: How far left of the first positive lambda the zero dose sits, in decades.
+ZERO_DOSE_OFFSET = 0.5
 
 PANELS: tuple[tuple[str, str], ...] = (
     ("lateral_variance", "lateral variance, original / modified"),
@@ -46,10 +52,21 @@ PANELS: tuple[tuple[str, str], ...] = (
 
 
 def point_label(row: pd.Series) -> str:
-    """A point's name on the axis: its unit (``m``, ``dm``, ``1/3.16 m``), or its weights off the curve."""
+    """A point's name on the axis: its unit (``m``, ``dm``, ``1/3.16 m``), its weights off the curve, or
+    "no penalty" at ``lambda = 0``."""
+    if float(row["penalty_weight"]) == 0:
+        return "no penalty"
     if not bool(row["on_curve"]):
         return f"weights {row['w_distance']:g}/{row['w_variance']:g}"
     return str(row["length_unit"])
+
+
+def x_positions(weights: pd.Series) -> pd.Series:
+    """Where each point is drawn on the log axis: at its lambda, the zero dose left of the curve."""
+    weights = weights.astype(float)
+    positive = weights[weights > 0]
+    zero = (positive.min() if len(positive) else 1.0) / 10**ZERO_DOSE_OFFSET
+    return weights.where(weights > 0, zero)
 
 
 def _shade(ax, metric: str) -> str:
@@ -80,7 +97,9 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
         The one-row ``lambda_star.csv``: its estimate and interval are drawn
         on the lateral-variance panel.
     """
+    sweep = sweep.assign(x=x_positions(sweep["penalty_weight"]))
     points = sweep.drop_duplicates("scenario").sort_values("penalty_weight")
+    zero_dose = bool((points["penalty_weight"] == 0).any())
     fig = Figure(figsize=(8.5, 10.5), layout="constrained")
     axes = fig.subplots(len(PANELS), 1, sharex=True)
     spread = 0.06  # in log10 lambda: how far apart a point's per-map dots are set
@@ -89,25 +108,28 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
         side = _shade(ax, metric)
         ax.axhline(1.0, color="black", lw=0.8)
         curve = rows[rows["on_curve"].astype(bool)]
-        ax.plot(curve["penalty_weight"], curve["ratio"], color="#455a64", lw=1, zorder=2, gid=CURVE_GID)
+        ax.plot(curve["x"], curve["ratio"], color="#455a64", lw=1, zorder=2, gid=CURVE_GID)
+        if zero_dose:
+            gap = points.loc[points["penalty_weight"] == 0, "x"].iloc[0] * 10 ** (ZERO_DOSE_OFFSET / 2)
+            ax.axvline(gap, color="#757575", ls=":", lw=1, gid=BREAK_GID)
         values = []
         for row in rows.itertuples():
             dots = replicates[(replicates["scenario"] == row.scenario) & (replicates["metric"] == metric)]
             offsets = np.linspace(-spread, spread, len(dots)) if len(dots) > 1 else np.zeros(len(dots))
-            x_dots = row.penalty_weight * 10**offsets
+            x_dots = row.x * 10**offsets
             ax.scatter(x_dots, dots["ratio"], s=12, color="#607d8b", alpha=0.8, zorder=3, gid=DOTS_GID)
             colour = VERDICT_COLOURS.get(row.verdict, "black")
             ax.plot(
-                [row.penalty_weight] * 2,
+                [row.x] * 2,
                 [row.ci_low, row.ci_high],
                 color=colour,
                 lw=3,
                 zorder=4,
                 gid=INTERVAL_GID,
             )
-            marker = "o" if row.on_curve else "D"
+            marker = "o" if row.on_curve else ("s" if row.penalty_weight == 0 else "D")
             ax.scatter(
-                [row.penalty_weight],
+                [row.x],
                 [row.ratio],
                 marker=marker,
                 s=40,
@@ -138,7 +160,7 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
     bottom.set_xlabel("lambda = s w_v / w_d: eq 7's penalty on 1 m^2 of lateral variance against 1 m forward")
     # The named readings above the first panel, made after the log scale so that they sit right.
     top = axes[0].secondary_xaxis("top")
-    top.xaxis.set_major_locator(FixedLocator(points["penalty_weight"].to_numpy(float)))
+    top.xaxis.set_major_locator(FixedLocator(points["x"].to_numpy(float)))
     top.xaxis.set_major_formatter(FixedFormatter([point_label(row) for _, row in points.iterrows()]))
     top.xaxis.set_minor_locator(NullLocator())
     top.tick_params(axis="x", labelsize=7, labelrotation=30)
@@ -148,7 +170,8 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
     fig.suptitle(
         "Figure S5: the price of straightness. Ratio original / modified along eq 7's penalty weight\n"
         "(bars: map-level 95 % intervals coloured by verdict; circles joined: w_d kept; "
-        "diamond: other weights)",
+        "diamond: other weights"
+        + ("; square: no penalty, lambda 0, left of the break)" if zero_dose else ")"),
         fontsize=9,
     )
     return fig

@@ -19,8 +19,9 @@ four words (:data:`VERDICTS`). Map-level inference lives in :mod:`ite.study.infe
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -66,11 +67,16 @@ def read_result(path: str | Path) -> AdaptationResult:
     return AdaptationResult.read(path)
 
 
-def summary_row(result: AdaptationResult) -> dict:
-    """The summary columns of one result; variant, map seed, damage and seed come from the result itself."""
+def summary_row(result: AdaptationResult, variant: str | None = None, map_seed: int | None = None) -> dict:
+    """The summary columns of one result.
+
+    Damage and seed come from the result itself, and so do the variant and
+    map seed unless given: a placebo's second arm is labelled by its arm and
+    replicate key (:func:`arm_of`), not by its map's fitness and seed.
+    """
     return {
-        "variant": result.variant,
-        "map_seed": result.map_seed,
+        "variant": result.variant if variant is None else variant,
+        "map_seed": result.map_seed if map_seed is None else map_seed,
         "damage": result.damage,
         "seed": result.seed,
         "iterations": result.iterations,
@@ -82,6 +88,35 @@ def summary_row(result: AdaptationResult) -> dict:
         # Whether the answer's gait stayed on its feet (false only when every trial fell).
         "valid": result.best_valid,
     }
+
+
+class ArmError(ValueError):
+    """A result that is not what the job directory holding it was for."""
+
+
+def arm_of(result: AdaptationResult, arm: Mapping[str, Any], placebo: bool = False) -> dict[str, Any]:
+    """The variant and map seed a result is summarised under: its job's arm and replicate key.
+
+    In a placebo the second arm (``modified``) adapts with original maps of
+    other seeds, so the arm and the key label its results. Anywhere else the
+    result must say the same as its job, which this checks.
+
+    Raises
+    ------
+    ArmError
+        Outside a placebo, a result whose map's fitness or seed is not its job's.
+    """
+    variant, map_seed = str(arm["variant"]), int(arm["map_seed"])
+    if placebo and variant == "modified":
+        if result.variant != "original":
+            raise ArmError(f"a placebo's second arm adapts with original maps, not {result.variant!r} ones")
+        return {"variant": variant, "map_seed": map_seed}
+    if result.variant != variant or result.map_seed not in (None, map_seed):
+        raise ArmError(
+            f"a result of the {result.variant} map of seed {result.map_seed} lies where the {variant} "
+            f"map of seed {map_seed} was adapted"
+        )
+    return {"variant": variant, "map_seed": map_seed}
 
 
 def summary_table(paths: Iterable[str | Path]) -> pd.DataFrame:

@@ -13,11 +13,21 @@ may have no overrides at all.
 Replicates
 ----------
 ``map_seeds`` = R builds R independent maps per variant, with map seeds
-``map_seed .. map_seed + R - 1``. Every experiment of replicate r adapts
+``map_seed .. map_seed + R - 1``; a scenario may set either, so that the
+points where the claims are decided have more maps than the others. Every experiment of replicate r adapts
 with replicate r's maps; experiments are paired across the variants by
 (map seed, damage, seed). The first replicate's experiments keep the
 historical paths (``{root}/adaptation/{variant}/{damage}/seed{S}.json``);
 replicate r's others lie under ``{root}/adaptation/map-seed{r}/``.
+
+Placebo
+-------
+A scenario with ``placebo: {map_seed: P}`` compares the original fitness
+with itself: its second arm (the ``modified`` one, in every path and table)
+adapts with the *original* maps of map seeds ``P .. P + R - 1`` instead of
+modified ones, replicate ``r`` pairing original seed ``map_seed + r`` with
+``P + r``. There is no true difference, so it shows what the rules say when
+there is none. Its seeds must not overlap the first arm's.
 
 Maps
 ----
@@ -40,7 +50,7 @@ from __future__ import annotations
 
 import copy
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
@@ -57,7 +67,9 @@ SCENARIO_KEYS: tuple[str, ...] = (
     "adaptation",
     "damages",
     "seeds",
+    "map_seed",
     "map_seeds",
+    "placebo",
 )
 #: Keys whose value is a section of settings, layered key by key.
 SECTIONS: tuple[str, ...] = ("simulation", "reality_gap", "fitness", "map_elites", "adaptation")
@@ -174,9 +186,13 @@ class Study:
     settings : Settings
         Its package settings.
     map_seeds : tuple of int
-        The map seeds of its replicates, the first first.
+        The map seeds of its replicates, the first first: each replicate's
+        key, which pairs its two arms (the first arm's map seed).
     maps : dict
-        ``(variant, map seed) -> map name``.
+        ``(variant, map seed) -> map name``; in a placebo, the ``modified``
+        arm's maps are original maps of other seeds.
+    placebo : bool
+        Whether the second arm is the original fitness again (:func:`placebo_seeds`).
     """
 
     name: str
@@ -185,6 +201,7 @@ class Study:
     settings: Settings
     map_seeds: tuple[int, ...]
     maps: dict[tuple[str, int], str] = field(default_factory=dict)
+    placebo: bool = False
 
     @property
     def label(self) -> str:
@@ -245,11 +262,43 @@ def _study_settings(config: Mapping[str, Any], label: str | None) -> Settings:
             parse_damage(damage)
     except (ConfigError, DamageError) as error:
         raise ConfigError(f"{prefix}{error}") from None
-    for key in ("seeds", "map_seeds"):
+    for key, minimum in (("seeds", 1), ("map_seeds", 1), ("map_seed", 0)):
         value = config[key]
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise ConfigError(f"{prefix}{key} must be an integer >= 1, got {value!r}")
+        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+            raise ConfigError(f"{prefix}{key} must be an integer >= {minimum}, got {value!r}")
     return settings
+
+
+def placebo_seeds(config: Mapping[str, Any], label: str | None = None) -> tuple[int, ...] | None:
+    """The map seeds of a placebo's second arm (original maps), or None for a study that is no placebo.
+
+    Raises
+    ------
+    ConfigError
+        A ``placebo`` that is not ``{map_seed: P}`` with P an integer >= 0,
+        or whose seeds overlap the first arm's.
+    """
+    placebo = config.get("placebo")
+    if placebo is None:
+        return None
+    prefix = f"{label}: " if label else ""
+    first = placebo.get("map_seed") if isinstance(placebo, Mapping) else None
+    if not isinstance(placebo, Mapping) or set(placebo) != {"map_seed"}:
+        raise ConfigError(
+            f"{prefix}placebo must be {{map_seed: P}}, the second arm's first map seed; got {placebo!r}"
+        )
+    if isinstance(first, bool) or not isinstance(first, int) or first < 0:
+        raise ConfigError(f"{prefix}placebo.map_seed must be an integer >= 0, got {first!r}")
+    count, start = config["map_seeds"], config["map_seed"]
+    seeds = tuple(range(first, first + count))
+    arm = range(start, start + count)
+    if set(seeds) & set(arm):
+        raise ConfigError(
+            f"{prefix}the placebo's original maps (map seeds {seeds[0]}-{seeds[-1]}) overlap the first "
+            f"arm's ({arm[0]}-{arm[-1]}): a map compared with itself; set placebo.map_seed >= "
+            f"{start + count} or <= {start - count}"
+        )
+    return seeds
 
 
 def plan(config: Mapping[str, Any]) -> Plan:
@@ -263,8 +312,7 @@ def plan(config: Mapping[str, Any]) -> Plan:
     scenarios = check_scenarios(config.get("scenarios"))
     base = layer(config, None)
     base_settings = _study_settings(base, None)
-    first = int(config["map_seed"])
-    plain = {v: MapIdentity.of(base_settings, v, first) for v in VARIANTS}
+    plain = {v: MapIdentity.of(base_settings, v, int(config["map_seed"])) for v in VARIANTS}
     if scenarios:
         layered = [(name, f"{RESULTS}/scenarios/{name}", layer(config, o)) for name, o in scenarios.items()]
     else:
@@ -272,16 +320,46 @@ def plan(config: Mapping[str, Any]) -> Plan:
     studies, maps = [], {}
     users: dict[str, list[str]] = {}
     for name, root, study_config in layered:
-        settings = base_settings if not name else _study_settings(study_config, f"scenario {name!r}")
+        label = f"scenario {name!r}" if name else None
+        settings = base_settings if not name else _study_settings(study_config, label)
+        first = study_config["map_seed"]
         seeds = tuple(range(first, first + study_config["map_seeds"]))
+        second = placebo_seeds(study_config, label)
         names = {}
         for variant in config["variants"]:
-            for seed in seeds:
-                identity = MapIdentity.of(settings, variant, seed)
+            for index, seed in enumerate(seeds):
+                if second is not None and variant == "modified":
+                    identity = MapIdentity.of(settings, "original", second[index])
+                else:
+                    identity = MapIdentity.of(settings, variant, seed)
                 key = identity.name(plain=identity == plain[variant])
                 maps.setdefault(key, MapSpec(key, identity))
                 users.setdefault(key, []).append(name or "base")
                 names[(variant, seed)] = key
-        studies.append(Study(name, root, study_config, settings, seeds, names))
+        studies.append(Study(name, root, study_config, settings, seeds, names, second is not None))
     maps = {key: replace(spec, studies=tuple(users[key])) for key, spec in maps.items()}
     return Plan(tuple(studies), maps, bool(scenarios), base_settings, base)
+
+
+def unavailable_maps(plan: Plan, shipped: set[str], exists: Callable[[MapSpec], bool]) -> str:
+    """The maps of ``plan`` that are neither shipped nor built (``exists``), by study, in words ('' if none).
+
+    For a run that may build no map (``shipped_maps.build: false``): says
+    which map seeds each study asks for beyond what it can find.
+    """
+    missing = {name for name, spec in plan.maps.items() if name not in shipped and not exists(spec)}
+    parts = []
+    for study in plan.studies:
+        lacking = sorted(
+            {
+                (plan.maps[name].variant, plan.maps[name].seed)
+                for name in study.maps.values()
+                if name in missing
+            }
+        )
+        if lacking:
+            seeds = ", ".join(f"{variant} seed {seed}" for variant, seed in lacking)
+            parts.append(
+                f"{study.label} (map seeds {study.map_seeds[0]}-{study.map_seeds[-1]}) lacks {seeds}"
+            )
+    return "; ".join(parts)

@@ -10,9 +10,11 @@ fitness's values within a cell, so a modified map's elites depend on
 
 A scenario is a *point* of the sweep when it differs from the base study in
 its ``fitness`` section alone (:func:`penalty_points`). The points that keep
-the base's ``w_d`` lie on one curve (``on_curve``); a point with other
-weights (``weights-0.8-0.2``) differs from the curve's point of the same
-``lambda`` through ``w_d``, so it is shown but not joined to the curve.
+the base's ``w_d`` and a penalty lie on one curve (``on_curve``); a point with
+other weights (``weights-0.8-0.2``) differs from the curve's point of the same
+``lambda`` through ``w_d``, so it is shown but not joined to the curve, and so
+is the zero dose (``w_v = 0``, ``lambda = 0``: eq 7's ``max y`` without the
+penalty, which is not the original fitness's ``y_T``).
 
 :func:`sweep_table` gathers each point's three claims;
 :func:`lambda_star` estimates the ``lambda`` at which the lateral-variance
@@ -86,8 +88,9 @@ class PenaltyPoint:
 def penalty_points(plan: Plan) -> list[PenaltyPoint]:
     """The scenarios of ``plan`` that differ from its base in their ``fitness`` settings alone, as points.
 
-    A point also keeps the base's damages, seeds and map seeds. The base
-    itself is no point: a study without scenarios has none.
+    A point also keeps the base's damages and seeds; its number of maps may
+    differ. The base itself is no point, nor a placebo: a study without
+    scenarios has none.
     """
     if not plan.scenarios:
         return []
@@ -96,8 +99,9 @@ def penalty_points(plan: Plan) -> list[PenaltyPoint]:
     for study in plan.studies:
         name, settings, config = study.name, study.settings, study.config
         same_rest = replace(settings, fitness=base.fitness) == base
-        same_design = all(config.get(k) == base_config.get(k) for k in ("damages", "seeds", "map_seeds"))
-        if not (same_rest and same_design):
+        # A point may have more maps than another (where the claims are decided); a placebo is none.
+        same_design = all(config.get(k) == base_config.get(k) for k in ("damages", "seeds"))
+        if not (same_rest and same_design) or study.placebo:
             continue
         fitness = settings.fitness
         points.append(
@@ -108,7 +112,8 @@ def penalty_points(plan: Plan) -> list[PenaltyPoint]:
                 w_distance=fitness.w_distance,
                 w_variance=fitness.w_variance,
                 penalty_weight=fitness.penalty_weight,
-                on_curve=fitness.w_distance == base.fitness.w_distance,
+                # The zero dose (no penalty) keeps w_d but has no log lambda: drawn apart, not joined.
+                on_curve=fitness.w_distance == base.fitness.w_distance and fitness.penalty_weight > 0,
             )
         )
     return points
