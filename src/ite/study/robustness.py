@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from ite.study import sweep
 from ite.study.analysis import (
     CLAIMS,
     EQUIVALENCE_BAND,
@@ -431,3 +432,45 @@ def verdict_markdown(claims: pd.DataFrame, scale: str, alpha: float = 0.05) -> s
                 lines.append(f"- {verdict}: {', '.join(names)}")
         lines.append("")
     return "\n".join(lines)
+
+
+#: The tables :func:`study_tables` gives, by the robustness rule's output names.
+STUDY_TABLES: tuple[str, ...] = ("claims", "replicates", "damages", "sweep", "lambda_star")
+
+
+def study_tables(
+    summaries: Mapping[str, pd.DataFrame],
+    statistics: Mapping[str, pd.DataFrame],
+    points: pd.DataFrame,
+    options: Mapping[str, object],
+) -> dict[str, pd.DataFrame]:
+    """The robustness job's tables from the scenarios' summaries and statistics (:data:`STUDY_TABLES`).
+
+    :func:`claims_table` by the primary interval and level of ``options``;
+    :func:`ite.study.sweep.sweep_table` on ``points``; and
+    :func:`ite.study.sweep.lambda_star` (as a one-row table) by the primary
+    interval's pairing: ``t-paired`` where the primary interval is paired,
+    else the unpaired, Welch one (``t-unpaired``'s pooled variance has no
+    counterpart across two points' modified maps and their shared
+    original ones).
+
+    Parameters
+    ----------
+    summaries, statistics : mapping
+        Scenario name -> its ``summary.csv`` and ``statistics.csv`` tables, in the study's order.
+    points : pandas.DataFrame
+        The sweep's points (:func:`ite.study.sweep.points_frame`).
+    options : mapping
+        The config's ``statistics`` section: ``map_interval`` and ``alpha``.
+    """
+    method, alpha = str(options["map_interval"]), float(options["alpha"])
+    claims, replicates, damages = claims_table(summaries, statistics, method, alpha)
+    pairing = "t-paired" if method == "t-paired" else "t-welch"
+    star = sweep.lambda_star(replicates, points, method=pairing)
+    return {
+        "claims": claims,
+        "replicates": replicates,
+        "damages": damages,
+        "sweep": sweep.sweep_table(claims, points),
+        "lambda_star": sweep.lambda_star_frame(star),
+    }
