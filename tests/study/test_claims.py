@@ -229,16 +229,34 @@ def test_the_claims_table_by_hand():
     assert set(table.verdict) <= set(analysis.VERDICTS)
 
 
+def holm_by_hand(p_values):
+    """Holm's step-down adjustment: the k-th smallest p (from 0) times m - k, kept increasing, at most 1."""
+    p_values = np.asarray(p_values, float)
+    adjusted, running = np.empty(len(p_values)), 0.0
+    for rank, index in enumerate(np.argsort(p_values, kind="stable")):
+        running = max(running, min(1.0, (len(p_values) - rank) * p_values[index]))
+        adjusted[index] = running
+    return adjusted
+
+
 def test_adding_a_scenario_moves_only_the_study_wide_holm():
-    names = {"a": summary_of(), "b": summary_of(forward={0: (0.5, 0.7), 1: (0.5, 0.52)})}
+    # Scenario b walks farther with the modification on both maps (p about 0.02), so that the
+    # study-wide Holm over six tests is not 1 throughout: there is something for it to move.
+    names = {"a": summary_of(), "b": summary_of(forward={0: (0.5, 0.7), 1: (0.5, 0.71)})}
     statistics = {n: analysis.statistics_table(s, resamples=200) for n, s in names.items()}
     one, _, _ = robustness.claims_table({"a": names["a"]}, {"a": statistics["a"]})
     two, _, _ = robustness.claims_table(names, statistics)
     first = two[two.scenario == "a"].reset_index(drop=True)
     assert first.p_holm_scenario.tolist() == pytest.approx(one.p_holm_scenario.tolist())
     assert first.verdict.tolist() == one.verdict.tolist()
-    finite = np.isfinite(one.p_replicates_holm) & (one.p_replicates_holm < 1)
-    assert not np.allclose(first.p_replicates_holm[finite], one.p_replicates_holm[finite])
+    # The study-wide Holm is Holm's adjustment over every scenario x claim test of the table.
+    assert one.p_replicates_holm.tolist() == pytest.approx(holm_by_hand(one.p_replicates).tolist())
+    assert two.p_replicates_holm.tolist() == pytest.approx(holm_by_hand(two.p_replicates).tolist())
+    assert (two.p_replicates_holm < 1).sum() >= 2 and (one.p_replicates_holm < 1).sum() >= 2
+    # Where scenario a's own adjustment is below 1, a second scenario's three tests raise it.
+    moved = (one.p_replicates_holm < 1).to_numpy()
+    assert moved.sum() >= 2, "the comparison below needs p values Holm leaves below 1"
+    assert (first.p_replicates_holm[moved] > one.p_replicates_holm[moved]).all()
 
 
 def test_the_robustness_verdict_states_the_primary_p_and_every_verdict():
