@@ -1,9 +1,15 @@
 """Figures S3 and S4 on constructed data: what each panel holds, not only that a file was written."""
 
+import runpy
+import sys
+from pathlib import Path
+from types import SimpleNamespace
+
 import numpy as np
 import pandas as pd
 
 from ite.figures import plots_robustness
+from ite.qd import maps
 from ite.study import analysis
 
 
@@ -44,6 +50,53 @@ def test_figure_s3_puts_the_shared_original_maps_in_every_unit():
     assert len(axes[0, 0].patches) == 3 and len(axes[0, 1].patches) == 2
     medians = {line.get_color(): line.get_xdata()[0] for line in axes[0, 1].lines}
     assert min(medians.values()) < max(medians.values()) / 5
+
+
+def test_figure_s3_names_the_weights_that_differ_from_the_studys_base():
+    # A study whose base weights are 0.8 / 0.2: its own modified maps are plain "modified", and
+    # a map of the main config's 0.6 / 0.4 is the one drawn apart, named by its weights.
+    frames = [
+        map_frame("original", seed=1),
+        map_frame("modified", "m", weights=(0.8, 0.2), seed=2),
+        map_frame("modified", "m", weights=(0.6, 0.4), seed=3),
+    ]
+    figure = plots_robustness.plot_map_measures(frames, base_weights=(0.8, 0.2))
+    texts = legend_texts(figure.axes[1])
+    plain = [t for t in texts if t.startswith("modified") and "weights" not in t]
+    named = [t for t in texts if "weights" in t]
+    assert len(texts) == 3 and len(plain) == 1 and len(named) == 1
+    assert "weights 0.6 / 0.4" in named[0] and "0.8 / 0.2" not in " ".join(texts)
+    colours = {line.get_color() for line in figure.axes[0].lines}
+    assert plots_robustness.OTHER_WEIGHTS_COLOUR in colours
+    # Without base weights, the settings' defaults (0.6 / 0.4) are the base.
+    default = legend_texts(plots_robustness.plot_map_measures(frames).axes[1])
+    (named_default,) = [t for t in default if "weights" in t]
+    assert "weights 0.8 / 0.2" in named_default
+
+
+def test_the_figure_job_gives_figure_s3_the_rules_base_weights(tmp_path, monkeypatch):
+    # workflow/scripts/figure.py, run as Snakemake runs it, passes params.base_weights on.
+    scripts = Path(__file__).resolve().parents[2] / "workflow" / "scripts"
+    seen = []
+
+    def drawn(frames, base_weights=None):
+        seen.append(base_weights)
+        return plot_map_measures(frames, base_weights)
+
+    plot_map_measures = plots_robustness.plot_map_measures
+    monkeypatch.setattr(plots_robustness, "plot_map_measures", drawn)
+    monkeypatch.setattr(maps, "load_map", lambda path: map_frame("modified", weights=(0.6, 0.4)))
+    monkeypatch.syspath_prepend(str(scripts))
+    monkeypatch.setattr(sys, "argv", ["figure.py"])
+    job = SimpleNamespace(
+        input=SimpleNamespace(maps=["a/map.csv"]),
+        output=[str(tmp_path / "figS3_map_measures.png"), str(tmp_path / "figS3_map_measures.pdf")],
+        params=SimpleNamespace(base_weights=[0.8, 0.2]),
+        log=[str(tmp_path / "figure.log")],
+    )
+    runpy.run_path(str(scripts / "figure.py"), init_globals={"snakemake": job}, run_name="__main__")
+    assert seen == [(0.8, 0.2)]
+    assert (tmp_path / "figS3_map_measures.png").stat().st_size > 0
 
 
 VERDICTS = {  # scenario -> the verdicts of its three claims, set by hand

@@ -75,6 +75,9 @@ rule figure_map_measures:
     conda:
         "../envs/ite.yaml"
     threads: 1
+    params:
+        # A modified map of other eq 7 weights than the base's is drawn apart.
+        base_weights=[PLAN.base.fitness.w_distance, PLAN.base.fitness.w_variance],
     script:
         "../scripts/figure.py"
 

@@ -65,7 +65,7 @@ def map_measures(inputs, params):
     from ite.figures.plots_robustness import plot_map_measures
     from ite.qd.maps import load_map
 
-    return plot_map_measures([load_map(path) for path in inputs.maps])
+    return plot_map_measures([load_map(path) for path in inputs.maps], tuple(params.base_weights))
 
 
 def robustness(inputs, params):

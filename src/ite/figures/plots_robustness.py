@@ -14,22 +14,23 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
 from ite.figures.plots import VARIANT_COLOURS, VARIANT_LABELS
-from ite.settings import unit_label, units_per_metre
+from ite.settings import FitnessSettings, unit_label, units_per_metre
 from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND
 
-#: Colour of a modified map built with other eq 7 weights than the default.
+#: Colour of a modified map built with other eq 7 weights than the study's base.
 OTHER_WEIGHTS_COLOUR = "#8064a2"
 #: How the paper's claim is drawn in Figure S4.
 PAPER = {"color": "#9bbb59", "alpha": 0.25}
 
 
-def _map_group(frame: pd.DataFrame) -> tuple[str, str, str]:
-    """(unit, series label, colour) of a map, from its metadata."""
+def _map_group(frame: pd.DataFrame, base_weights: tuple[float, float]) -> tuple[str, str, str]:
+    """(unit, series label, colour) of a map, from its metadata; other weights than ``base_weights`` named."""
     attrs = frame.attrs
     variant, unit = attrs["fitness"], attrs["length_unit"]
     weights = attrs.get("fitness_weights", {})
     label, colour = VARIANT_LABELS.get(variant, variant), VARIANT_COLOURS.get(variant)
-    if variant == "modified" and (weights.get("w_distance"), weights.get("w_variance")) != (0.6, 0.4):
+    own = (weights.get("w_distance"), weights.get("w_variance"))
+    if variant == "modified" and own != tuple(float(w) for w in base_weights):
         label += f", weights {weights['w_distance']:g} / {weights['w_variance']:g}"
         colour = OTHER_WEIGHTS_COLOUR
     return unit, label, colour
@@ -48,7 +49,9 @@ def _per_decade(values: np.ndarray, edges: np.ndarray) -> np.ndarray:
     return counts / (max(len(values), 1) * np.diff(np.log10(edges)))
 
 
-def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
+def plot_map_measures(
+    frames: Sequence[pd.DataFrame], base_weights: tuple[float, float] | None = None
+) -> Figure:
     """Figure S3: the elites' lateral variance and maximum forward distance, original against modified.
 
     One column per length unit of the modified fitness, pooled over the map
@@ -65,13 +68,21 @@ def plot_map_measures(frames: Sequence[pd.DataFrame]) -> Figure:
     ----------
     frames : sequence of pandas.DataFrame
         Maps as :func:`ite.qd.maps.load_map` returns them.
+    base_weights : (float, float), optional
+        The study's base eq 7 weights ``(w_distance, w_variance)``: a
+        modified map built with others is drawn apart, its weights in its
+        label. By default the settings' defaults
+        (:class:`ite.settings.FitnessSettings`).
     """
     if not frames:
         raise ValueError("plot_map_measures needs at least one map")
+    if base_weights is None:
+        defaults = FitnessSettings()
+        base_weights = (defaults.w_distance, defaults.w_variance)
     groups: dict[str, dict[tuple[str, str], list[pd.DataFrame]]] = {}
     shared = []
     for frame in frames:
-        unit, label, colour = _map_group(frame)
+        unit, label, colour = _map_group(frame, base_weights)
         if frame.attrs["fitness"] == "original":
             # Stored in metres, an original map serves every unit: it goes in every column.
             shared.append(((label, colour), frame))
