@@ -52,7 +52,7 @@ rule robustness:
         scenarios=[s.name for s in PLAN.studies],
         map_names=list(PLAN.maps),
         map_studies=[list(spec.studies) for spec in PLAN.maps.values()],
-        map_seeds=sorted({seed for s in PLAN.studies for seed in s.map_seeds}),
+        map_seeds=sorted({spec.seed for spec in PLAN.maps.values()}),
         statistics=config["statistics"],
         points=SWEEP_POINTS,
     script:
@@ -75,6 +75,9 @@ rule figure_map_measures:
     conda:
         "../envs/ite.yaml"
     threads: 1
+    params:
+        # A modified map of other eq 7 weights than the base's is drawn apart.
+        base_weights=[PLAN.base.fitness.w_distance, PLAN.base.fitness.w_variance],
     script:
         "../scripts/figure.py"
 
