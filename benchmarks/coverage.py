@@ -38,23 +38,76 @@ log means are drawn normal around the snapshot's measured ones, with their
 measured spreads, the original maps shared by every point; the truth is
 the crossing of the measured curve.
 
+``--placebo`` simulates the placebo scenario (:func:`placebo_cell`): R more
+original maps compared with R original maps, through the same statistics
+and rules, as if the second set were the modified arm; there is no true
+difference. Both arms are drawn from one distribution, that of
+``benchmarks/power.py`` for the original arm (per map, the three log per-map
+means multivariate normal with the mean and covariance of the original
+arm's map seeds in ``--scenario``'s rows of ``replicates.csv``; the maps
+are the same five in every scenario, their experiments not, so neither
+are their means), the two arms drawn independently; each study is judged
+by ``power.py``'s :func:`judge` (``t-welch`` at 95 % and 90 %, Holm over
+the three claims, :func:`ite.study.analysis.claim_verdict`). Per claim it
+prints how often the effect against 1 is shown (Holm-adjusted p below
+alpha: at most about alpha, and the family-wise rate of at least one shown
+effect at most alpha), the share of each verdict, and how the verdict
+reads against "no effect" (:data:`PLACEBO_READINGS`), as the right reading
+at a true ratio of 1, a false effect or a miss:
+
+- claim 1 (about four times): *not reproduced* is right (four-fold ruled
+  out: the 95 % interval wholly outside 3-5); *reproduced* or *opposite*
+  is a false effect; *inconclusive* a miss;
+- claim 2 (as many iterations, equivalence): *reproduced* is right (the
+  90 % interval inside 0.8-1.25); *not reproduced* (an effect shown) or
+  *opposite* is a false effect; *inconclusive* a miss;
+- claim 3 (farther with the modification): *not reproduced* is right (the
+  90 % interval's low end at least 0.8); *reproduced* or *opposite* (an
+  effect shown, either way) is a false effect; *inconclusive* a miss.
+
+Rates come with their Monte Carlo standard error sqrt(p (1 - p) / studies)
+(0 where none of the studies had it: then below 3 / studies, 95 %).
+
     python benchmarks/coverage.py --design --maps 5 --studies 4000
     python benchmarks/coverage.py --lambda-star --studies 2000
+    python benchmarks/coverage.py --placebo --maps 5 10 --studies 4000 --csv placebo.csv
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import importlib.util
+import math
+import sys
+import time
+from collections.abc import Sequence
 from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 import pandas as pd
 
-from ite.study.analysis import CLAIMS
+from ite.study.analysis import CLAIMS, INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED
 from ite.study.inference import MAP_INTERVALS, map_interval
 from ite.study.sweep import lambda_star
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def _sibling(name: str) -> ModuleType:
+    """The module ``benchmarks/{name}.py`` (benchmarks/ is no package), loaded once by its file."""
+    key = f"benchmarks_{name}"
+    if key not in sys.modules:
+        spec = importlib.util.spec_from_file_location(key, Path(__file__).with_name(f"{name}.py"))
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[key] = module  # a dataclass looks its module up there
+        spec.loader.exec_module(module)
+    return sys.modules[key]
+
+
+#: The power simulation, whose model and judging the placebo reuses.
+power = _sibling("power")
 #: Per-map ratios original / modified measured at the paper's scale (map seeds 0 and 1).
 MEASURED_PER_MAP_RATIOS: dict[str, tuple[float, ...]] = {
     "lateral_variance": (2.40, 1.56),
@@ -257,15 +310,180 @@ def main_lambda_star(args: argparse.Namespace) -> None:
         )
 
 
-def main() -> None:
+#: Per claim's metric, the right reading of a placebo study (no true difference) under the claim's rule.
+#: Every other decisive verdict is a false effect; ``inconclusive`` is a miss.
+PLACEBO_READINGS: dict[str, str] = {
+    "lateral_variance": NOT_REPRODUCED,
+    "iterations": REPRODUCED,
+    "max_forward": NOT_REPRODUCED,
+}
+PLACEBO_MAPS: tuple[int, ...] = (5, 10)
+SHOWN, FALSE_EFFECT, MISS = "effect shown", "false effect", "miss"
+ANY_SHOWN, ANY_FALSE = "any effect shown", "any false effect"
+#: The family's rows of the placebo table: over the three claims of a study.
+FAMILY = "all three"
+PLACEBO_COLUMNS: tuple[str, ...] = (
+    "scenario",
+    "maps",
+    "claim",
+    "metric",
+    "quantity",
+    "value",
+    "mc_se",
+    "right_reading",
+    "studies",
+    "seed",
+    "alpha",
+)
+
+
+def false_effects(metric: str) -> tuple[str, ...]:
+    """The verdicts of the claim on ``metric`` that are false effects in a placebo study."""
+    return tuple(v for v in power.ORDER if v not in (PLACEBO_READINGS[metric], INCONCLUSIVE))
+
+
+def placebo_model(replicates: pd.DataFrame, scenario: str):
+    """``power.py``'s model of ``scenario`` with the original arm's mean and covariance for both arms."""
+    model = power.scenario_model(replicates, scenario)
+    same = model.mean["original"]
+    spread = model.cov["original"]
+    return dataclasses.replace(
+        model, mean={arm: same.copy() for arm in power.ARMS}, cov={arm: spread.copy() for arm in power.ARMS}
+    )
+
+
+def placebo_cell(
+    model, maps: int, studies: int, seed: int, alpha: float = 0.05
+) -> dict[str, dict[str, tuple[float, float]]]:
+    """Claim (and :data:`FAMILY`) -> quantity -> (rate, Monte Carlo standard error) over ``studies``.
+
+    ``model`` is a :func:`placebo_model` (any ``power.Model`` is drawn as it
+    is). Per claim: the share whose effect is shown (:data:`SHOWN`), of each
+    verdict, of false effects and of misses; for the family, the share of
+    studies with at least one effect shown or one false effect.
+    """
+    rng = power.cell_rng(seed, f"placebo {model.scenario}", maps)
+    original, modified = power.draw(model, maps, studies, rng)
+    judged, shown = power.judge(original, modified, alpha, power.PRIMARY)
+    false = np.stack([np.isin(judged[:, k], false_effects(m)) for k, m in enumerate(power.METRICS)], axis=1)
+
+    def rate(hits: np.ndarray) -> tuple[float, float]:
+        p = float(np.mean(hits))
+        return p, math.sqrt(p * (1 - p) / len(hits))
+
+    out: dict[str, dict[str, tuple[float, float]]] = {}
+    for k, claim in enumerate(CLAIMS):
+        quantities = {SHOWN: rate(shown[:, k])}
+        quantities.update({verdict: rate(judged[:, k] == verdict) for verdict in power.ORDER})
+        quantities[FALSE_EFFECT] = rate(false[:, k])
+        quantities[MISS] = rate(judged[:, k] == INCONCLUSIVE)
+        out[claim["claim"]] = quantities
+    out[FAMILY] = {ANY_SHOWN: rate(shown.any(axis=1)), ANY_FALSE: rate(false.any(axis=1))}
+    return out
+
+
+def placebo_readings_lines() -> list[str]:
+    """What "no effect" reads as under each claim's rule, one line per claim."""
+    lines = []
+    for claim in CLAIMS:
+        metric = claim["metric"]
+        lines.append(
+            f"  {claim['claim']:<18}right: {PLACEBO_READINGS[metric]}; "
+            f"false effect: {' or '.join(false_effects(metric))}; miss: {INCONCLUSIVE}"
+        )
+    return lines
+
+
+def placebo_lines(scenario: str, cells: dict[int, dict]) -> list[str]:
+    """The printed table of one scenario: rows of quantities per claim, a column per R."""
+    maps = list(cells)
+    lines = [
+        f"{'claim':<18}{'quantity':<18}" + "".join(f"{f'R={r}':>16}" for r in maps),
+    ]
+    for name in [claim["claim"] for claim in CLAIMS] + [FAMILY]:
+        for i, quantity in enumerate(cells[maps[0]][name]):
+            values = "".join(
+                f"{cells[r][name][quantity][0]:>9.4f} ±{cells[r][name][quantity][1]:.4f}" for r in maps
+            )
+            lines.append(f"{name if i == 0 else '':<18}{quantity:<18}{values}")
+    return [f"scenario {scenario}", *lines]
+
+
+def placebo_rows(scenario: str, cells: dict[int, dict], studies: int, seed: int, alpha: float) -> list[dict]:
+    """The tidy rows of one scenario: one per R, claim (or the family) and quantity."""
+    metrics = {claim["claim"]: claim["metric"] for claim in CLAIMS}
+    rows = []
+    for r, cell in cells.items():
+        for name, quantities in cell.items():
+            metric = metrics.get(name, "")
+            for quantity, (value, se) in quantities.items():
+                rows.append(
+                    {
+                        "scenario": scenario,
+                        "maps": r,
+                        "claim": name,
+                        "metric": metric,
+                        "quantity": quantity,
+                        "value": value,
+                        "mc_se": se,
+                        "right_reading": PLACEBO_READINGS.get(metric, ""),
+                        "studies": studies,
+                        "seed": seed,
+                        "alpha": alpha,
+                    }
+                )
+    return rows
+
+
+def main_placebo(args: argparse.Namespace) -> list[dict]:
+    """Run ``--placebo``; returns the tidy rows (written with ``--csv``)."""
+    try:
+        replicates = power.read_replicates(args.snapshot / "replicates.csv")
+        model = placebo_model(replicates, args.scenario)
+    except power.PowerError as error:
+        sys.exit(f"coverage.py: {error}")
+    maps = args.maps or list(PLACEBO_MAPS)
+    print(
+        f"placebo: {args.studies} simulated studies per R, seed {args.seed}; both arms the original arm of "
+        f"{args.scenario} ({model.observed_maps} map seeds: mean and covariance of the log per-map means), "
+        "drawn independently"
+    )
+    print(f"judged as the study: {power.PRIMARY}, Holm over the 3 claims, alpha {args.alpha:g}")
+    print("no effect reads, per claim:")
+    print("\n".join(placebo_readings_lines()))
+    print(
+        f"{SHOWN}: Holm-adjusted p below alpha, either direction (on claim 1 an effect shown above 1 "
+        f"still reads {NOT_REPRODUCED}); rate ± Monte Carlo standard error"
+    )
+    start = time.perf_counter()
+    cells = {r: placebo_cell(model, r, args.studies, args.seed, args.alpha) for r in maps}
+    elapsed = time.perf_counter() - start
+    print("\n".join(placebo_lines(args.scenario, cells)))
+    print(f"run time {elapsed:.1f} s")
+    rows = placebo_rows(args.scenario, cells, args.studies, args.seed, args.alpha)
+    if args.csv is not None:
+        pd.DataFrame(rows, columns=list(PLACEBO_COLUMNS)).to_csv(args.csv, index=False)
+        print(f"wrote {args.csv}")
+    return rows
+
+
+def main(argv: Sequence[str] | None = None) -> list[dict] | None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--maps", type=int, nargs="+", default=[2, 3, 5, 10], help="values of R")
+    parser.add_argument(
+        "--maps", type=int, nargs="+", default=None, help="values of R (2 3 5 10; with --placebo 5 10)"
+    )
     parser.add_argument("--studies", type=int, default=4000, help="simulated studies per R and metric")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--correlation", type=float, default=0.0, help="of the two variants' map effects")
     parser.add_argument("--design", action="store_true", help="resample the real experiments (see above)")
     parser.add_argument("--pairs", action="store_true", help="with --design: one map seed for both variants")
     parser.add_argument("--lambda-star", action="store_true", help="coverage of the lambda* interval")
+    parser.add_argument("--placebo", action="store_true", help="original maps against original maps")
+    parser.add_argument(
+        "--scenario", default="paper", help="with --placebo: the scenario of the original arm"
+    )
+    parser.add_argument("--alpha", type=float, default=0.05, help="with --placebo: Holm-adjusted p below it")
+    parser.add_argument("--csv", type=Path, default=None, help="with --placebo: write the tidy table here")
     parser.add_argument(
         "--scenarios",
         type=Path,
@@ -276,7 +494,7 @@ def main() -> None:
         "--snapshot",
         type=Path,
         default=ROOT / "docs" / "results",
-        help="with --lambda-star: the folder of replicates.csv and sweep.csv",
+        help="with --lambda-star or --placebo: the folder of replicates.csv (and sweep.csv)",
     )
     parser.add_argument(
         "--statistics",
@@ -284,15 +502,20 @@ def main() -> None:
         default=ROOT / "docs" / "results" / "statistics.csv",
         help="statistics.csv giving each damage's within-map mean and sd",
     )
-    args = parser.parse_args()
-    if any(r < 2 for r in args.maps) or args.studies < 1 or not -1 < args.correlation < 1:
+    args = parser.parse_args(argv)
+    if any(r < 2 for r in args.maps or ()) or args.studies < 1 or not -1 < args.correlation < 1:
         parser.error("R must be >= 2, --studies >= 1 and --correlation in (-1, 1)")
+    if not 0 < args.alpha < 1:
+        parser.error(f"--alpha must lie in (0, 1), not {args.alpha}")
+    if args.placebo:
+        return main_placebo(args)
+    args.maps = args.maps or [2, 3, 5, 10]
     if args.design:
         main_design(args)
-        return
+        return None
     if args.lambda_star:
         main_lambda_star(args)
-        return
+        return None
     statistics = pd.read_csv(args.statistics)
     rng = np.random.default_rng(args.seed)
     print(f"within-map spreads from {args.statistics}; between-map spreads from the per-map ratios")
@@ -307,6 +530,7 @@ def main() -> None:
                 coverage(within, between, r, args.studies, rng, method, args.correlation) for r in args.maps
             ]
             print(f"{metric:<18}{between:>11.3f}{method:>12}" + "".join(f"{c:>8.3f}" for c in cells))
+    return None
 
 
 if __name__ == "__main__":

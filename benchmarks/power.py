@@ -171,6 +171,19 @@ def verdicts(
     last axis in the order of :data:`METRICS`. Returns an array of verdicts
     (studies, 3).
     """
+    return judge(original, modified, alpha, method)[0]
+
+
+def judge(
+    original: np.ndarray, modified: np.ndarray, alpha: float = 0.05, method: str = PRIMARY
+) -> tuple[np.ndarray, np.ndarray]:
+    """Each simulated study's verdicts (as :func:`verdicts`) and whether each claim's effect is shown.
+
+    An effect against 1 is shown where the claim's Holm-adjusted p (over the
+    study's three claims) is below ``alpha``: the ``shown`` that
+    :func:`ite.study.analysis.claim_verdict` reads. Returns two arrays
+    (studies, 3): the verdicts and the booleans.
+    """
     main = [map_interval(original[..., k], modified[..., k], method, 0.95) for k in range(len(METRICS))]
     tost = [map_interval(original[..., k], modified[..., k], method, 0.90) for k in range(len(METRICS))]
     p = np.stack([np.atleast_1d(level.p) for level in main], axis=-1)
@@ -178,14 +191,17 @@ def verdicts(
         [np.atleast_1d(getattr(level, name)) for level in main] for name in ("ratio", "low", "high")
     ] + [[np.atleast_1d(getattr(level, name)) for level in tost] for name in ("low", "high")]
     out = np.empty(p.shape, dtype=object)
+    shown = np.zeros(p.shape, dtype=bool)
     for study in range(p.shape[0]):
         adjusted = holm(p[study])
         for k, metric in enumerate(METRICS):
             ratio, low, high, eq_low, eq_high = (float(column[k][study]) for column in columns)
-            shown = bool(np.isfinite(adjusted[k]) and adjusted[k] < alpha)
+            shown[study, k] = bool(np.isfinite(adjusted[k]) and adjusted[k] < alpha)
             # Looked up on the module at each call: the rule is the project's, whatever it is now.
-            out[study, k] = analysis.claim_verdict(metric, ratio, low, high, eq_low, eq_high, shown)
-    return out
+            out[study, k] = analysis.claim_verdict(
+                metric, ratio, low, high, eq_low, eq_high, bool(shown[study, k])
+            )
+    return out, shown
 
 
 def cell_rng(seed: int, scenario: str, maps: int) -> np.random.Generator:
