@@ -138,9 +138,10 @@ def test_the_same_seed_gives_the_same_numbers_and_another_seed_others(power, tmp
 def test_each_simulated_study_gets_the_verdicts_assess_gives_it(power):
     # The script's verdicts are those of ite.study.claims.assess on a study of the same per-map means.
     # Three truths, so that the studies' verdicts differ: lateral ratios 4, 1.5 and 0.5; iterations
-    # equal, fewer and more with the modification; max forward equal, farther and shorter.
+    # equal, fewer and more with the modification; max forward equal, farther and shorter. The
+    # lateral spread is small enough for a 90 % interval inside 3-5 at five maps, large enough to miss.
     rng = np.random.default_rng(9)
-    spreads = dict(MODERATE, lateral_variance=0.3)
+    spreads = dict(MODERATE, lateral_variance=0.12)
     draws = []
     for lateral, iterations, forward in ((4.0, 1.0, 1.0), (1.5, 1.3, 0.9), (0.5, 0.7, 1.1)):
         table = replicates_of("s", lateral, spreads, iterations_ratio=iterations, forward_ratio=forward)
