@@ -210,3 +210,18 @@ def test_figure_s4_labels_ratios_just_above_one_on_narrow_panels():
         ]
         assert any(1 < value < 2 for value in labelled), labelled
         assert 1.0 in labelled and any(value < 1 for value in labelled), labelled
+
+
+def test_figure_s4_draws_the_90_interval_where_the_rule_reads_it():
+    claims = claims_frame()
+    claims["eq_low"], claims["eq_high"] = claims["ratio"] / 1.2, claims["ratio"] * 1.2
+    figure = plots_robustness.plot_robustness(claims, replicates_frame(claims), POINTS)
+    for ax, claim in zip(figure.axes, analysis.CLAIMS, strict=True):
+        drawn = [c for c in ax.collections if c.get_gid() == plots_robustness.S4_TOST_GID]
+        if claim["metric"] == "max_forward":
+            assert not drawn  # claim 3's rule reads the effect and the 95 % interval
+            continue
+        (bars,) = drawn
+        ends = sorted(tuple(np.round(segment[:, 0], 6)) for segment in bars.get_segments())
+        part = claims[claims.claim == claim["claim"]]
+        assert ends == sorted(zip(np.round(part.eq_low, 6), np.round(part.eq_high, 6), strict=True))

@@ -111,3 +111,23 @@ def test_the_zero_dose_sits_left_of_the_curve_past_a_break_labelled_no_penalty()
     assert "square: no penalty" in figure._suptitle.get_text()
     # Without a zero dose there is no break.
     assert not by_gid(plots_sweep.plot_sweep(*tables()).axes[0], plots_sweep.BREAK_GID)
+
+
+def test_the_intervals_claims_1_and_2_read_are_drawn_thick_inside_the_95_ones():
+    sweep, replicates, star = tables()
+    sweep["eq_low"], sweep["eq_high"] = sweep["ratio"] / 1.1, sweep["ratio"] * 1.1
+    figure = plots_sweep.plot_sweep(sweep, replicates, star)
+    for ax, (metric, _) in zip(figure.axes[:3], plots_sweep.PANELS, strict=True):
+        thick = by_gid(ax, plots_sweep.TOST_GID)
+        if metric not in plots_sweep.TOST_METRICS:
+            assert not thick
+            continue
+        rows = sweep[sweep.metric == metric]
+        assert sorted(tuple(np.round(line.get_ydata(), 6)) for line in thick) == sorted(
+            zip(np.round(rows.eq_low, 6), np.round(rows.eq_high, 6), strict=True)
+        )
+        assert all(
+            line.get_linewidth() > thin.get_linewidth()
+            for line in thick
+            for thin in by_gid(ax, plots_sweep.INTERVAL_GID)
+        )

@@ -164,7 +164,9 @@ def _minor_label(value: float, dense: bool) -> str:
 #: Which side of 1 favours the modification, per claim's metric (the ratio is original / modified).
 FAVOURS = {"lateral_variance": "above 1", "iterations": "above 1", "max_forward": "below 1"}
 #: gid of the artists a test looks for.
-S4_BAND_GID, S4_DOTS_GID, S4_GROUP_GID = "claim-band", "per-map", "group"
+S4_BAND_GID, S4_DOTS_GID, S4_GROUP_GID, S4_TOST_GID = "claim-band", "per-map", "group", "tost-interval"
+#: The claims whose rule reads the 90 % interval (two one-sided tests against a band).
+S4_TOST_METRICS: tuple[str, ...] = ("lateral_variance", "iterations")
 
 
 def _scenario_groups(claims: pd.DataFrame, points: pd.DataFrame | None) -> list[tuple[str, list[str]]]:
@@ -245,6 +247,11 @@ def plot_robustness(
             ax.axvspan(left, 1.0, **PAPER, gid=S4_BAND_GID, label="the modification walks farther")
         ax.axvline(1.0, color="k", lw=0.8)
         ax.hlines(rows, low, high, color="k", lw=1.5)
+        if metric in S4_TOST_METRICS and "eq_low" in part.columns:
+            # The interval the rule reads (two one-sided tests at 5 %): thick, inside the 95 % one.
+            eq_low, eq_high = part["eq_low"].to_numpy(float), part["eq_high"].to_numpy(float)
+            ax.hlines(rows, eq_low, eq_high, color="k", lw=4.5, gid=S4_TOST_GID,
+                      label="map-level 90 % interval, which the rule reads")  # fmt: skip
         within_low, within_high = (
             part["ci_low_within"].to_numpy(float),
             part["ci_high_within"].to_numpy(float),
@@ -294,7 +301,8 @@ def plot_robustness(
                          textcoords="offset points", ha="right", va="bottom", fontsize=8, fontweight="bold",
                          gid=S4_GROUP_GID)  # fmt: skip
     fig.suptitle(
-        "Figure S4. The paper's claims per scenario: map-level 95 % intervals coloured by verdict,\n"
-        "each map seed's ratio, and (grey) the pooled ratio with its interval conditional on the maps"
+        "Figure S4. The paper's claims per scenario: map-level 95 % intervals (thick: the 90 % ones that\n"
+        "the rules of claims 1 and 2 read), markers coloured by verdict, each map seed's ratio, and (grey)\n"
+        "the pooled ratio with its interval conditional on the maps"
     )
     return fig

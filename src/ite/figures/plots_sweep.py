@@ -33,14 +33,17 @@ VERDICT_COLOURS: dict[str, str] = {
 #: The shading of a panel's region of the paper's claim.
 CLAIM_REGION = {"color": "#9bbb59", "alpha": 0.25}
 #: gid of the artists a test looks for.
-BAND_GID, DOTS_GID, INTERVAL_GID, CURVE_GID, STAR_GID, BREAK_GID = (
+BAND_GID, DOTS_GID, INTERVAL_GID, CURVE_GID, STAR_GID, BREAK_GID, TOST_GID = (
     "claim-band",
     "per-map",
     "interval",
     "curve",
     "lambda-star",
     "zero-dose-break",
+    "tost-interval",
 )
+#: The claims whose rule reads the 90 % interval (two one-sided tests against a band).
+TOST_METRICS: tuple[str, ...] = ("lateral_variance", "iterations")
 #: How far left of the first positive lambda the zero dose sits, in decades.
 ZERO_DOSE_OFFSET = 0.5
 
@@ -119,14 +122,18 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
             x_dots = row.x * 10**offsets
             ax.scatter(x_dots, dots["ratio"], s=12, color="#607d8b", alpha=0.8, zorder=3, gid=DOTS_GID)
             colour = VERDICT_COLOURS.get(row.verdict, "black")
+            tost = metric in TOST_METRICS and "eq_low" in rows.columns
             ax.plot(
                 [row.x] * 2,
                 [row.ci_low, row.ci_high],
                 color=colour,
-                lw=3,
+                lw=1.2 if tost else 3,
                 zorder=4,
                 gid=INTERVAL_GID,
             )
+            if tost:
+                # The interval the rule reads: thick, inside the thin 95 % one.
+                ax.plot([row.x] * 2, [row.eq_low, row.eq_high], color=colour, lw=4, zorder=4, gid=TOST_GID)
             marker = "o" if row.on_curve else ("s" if row.penalty_weight == 0 else "D")
             ax.scatter(
                 [row.x],
@@ -169,7 +176,8 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
     fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=7, frameon=False)
     fig.suptitle(
         "Figure S5: the price of straightness. Ratio original / modified along eq 7's penalty weight\n"
-        "(bars: map-level 95 % intervals coloured by verdict; circles joined: w_d kept; "
+        "(bars coloured by verdict: map-level 95 % intervals, thin where the rule reads the thick 90 % one; "
+        "circles joined: w_d kept; "
         "diamond: other weights"
         + ("; square: no penalty, lambda 0, left of the break)" if zero_dose else ")"),
         fontsize=9,

@@ -53,6 +53,9 @@ SWEEP_COLUMNS: tuple[str, ...] = (
     "ci_high",
     "verdict",
     "n_maps",
+    # The 90 % interval the rules of claims 1 and 2 read (two one-sided tests).
+    "eq_low",
+    "eq_high",
 )
 LAMBDA_STAR_COLUMNS: tuple[str, ...] = (
     "target",
@@ -126,8 +129,8 @@ def points_frame(points: Sequence[PenaltyPoint]) -> pd.DataFrame:
 
 
 def sweep_table(claims: pd.DataFrame, points: pd.DataFrame) -> pd.DataFrame:
-    """Each point's three claims (:data:`SWEEP_COLUMNS`): ratio, 95 % interval and verdict, by ``lambda``."""
-    columns = ["scenario", "metric", "ratio", "ci_low", "ci_high", "verdict", "n_maps"]
+    """Each point's claims (:data:`SWEEP_COLUMNS`): ratio, 95 % and 90 % intervals, verdict; by lambda."""
+    columns = ["scenario", "metric", "ratio", "ci_low", "ci_high", "verdict", "n_maps", "eq_low", "eq_high"]
     table = points.merge(claims[columns], on="scenario", how="inner")
     return table[list(SWEEP_COLUMNS)].reset_index(drop=True)
 
