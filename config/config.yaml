@@ -55,6 +55,7 @@ statistics:
 # robustness configs restore the maps the project ships in maps/.
 shipped_maps:
   restore: false
+  build: true
   folder: maps
 
 figures:

@@ -1,7 +1,9 @@
 # The robustness study's scenarios at a small scale, complete on its own (it
 # does not need config/robustness.yaml). Layered on the main config:
 #   snakemake --cores all --configfile config/robustness-quick.yaml
-# 3 maps of 25,000 evaluations per variant and point of eq 7 (24 distinct maps),
+# 3 maps of 25,000 evaluations per variant and point of eq 7, at every point
+# (robustness.yaml's ten maps at two points are the paper scale's; 33 distinct
+# maps: 6 original, the placebo's three among them, and 27 modified),
 # 6 legs x 4 seeds per map; measured time in docs/replication-notes.md. Not
 # the paper's scale: its verdict is a preview.
 map_seeds: 3
@@ -24,6 +26,12 @@ scenarios:
     fitness: {length_unit: 3.16}
   unit-31.6:
     fitness: {length_unit: 31.6}
+  unit-24:
+    fitness: {length_unit: 24}
+  no-penalty:
+    fitness: {w_variance: 0}
+  placebo:
+    placebo: {map_seed: 5}
   unit-cm-raw-gp:
     fitness: {length_unit: cm}
     adaptation: {gp_units: fitness}

@@ -7,6 +7,10 @@
 # Raised as more maps are shipped; config/robustness-units.yaml names the
 # goal, 5 per reading.
 map_seeds: 5
+# Build nothing: a scenario asking for a map that maps/ does not ship stops the
+# run before any job, naming it.
+shipped_maps:
+  build: false
 scenarios:
   # Eq 7 in millimetres, as in config/robustness.yaml: five modified maps of
   # its own, the original maps shared.

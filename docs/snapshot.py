@@ -330,6 +330,30 @@ def _base_scope(snapshot: Path) -> str:
     return map_scope(pd.read_csv(snapshot / "summary.csv")["map_seed"], "m")
 
 
+def shared_words(snapshot: Path) -> str:
+    """Which of Table 2's scenarios adapt a sweep point's maps again, in a sentence each ('' if none)."""
+    maps = pd.read_csv(snapshot / "maps.csv")
+    sweep = pd.read_csv(snapshot / "sweep.csv")
+    points = list(dict.fromkeys(sweep["scenario"]))
+    modified = maps[maps["variant"] == "modified"]
+    owners: dict[str, set[str]] = {}
+    for row in modified.itertuples():
+        for scenario in str(row.scenarios).split(";"):
+            owners.setdefault(scenario, set()).add(row.map)
+    claims = pd.read_csv(snapshot / "claims.csv")
+    others = [name for name in dict.fromkeys(claims["scenario"]) if name not in points]
+    words = []
+    for point in points:
+        again = [name for name in others if owners.get(name) and owners.get(name) == owners.get(point)]
+        if again:
+            label = _point_label(sweep[sweep["scenario"] == point].iloc[0])
+            words.append(
+                f"{', '.join(again)} adapt{'s' if len(again) == 1 else ''} the maps of {point} ({label}) "
+                "again, under other settings: re-adaptations of the same maps, not replications."
+            )
+    return " ".join(words) + (" " if words else "")
+
+
 def report_results_block(snapshot: Path = SNAPSHOT) -> str:
     """The report's Results: the sweep, the other choices and the maps, each table and figure captioned."""
     links = "results"
@@ -351,14 +375,16 @@ def report_results_block(snapshot: Path = SNAPSHOT) -> str:
         "Figure S5, the price of straightness. The three claims along `lambda` (log axis): "
         "lateral-variance ratio (the band 3-5 shaded), trials ratio (the margin 0.8-1.25 shaded), distance "
         "ratio (the side where the modification walks farther shaded). Dots: each map seed's ratio; bars: "
-        "the map-level 95 % interval, coloured by verdict; circles joined by straight lines: the points with "
-        "`w_d = 0.6` (no curve fitted); diamond: eq 7 with weights 0.8 / 0.2; dashed line and band: the "
-        "`lambda` of four-fold with its 95 % interval.",
+        "the map-level 95 % interval, coloured by verdict, and on the first two panels, thick inside it, "
+        "the 90 % interval that the rules of claims 1 and 2 read; circles joined by straight lines: the "
+        "points with `w_d = 0.6` (no curve fitted); diamond: eq 7 with weights 0.8 / 0.2; square, left of "
+        "a dotted break where the snapshot has it: eq 7 without its penalty (`lambda` 0); dashed line and "
+        "band: the `lambda` of four-fold with its 95 % interval.",
         "",
         "### The study's other choices",
         "",
         "Table 2. The scenarios that change something else than eq 7 (its Gaussian process, the reality "
-        "gap, the damages), in the same form; each scenario's explanation is in "
+        f"gap, the damages), in the same form. {shared_words(snapshot)}Each scenario's explanation is in "
         f"[robustness-verdict.md]({links}/robustness-verdict.md).",
         "",
         *other_rows(snapshot),
@@ -366,7 +392,8 @@ def report_results_block(snapshot: Path = SNAPSHOT) -> str:
         f"![Figure S4]({links}/figS4_robustness.png)",
         "",
         "Figure S4. Every scenario's three ratios original / modified: the map-level estimate with its "
-        "95 % interval, marked by verdict, each map seed's ratio as a dot, the ratio of pooled means with "
+        "95 % interval (thick: the 90 % interval that the rules of claims 1 and 2 read), marked by verdict, "
+        "each map seed's ratio as a dot, the ratio of pooled means with "
         "its interval conditional on the maps below it; the readings of eq 7 grouped apart from the other "
         "choices; the side each claim favours shaded.",
         "",

@@ -311,7 +311,7 @@ def test_the_workflow_restores_instead_of_building_only_when_asked(tmp_path):
 
 @pytest.mark.parametrize(
     ("config", "maps"),
-    [("robustness.yaml", 65), ("robustness-quick.yaml", 24), ("robustness-shared-maps.yaml", 4)],
+    [("robustness.yaml", 65), ("robustness-quick.yaml", 33), ("robustness-shared-maps.yaml", 4)],
 )
 def test_the_robustness_configs_plan_each_distinct_map_once(tmp_path, config, maps):
     # Original maps serve every length unit: 10 original maps (seeds 0-9), 10 modified maps in

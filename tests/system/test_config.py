@@ -55,14 +55,19 @@ def test_smaller_configs_load_as_settings():
 
 
 def test_the_quick_robustness_config_has_the_full_ones_scenarios():
+    def settings(overrides):
+        # What a scenario is, less its number of maps: each config runs at its own scale.
+        return {key: value for key, value in (overrides or {}).items() if key != "map_seeds"}
+
     full = yaml.safe_load((ROOT / "config" / "robustness.yaml").read_text())
     quick = yaml.safe_load((ROOT / "config" / "robustness-quick.yaml").read_text())
-    assert quick["scenarios"] == full["scenarios"]
+    assert {name: settings(o) for name, o in full["scenarios"].items()} == quick["scenarios"]
     assert full["map_seeds"] == 5 and "map_elites" not in full  # the paper's 300,000 evaluations
+    assert full["scenarios"]["paper"]["map_seeds"] == full["scenarios"]["unit-24"]["map_seeds"] == 10
     shared = yaml.safe_load((ROOT / "config" / "robustness-shared-maps.yaml").read_text())
     for name, overrides in shared["scenarios"].items():
-        assert full["scenarios"][name] == overrides and "fitness" not in overrides, name
+        assert settings(full["scenarios"][name]) == overrides and "fitness" not in overrides, name
     units = yaml.safe_load((ROOT / "config" / "robustness-units.yaml").read_text())
     assert sorted(units["scenarios"]) == ["paper", "unit-cm"] and units["map_seeds"] == 5
     for name, overrides in units["scenarios"].items():
-        assert full["scenarios"][name] == overrides, name
+        assert settings(full["scenarios"][name]) == overrides, name

@@ -186,7 +186,8 @@ def test_the_robustness_study_builds_each_distinct_map_once(tmp_path):
     assert counts["statistics"] == 15 and counts["robustness"] == 1 and counts["figure_sweep"] == 1
     quick = ROOT / "config" / "robustness-quick.yaml"
     counts = job_counts(snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(quick)).stdout)
-    assert counts["build_map"] == 8 * 3 and counts["adapt"] == 12 * 2 * 3
+    # 3 maps at each of 9 points of eq 7, 3 original maps and the placebo's 3; 15 scenarios.
+    assert counts["build_map"] == 11 * 3 and counts["adapt"] == 15 * 2 * 3
 
 
 @pytest.mark.parametrize(
