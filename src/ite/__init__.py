@@ -82,6 +82,7 @@ _SURFACE: dict[str, tuple[str, ...]] = {
     ),
     "ite.qd.elites": ("ElitesMap", "load_elites", "map_fitness"),
     "ite.qd.identity": ("MapIdentity",),
+    "ite.qd.shipped": ("shipped_map",),
     "ite.qd.map_build": ("build_map", "upgrade_map"),
     "ite.qd.map_elites": ("MapElites", "Origin"),
     "ite.qd.maps": (

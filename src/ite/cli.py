@@ -255,7 +255,9 @@ def _add_adapt(sub: argparse._SubParsersAction) -> None:
         "adapt",
         help="adapt to a damage with M-BOA on a map (or run a baseline) and write the trials as JSON",
     )
-    p.add_argument("--map", type=Path, required=True, metavar="DIR", help="map directory of build-map")
+    p.add_argument(
+        "--map", type=Path, required=True, metavar="PATH", help="map directory of build-map, or a .map.csv.gz"
+    )
     p.add_argument("--damage", required=True, help="damage name, e.g. leg-1")
     p.add_argument(
         "--seed", type=_non_negative_int, required=True, help="seed of the reality gap (and random-map)"
@@ -439,6 +441,45 @@ def _run_check_maps(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_shipped(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("shipped", help="list the shipped maps as a table (variant, map seed, eq 7 reading)")
+    p.add_argument("--variant", choices=("original", "modified"), help="only maps of this fitness")
+    p.add_argument("--map-seed", type=_non_negative_int, metavar="S", help="only maps of this map seed")
+    p.add_argument(
+        "--length-unit",
+        metavar="UNIT",
+        help="only maps that serve eq 7 in this unit: m, dm, cm, mm or units per metre (original: any)",
+    )
+    p.add_argument(
+        "--folder", type=Path, help="shipped-map folder (default: maps/ here, else the repository's)"
+    )
+    p.set_defaults(run=_run_shipped)
+
+
+def _run_shipped(args: argparse.Namespace) -> int:
+    from ite.qd.shipped import ShippedMapError, default_folder, manifest_table, read_manifest, select
+
+    folder = args.folder or default_folder()
+    unit = args.length_unit
+    if unit is not None:
+        try:
+            unit = float(unit)
+        except ValueError:
+            pass  # a name: m, dm, cm or mm, which the selection checks
+    try:
+        entries = read_manifest(folder)
+        if not entries:
+            raise CliError(f"{folder} has no {folder / 'manifest.json'}, or it lists no map")
+        chosen = select(entries, args.variant, args.map_seed, unit)
+    except ShippedMapError as error:
+        raise CliError(str(error)) from None
+    if not chosen:
+        raise CliError(f"no map of {len(entries)} in {folder} matches; `ite shipped` lists them all")
+    print(manifest_table(chosen), end="")
+    print(f"{len(chosen)} of {len(entries)} shipped maps in {folder}")
+    return 0
+
+
 # --- video -------------------------------------------------------------------
 
 
@@ -607,6 +648,7 @@ COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_upgrade_map,
     _add_ship_map,
     _add_check_maps,
+    _add_shipped,
     _add_video,
 ]
 

@@ -3,6 +3,7 @@
 import gzip
 import hashlib
 import json
+import re
 import shutil
 import warnings
 from dataclasses import replace
@@ -366,3 +367,70 @@ def test_a_map_built_with_another_mujoco_is_refused(folder, tmp_path):
     ):
         shipped.restore(folder, other, tmp_path / "restored")
     assert not (tmp_path / "restored").exists()
+
+
+def test_a_shipped_map_is_found_by_what_it_is_and_read_from_its_archive():
+    import ite
+    from ite.qd.elites import load_elites
+    from ite.qd.identity import MapIdentity
+    from ite.settings import Settings
+
+    entries = shipped.read_manifest(ROOT / "maps")
+    elites = ite.shipped_map("modified", 0, folder=ROOT / "maps")
+    entry = shipped.find(entries, MapIdentity.of(Settings(), "modified", 0))
+    # The same map load_elites reads straight from the .map.csv.gz archive.
+    direct = load_elites(ROOT / "maps" / entry.map_archive, Settings())
+    assert (
+        elites.checksum == direct.checksum == entry.map_sha256
+        and len(elites.cells) == entry.summary["elites"]
+    )
+    # An original map, stored in metres, read in the unit asked for: its performance scaled.
+    metres = ite.shipped_map("original", 1, folder=ROOT / "maps")
+    centimetres = ite.shipped_map("original", 1, folder=ROOT / "maps", length_unit="cm")
+    np.testing.assert_allclose(centimetres.performance, 100 * metres.performance)
+    assert (
+        ite.shipped_map("modified", 2, folder=ROOT / "maps", length_unit=31.6).fitness_settings.length_unit
+        == 31.6
+    )
+
+
+def test_a_map_that_is_not_shipped_names_the_nearest_identities():
+    import ite
+
+    with pytest.raises(shipped.ShippedMapError) as error:
+        ite.shipped_map("modified", 0, folder=ROOT / "maps", length_unit=5)
+    message = str(error.value)
+    assert "no map in" in message and "modified map of seed 0" in message
+    nearest = message.split("the nearest: ")[1].split("; ")
+    assert len(nearest) == 3 and all("fitness.length_unit" in words for words in nearest)
+    with pytest.raises(
+        shipped.ShippedMapError, match="eq 7's keywords are w_distance, w_variance, length_unit"
+    ):
+        ite.shipped_map("modified", 0, folder=ROOT / "maps", unit="cm")
+
+
+def test_a_damaged_archive_read_directly_is_refused_naming_it(tmp_path):
+    from ite.qd.maps import MapError, load_map
+
+    bad = tmp_path / "x.map.csv.gz"
+    bad.write_bytes(b"not gzip")
+    with pytest.raises(MapError, match=f"map archive {re.escape(str(bad))} is damaged"):
+        load_map(bad)
+
+
+def test_the_shipped_command_lists_the_maps_a_filter_leaves(capsys):
+    from ite.cli import main
+
+    assert main(["shipped", "--folder", str(ROOT / "maps"), "--variant", "modified", "--map-seed", "0"]) == 0
+    out = capsys.readouterr().out
+    rows = [line for line in out.splitlines() if line.startswith("| `")]
+    entries = shipped.read_manifest(ROOT / "maps")
+    expected = [n for n, e in entries.items() if e.identity.variant == "modified" and e.identity.seed == 0]
+    assert sorted(row.split("`")[1] for row in rows) == sorted(expected)
+    assert f"{len(expected)} of {len(entries)} shipped maps" in out
+    # A unit: the modified maps of that unit and every original map, which serves any unit.
+    assert main(["shipped", "--folder", str(ROOT / "maps"), "--length-unit", "dm"]) == 0
+    rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| `")]
+    assert {row.split("|")[4].strip() for row in rows} == {"dm", "m (any)"}
+    assert main(["shipped", "--folder", str(ROOT / "maps"), "--map-seed", "99"]) == 1
+    assert "no map of" in capsys.readouterr().err

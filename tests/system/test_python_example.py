@@ -1,6 +1,5 @@
 """The example of the README's "Use it from Python" and docs/python.md, run as printed."""
 
-import gzip
 import json
 import re
 import subprocess
@@ -37,13 +36,15 @@ def test_the_example_runs_as_printed_and_agrees_with_the_command(tmp_path):
     assert run.returncode == 0, run.stderr[-3000:]
     assert run.stdout == docs_example()[1]
 
-    # The same experiment through `ite adapt` on the same shipped map.
-    archive = re.search(r'Path\("(maps/[^"]+\.map\.csv\.gz)"\)', readme_example()).group(1)
-    folder = tmp_path / "map"
-    folder.mkdir()
-    (folder / "map.csv").write_bytes(gzip.decompress((ROOT / archive).read_bytes()))
+    # The same experiment through `ite adapt` on the same shipped map, its archive read as it is.
+    from ite.qd import shipped
+    from ite.qd.identity import MapIdentity
+    from ite.settings import Settings
+
+    entry = shipped.find(shipped.read_manifest(ROOT / "maps"), MapIdentity.of(Settings(), "modified", 0))
+    archive = ROOT / "maps" / entry.map_archive
     out = tmp_path / "leg1-seed3.json"
-    command = [sys.executable, "-m", "ite.cli", "adapt", "--map", str(folder), "--damage", "leg-1"]
+    command = [sys.executable, "-m", "ite.cli", "adapt", "--map", str(archive), "--damage", "leg-1"]
     subprocess.run([*command, "--seed", "3", "--out", str(out)], check=True, capture_output=True)
     document = json.loads(out.read_text())
     lines = run.stdout.splitlines()

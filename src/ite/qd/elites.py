@@ -177,6 +177,7 @@ def load_elites(
     Parameters
     ----------
     map_path : str or Path
+        A map file, its ``.map.csv.gz`` archive, or a map directory.
     settings : Settings
         The simulation settings the map must have been built with.
     fitness : FitnessSettings, optional

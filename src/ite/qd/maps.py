@@ -55,6 +55,7 @@ References
 
 from __future__ import annotations
 
+import gzip
 import hashlib
 import io
 import json
@@ -289,7 +290,8 @@ def load_map(
     Parameters
     ----------
     path : str or Path
-        The map file, or the directory holding ``map.csv``.
+        The map file, its gzip archive (``.map.csv.gz``, as ``maps/`` ships
+        it), or the directory holding ``map.csv``.
     settings : Settings or SimulationSettings, optional
         When given, a map built with other simulation settings (timestep,
         duration, controller layout) or another robot model or solver options
@@ -361,10 +363,17 @@ def read_map_file(path: Path) -> tuple[int, pd.DataFrame, dict[str, Any], str]:
 
 
 def _read_bytes(path: Path) -> bytes:
+    """A map file's bytes; a ``.gz`` file (a shipped map's archive) is decompressed first."""
     try:
-        return path.read_bytes()
+        raw = path.read_bytes()
     except OSError as error:
         raise MapError(f"cannot read map file {path}: {error.strerror or error}") from None
+    if path.suffix != ".gz":
+        return raw
+    try:
+        return gzip.decompress(raw)
+    except (OSError, EOFError) as error:
+        raise MapError(f"map archive {path} is damaged: {error}") from None
 
 
 def parse_map(raw: bytes, source: str) -> tuple[int, pd.DataFrame, dict[str, Any], str]:

@@ -25,13 +25,17 @@ import gzip
 import hashlib
 import json
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ite.files import write_atomic
 from ite.qd.identity import IdentityError, MapIdentity
 from ite.qd.maps import LOG_FILE, MAP_FILE, MapError, check_identity, load_map, map_from_bytes
+
+if TYPE_CHECKING:
+    from ite.qd.elites import ElitesMap
+    from ite.settings import Settings
 
 MANIFEST = "manifest.json"
 MANIFEST_FORMAT = 1
@@ -325,3 +329,124 @@ def _build_seconds(log_bytes: bytes) -> float:
         return 0.0
     column = lines[0].split(",").index("batch_s")
     return round(sum(float(line.split(",")[column]) for line in lines[1:]), 1)
+
+
+#: The repository's shipped-map folder, where the package runs from a clone (an editable install).
+REPOSITORY_FOLDER = Path(__file__).resolve().parents[3] / "maps"
+
+
+def default_folder() -> Path:
+    """``maps/`` of the working directory if it has a manifest, else the repository's own."""
+    here = Path("maps")
+    return here if (here / MANIFEST).exists() else REPOSITORY_FOLDER
+
+
+def select(
+    entries: Mapping[str, ShippedMap],
+    variant: str | None = None,
+    map_seed: int | None = None,
+    length_unit: str | float | None = None,
+) -> dict[str, ShippedMap]:
+    """The entries of that variant, map seed and length unit (None: any); an original map serves any unit."""
+    from ite.settings import length_unit as canonical_unit
+
+    unit = None if length_unit is None else canonical_unit(length_unit)
+    chosen = {}
+    for name, entry in entries.items():
+        identity = entry.identity
+        if variant is not None and identity.variant != variant:
+            continue
+        if map_seed is not None and identity.seed != map_seed:
+            continue
+        if unit is not None and identity.fitness is not None and identity.fitness.length_unit != unit:
+            continue
+        chosen[name] = entry
+    return chosen
+
+
+def _differences(asked: MapIdentity, other: MapIdentity) -> list[str]:
+    """What ``other`` sets otherwise than ``asked``, key by key, in words."""
+    want, have = asked.as_dict(), other.as_dict()
+    words = []
+    for key in ("variant", "seed", "fitness", "simulation", "map_elites"):
+        if want[key] == have[key]:
+            continue
+        if isinstance(want[key], dict) and isinstance(have[key], dict):
+            for inner in sorted(set(want[key]) | set(have[key])):
+                if want[key].get(inner) != have[key].get(inner):
+                    words.append(f"{key}.{inner} {have[key].get(inner)!r}")
+        else:
+            words.append(f"{key} {have[key]!r}")
+    return words
+
+
+def nearest(entries: Mapping[str, ShippedMap], identity: MapIdentity, count: int = 3) -> list[str]:
+    """The ``count`` shipped identities nearest ``identity`` (fewest keys apart), each with what differs."""
+    ranked = sorted(
+        ((len(_differences(identity, e.identity)), name) for name, e in entries.items()),
+        key=lambda item: item,
+    )
+    return [
+        f"{name} ({', '.join(_differences(identity, entries[name].identity))})" for _, name in ranked[:count]
+    ]
+
+
+def shipped_map(
+    variant: str,
+    map_seed: int,
+    settings: Settings | None = None,
+    *,
+    folder: str | Path | None = None,
+    **fitness: Any,
+) -> ElitesMap:
+    """The shipped map of that variant, map seed and settings, checked, as an :class:`ElitesMap`.
+
+    Parameters
+    ----------
+    variant : str
+        ``original`` or ``modified``.
+    map_seed : int
+    settings : Settings, optional
+        The simulation and MAP-Elites settings the map was built with, and
+        eq 7's; the paper's (``Settings()``) by default.
+    folder : str or Path, optional
+        The shipped-map folder: by default ``maps/`` of the working
+        directory, else the repository's (:func:`default_folder`).
+    **fitness
+        ``w_distance``, ``w_variance``, ``length_unit``: eq 7's settings,
+        replacing those of ``settings``. An original map, stored in metres,
+        is read in the ``length_unit`` given.
+
+    Raises
+    ------
+    ShippedMapError
+        No shipped map has that identity (the message lists the nearest
+        ones), or the one that has it is damaged.
+    """
+    from ite.qd.elites import ElitesMap
+    from ite.settings import FitnessSettings
+    from ite.settings import Settings as _Settings
+    from ite.sim.controller import n_params
+
+    settings = settings or _Settings()
+    unknown = sorted(set(fitness) - {"w_distance", "w_variance", "length_unit"})
+    if unknown:
+        raise ShippedMapError(
+            f"shipped_map got {', '.join(unknown)}; eq 7's keywords are w_distance, w_variance, length_unit"
+        )
+    wanted = FitnessSettings(**{**asdict(settings.fitness), **fitness})
+    identity = MapIdentity.of(replace(settings, fitness=wanted), variant, map_seed)
+    folder = Path(folder) if folder is not None else default_folder()
+    entries = read_manifest(folder)
+    entry = find(entries, identity)
+    if entry is None:
+        near = nearest(entries, identity)
+        listed = "; ".join(near) if near else f"{folder} ships none"
+        raise ShippedMapError(
+            f"no map in {folder} is the {variant} map of seed {map_seed} with these settings; the "
+            f"nearest: {listed}"
+        )
+    map_bytes, _ = verify(folder, entry)
+    frame = map_from_bytes(map_bytes, f"of shipped map {entry.name}", settings, identity)
+    elites = ElitesMap.from_frame(frame, n_params(settings.simulation.layout))
+    return elites.in_unit(wanted.length_unit) if variant == "original" else elites
