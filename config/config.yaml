@@ -10,6 +10,9 @@ map_seeds: 1
 # name -> partial config; when set, the study is the scenarios (see
 # config/robustness.yaml and config/README.md).
 scenarios: {}
+# Run some of the scenarios alone: a list, or names separated by commas
+# (--config scenarios_only=unit-cm,unit-24); empty runs them all.
+scenarios_only:
 
 simulation:
   timestep: 0.01

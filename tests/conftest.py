@@ -1,6 +1,7 @@
 """Shared fixtures: the smoke workflow and a small map, each made once per test session."""
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -42,6 +43,12 @@ def pytest_collection_modifyitems(config, items) -> None:
     for item in items:
         group = "workflow" if WORKFLOW_FIXTURES & set(item.fixturenames) else item.nodeid.split("::")[0]
         item.add_marker(pytest.mark.xdist_group(group))
+
+
+def job_counts(output: str) -> dict[str, int]:
+    """The jobs a Snakemake run (or dry run) plans, by rule, from its "Job stats" table."""
+    table = output.split("Job stats:")[1].split("Reasons:")[0]
+    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, flags=re.M)}
 
 
 def snakemake(workdir: Path, *args: str, check: bool = True, **kwargs) -> subprocess.CompletedProcess:

@@ -396,6 +396,7 @@ WORKFLOW_KEYS: tuple[str, ...] = (
     "map_seeds",
     "placebo",
     "scenarios",
+    "scenarios_only",
     "statistics",
     "figures",
     "shipped_maps",

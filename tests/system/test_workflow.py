@@ -14,7 +14,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT, SMOKE, STUDY_TABLES, snakemake
+from conftest import ROOT, SMOKE, STUDY_TABLES, job_counts, snakemake
 from conftest import SNAKEMAKE as SNAKEMAKE_CMD
 
 from ite.study import analysis
@@ -144,11 +144,6 @@ def test_map_jobs_log_progress_and_benchmarks(smoke_run):
     log = pd.read_csv(smoke_run / "maps" / "original" / "log.csv")
     assert log.evaluations.iloc[-1] == 2500
     assert (smoke_run / "benchmarks" / "build_map" / "original.tsv").exists()
-
-
-def job_counts(output: str) -> dict[str, int]:
-    table = output.split("Job stats:")[1].split("Reasons:")[0]
-    return {m[1]: int(m[2]) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, flags=re.M)}
 
 
 def test_paper_config_dry_run_has_2_maps_and_a_job_per_variant_and_method(tmp_path):

@@ -17,6 +17,14 @@ from ite.sim.simulation import BackendUnavailable, check_backend
 
 validate(config, schema="../schemas/config.schema.yaml")
 
+# scenarios_only runs some of the config's scenarios alone: the rest are left out here,
+# before anything reads them, and the study-wide tables say which they hold.
+try:
+    SCENARIOS_OF_CONFIG = list(config["scenarios"])
+    config["scenarios"] = ite_study.only_scenarios(config)
+except ConfigError as error:
+    raise WorkflowError(f"invalid config: {error}") from None
+
 # Scenarios are checked on their own and without defaults: filling them would
 # silently replace the base's values that a scenario does not set.
 for _name, _overrides in config["scenarios"].items():

@@ -50,6 +50,7 @@ rule robustness:
     threads: 1
     params:
         scenarios=[s.name for s in PLAN.studies],
+        config_scenarios=SCENARIOS_OF_CONFIG,
         map_names=list(PLAN.maps),
         map_studies=[list(spec.studies) for spec in PLAN.maps.values()],
         map_seeds=sorted({spec.seed for spec in PLAN.maps.values()}),

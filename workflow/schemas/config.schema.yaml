@@ -58,6 +58,14 @@ properties:
     propertyNames: {pattern: "^[a-z0-9][a-z0-9.-]*$"}
     additionalProperties: {type: [object, "null"]}
 
+  scenarios_only:
+    description: >-
+      run these scenarios alone (a list, or names separated by commas, as
+      --config scenarios_only=unit-cm,unit-24 gives them); empty runs them all
+    type: [string, array, "null"]
+    items: {type: string}
+    default: null
+
   simulation:
     type: object
     additionalProperties: false

@@ -30,6 +30,12 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
         f"map seeds {seeds}; {int(claims['n_experiments'].max())} paired experiments in the "
         "largest scenario."
     )
+    if len(summaries) < len(params.config_scenarios):
+        # scenarios_only: the study-wide tables hold these alone, and say so.
+        scale += (
+            f" Only {', '.join(summaries)} of the config's {len(params.config_scenarios)} scenarios "
+            "(scenarios_only): the study-wide Holm p and lambda* are over these alone."
+        )
     with open(outputs.verdict, "w") as out:
         out.write(robustness.verdict_markdown(claims, scale, options["alpha"], maps))
     print(f"{len(claims)} claims rows, {len(tables['replicates'])} replicate rows, {len(maps)} maps")

@@ -141,6 +141,37 @@ def check_scenarios(scenarios: Any) -> dict[str, dict[str, Any]]:
     return checked
 
 
+def only_scenarios(config: Mapping[str, Any]) -> dict[str, Any]:
+    """The config's scenarios, less those ``scenarios_only`` leaves out (all where it is unset).
+
+    ``scenarios_only`` names scenarios to run alone: a list, or one string of
+    names separated by commas (as ``--config scenarios_only=unit-cm,unit-24``
+    gives it), in any order; the study keeps the config's order.
+
+    Raises
+    ------
+    ConfigError
+        A name that is no scenario of the config (the message lists the known
+        ones), an empty selection, or one given where the config has no scenarios.
+    """
+    scenarios = dict(config.get("scenarios") or {})
+    chosen = config.get("scenarios_only")
+    if chosen is None or chosen == "" or chosen == []:
+        return scenarios
+    names = [n.strip() for n in chosen.split(",")] if isinstance(chosen, str) else list(chosen)
+    if not names or not all(isinstance(n, str) and n for n in names):
+        raise ConfigError(f"scenarios_only must name scenarios, got {chosen!r}")
+    if not scenarios:
+        raise ConfigError(f"scenarios_only names {', '.join(names)}, but the config has no scenarios")
+    unknown = [n for n in names if n not in scenarios]
+    if unknown:
+        raise ConfigError(
+            f"scenarios_only names {', '.join(unknown)}, which {'is' if len(unknown) == 1 else 'are'} no "
+            f"scenario of the config; its scenarios: {', '.join(scenarios)}"
+        )
+    return {name: overrides for name, overrides in scenarios.items() if name in names}
+
+
 @dataclass(frozen=True)
 class MapSpec:
     """One distinct map: its name, its identity (what builds it), and the studies that use it."""
