@@ -36,6 +36,31 @@ FINDING_START, FINDING_END = (
     "<!-- finding: start (docs/snapshot.py writes this block) -->",
     "<!-- finding: end -->",
 )
+FIRST_START = "<!-- first screen: start (docs/snapshot.py writes this block) -->"
+FIRST_END = "<!-- first screen: end -->"
+#: The grid's symbol for each verdict.
+SYMBOLS = {"reproduced": "✓", "not reproduced": "✗", "opposite": "⇄", "inconclusive": "?"}
+#: What each claim's verdict says, in the first screen's words.
+VERDICT_WORDS = {
+    "lateral_variance": {
+        "reproduced": "four-fold shown",
+        "not reproduced": "four-fold ruled out",
+        "inconclusive": "four-fold neither shown nor ruled out",
+        "opposite": "higher with the modification",
+    },
+    "iterations": {
+        "reproduced": "the same number of trials shown",
+        "not reproduced": "the number of trials changed",
+        "inconclusive": "whether the trials change undecided",
+        "opposite": "the number of trials changed",
+    },
+    "max_forward": {
+        "reproduced": "the modification walks farther",
+        "not reproduced": "a gain above 25 % ruled out",
+        "inconclusive": "a gain neither shown nor ruled out",
+        "opposite": "the original walks farther",
+    },
+}
 SUPPLEMENT_START = "<!-- supplement: start (docs/snapshot.py writes this block) -->"
 SUPPLEMENT_END = "<!-- supplement: end -->"
 FIGURES = ("fig5_iterations", "fig6_distance", "fig7_variance")
@@ -256,6 +281,115 @@ def finding(snapshot: Path) -> str:
         f"point nearest it, {nearest} ({_point_label(point)}, lambda {_lambda(point['penalty_weight'])}): "
         f"{'; '.join(parts)}: {together}.{summary}"
     )
+
+
+def point_name(point: pd.Series) -> str:
+    """A point of the sweep named one way everywhere: its unit and lambda, e.g. ``1/31.6 m (lambda 21.1)``.
+
+    The metre reading is marked as this study's default reading of eq 7, not the paper's unit (the
+    paper gives none); eq 7 without its penalty is "no penalty".
+    """
+    weight = float(point["penalty_weight"])
+    if weight == 0:
+        return "no penalty (lambda 0)"
+    name = f"{_point_label(point)} (lambda {_lambda(weight)})"
+    if point["scenario"] == "paper":
+        name += ", the default reading"
+    return name
+
+
+def _percent_farther(ratio: float) -> str:
+    """How much farther one fitness's answers walk, from a distance ratio original / modified."""
+    if ratio >= 1:
+        return f"the original fitness's answers walk {100 * (ratio - 1):.0f} % farther"
+    return f"the modification's answers walk {100 * (1 / ratio - 1):.0f} % farther"
+
+
+def first_screen(snapshot: Path, links: str = "docs/results") -> str:
+    """The README's first screen: the finding in three sentences, then one grid of the sweep's verdicts."""
+    from ite.study.analysis import CLAIMS, REPRODUCED
+    from ite.study.sweep import nearest_point
+
+    sweep = pd.read_csv(snapshot / "sweep.csv")
+    claims = pd.read_csv(snapshot / "claims.csv")
+    star = pd.read_csv(snapshot / "lambda_star.csv").iloc[0]
+    by = claims.set_index(["scenario", "metric"])
+    points = sweep.drop_duplicates("scenario")
+
+    def reading(scenario: str, metric: str) -> str:
+        row = by.loc[(scenario, metric)]
+        return (
+            f"{_ratio(row['ratio'], row['ci_low'], row['ci_high'])}, {VERDICT_WORDS[metric][row['verdict']]}"
+        )
+
+    maps = " or ".join(map(str, sorted(set(claims["n_maps"]))))
+    sentences = []
+    if "paper" in set(points["scenario"]):
+        weight = _lambda(points.loc[points["scenario"] == "paper", "penalty_weight"].iloc[0])
+        count = int(by.loc[("paper", "lateral_variance"), "n_maps"])
+        sentences.append(
+            f"**In metres, this study's default reading of eq 7** (lambda {weight}; {count} maps of 300,000 "
+            "evaluations per fitness), the modification lowers the lateral variance by a ratio of "
+            f"{reading('paper', 'lateral_variance')}; trials {reading('paper', 'iterations')}; distance "
+            f"{reading('paper', 'max_forward')}."
+        )
+    if pd.notna(star["estimate"]):
+        nearest = nearest_point(points, float(star["estimate"]))
+        point = points[points["scenario"] == nearest].iloc[0]
+        distance = by.loc[(nearest, "max_forward")]
+        labels = {p["scenario"]: _point_label(p) for _, p in points.iterrows()}
+        factor = ""
+        if "paper" in labels:
+            weight = float(points.loc[points["scenario"] == "paper", "penalty_weight"].iloc[0])
+            factor = f", {star['estimate'] / weight:.3g} times the metre reading's"
+        sentences.append(
+            "**Four-fold needs a heavier penalty**: the ratio reaches 4 at lambda "
+            f"{_lambda(star['estimate'])} [95 % interval {_lambda(star['ci_low'])}, "
+            f"{_lambda(star['ci_high'])}]{factor}, interpolated between "
+            f"{labels.get(star['bracket_low'], star['bracket_low'])} and "
+            f"{labels.get(star['bracket_high'], star['bracket_high'])}; at the measured point nearest it, "
+            f"{point_name(point)}, the lateral variance is {reading(nearest, 'lateral_variance')}, and "
+            f"{_percent_farther(float(distance['ratio']))} "
+            f"({_ratio(distance['ratio'], distance['ci_low'], distance['ci_high'])})."
+        )
+    held = claims[claims["verdict"] == REPRODUCED].groupby("scenario")["claim"].count()
+    together = sorted(held[held >= 2].index)
+    scenarios = claims["scenario"].nunique()
+    if together:
+        both = f"two or more of the paper's three claims hold together in {', '.join(together)}"
+    else:
+        both = (
+            f"in none of the {scenarios} scenarios measured do two of the paper's three claims hold together"
+        )
+    sentences.append(
+        f"**{both[0].upper() + both[1:]}** ({maps} maps per fitness each). The paper's are eq 7's weights "
+        "0.6 / 0.4, the 300,000 evaluations, 10 experiments per lost leg and M-BOA's settings; the unit of "
+        'length (the paper gives none), the bands 3-5 for "four times" and 0.8-1.25 for "about the same", '
+        "the simulated robot and its reality gap are this study's."
+    )
+    header = "| point of eq 7 | maps | " + " | ".join(SHORT_NAMES[c["metric"]] for c in CLAIMS) + " |"
+    lines = [FIRST_START, "## The finding", ""]
+    for sentence in sentences:
+        lines += [sentence, ""]
+    lines += [header, "| --- | --- |" + " --- |" * len(CLAIMS)]
+    for _, point in points.sort_values("penalty_weight").iterrows():
+        cells = []
+        for claim in CLAIMS:
+            row = by.loc[(point["scenario"], claim["metric"])]
+            cells.append(f"{SYMBOLS[row['verdict']]} {_number(row['ratio'])}")
+        maps_here = int(by.loc[(point["scenario"], "lateral_variance"), "n_maps"])
+        lines.append(f"| {point_name(point)} | {maps_here} | " + " | ".join(cells) + " |")
+    legend = ", ".join(f"{symbol} {verdict}" for verdict, symbol in SYMBOLS.items())
+    lines += [
+        "",
+        f"Each cell: the verdict ({legend}) and the map-level ratio original / modified. The rule of each "
+        f"claim, every interval and p: [robustness-verdict.md]({links}/robustness-verdict.md); the other "
+        "scenarios and the details: [Results](#results) below.",
+        "",
+        f"![figS5_sweep]({links}/figS5_sweep.png)",
+        FIRST_END,
+    ]
+    return "\n".join(lines)
 
 
 def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str:
@@ -672,7 +806,10 @@ def main(
     lines += ["", "## Files", ""]
     lines += [f"- `{p.name}`" for p in sorted(snapshot.iterdir()) if p.is_file()]
     (snapshot / "SNAPSHOT.md").write_text("\n".join(lines) + "\n")
-    args.readme.write_text(replace_block(args.readme.read_text(), results_block(snapshot)))
+    readme_text = replace_block(args.readme.read_text(), results_block(snapshot))
+    if has_robustness:
+        readme_text = replace_block(readme_text, first_screen(snapshot), FIRST_START, FIRST_END)
+    args.readme.write_text(readme_text)
     text = replace_block(
         report.read_text(), report_supplement_block(snapshot), SUPPLEMENT_START, SUPPLEMENT_END
     )

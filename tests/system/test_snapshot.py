@@ -65,6 +65,29 @@ def test_the_readmes_and_the_reports_blocks_are_the_snapshots_own_numbers():
     )
     assert block(REPORT, snapshot.FINDING_START, snapshot.FINDING_END) == snapshot.finding_block()
     assert snapshot.finding(RESULTS) in README
+    assert block(README, snapshot.FIRST_START, snapshot.FIRST_END) == snapshot.first_screen(RESULTS)
+
+
+def test_the_first_screen_is_the_finding_in_three_sentences_and_a_grid_within_60_lines():
+    snapshot = snapshot_module()
+    lines = README.splitlines()
+    start, end = lines.index(snapshot.FIRST_START), lines.index(snapshot.FIRST_END)
+    assert end < 60  # a newcomer reads the finding on the first screen, after the two commands
+    screen = lines[start:end]
+    sentences = [line for line in screen if line.startswith("**")]
+    assert len(sentences) == 3 and "default reading of eq 7" in sentences[0]
+    claims = pd.read_csv(RESULTS / "claims.csv").set_index(["scenario", "metric"])
+    sweep = pd.read_csv(RESULTS / "sweep.csv").drop_duplicates("scenario")
+    rows = [line for line in screen if line.startswith("| ") and "(lambda" in line]
+    assert len(rows) == len(sweep)
+    # Each cell is its claims.csv row: the verdict's symbol and the ratio.
+    for (_, point), row in zip(sweep.sort_values("penalty_weight").iterrows(), rows, strict=True):
+        cells = [cell.strip() for cell in row.strip("|").split("|")][2:]
+        for cell, metric in zip(cells, ("lateral_variance", "iterations", "max_forward"), strict=True):
+            expected = claims.loc[(point["scenario"], metric)]
+            assert cell == f"{snapshot.SYMBOLS[expected['verdict']]} {snapshot._number(expected['ratio'])}"
+    # One name per point: the unit and lambda; the metre reading marked as this study's default.
+    assert any("m (lambda 0.667), the default reading" in row for row in rows)
 
 
 def finding_with_a_point_at_lambda_star(tmp_path, verdicts):
