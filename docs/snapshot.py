@@ -105,6 +105,8 @@ REGENERATE = (
     "per-experiment summaries come out the same bytes; the figures' PNGs and the GIF may differ in "
     "their last bits with the matplotlib and ffmpeg releases.",
 )
+#: The snapshot's data dictionary (every column of every table), which a regeneration keeps.
+DICTIONARY = "README.md"
 GIF_WIDTH = 480
 GIF_FPS = 10
 
@@ -747,7 +749,8 @@ def main(
     rscale = robustness_scale(robustness) if has_robustness else ""
     snapshot.mkdir(parents=True, exist_ok=True)
     for old in snapshot.iterdir():
-        if old.is_file():
+        # The data dictionary is written by hand and describes every run's tables: it stays.
+        if old.is_file() and old.name != DICTIONARY:
             old.unlink()
     for name in ("summary.csv", "baselines.csv", "statistics.csv", "verdict.md"):
         shutil.copy(args.results / name, snapshot / name)
@@ -804,7 +807,7 @@ def main(
             f"  `{record['command']}`; configs {record['configs']}",
         ]
     lines += ["", "## Files", ""]
-    lines += [f"- `{p.name}`" for p in sorted(snapshot.iterdir()) if p.is_file()]
+    lines += [f"- `{p.name}`" for p in sorted(snapshot.iterdir()) if p.is_file() and p.name != DICTIONARY]
     (snapshot / "SNAPSHOT.md").write_text("\n".join(lines) + "\n")
     readme_text = replace_block(args.readme.read_text(), results_block(snapshot))
     if has_robustness:
