@@ -105,8 +105,9 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "variants swapped in the summary",
         "src/ite/study/analysis.py",
-        '"variant": result.variant,',
-        '"variant": {"original": "modified", "modified": "original"}[result.variant],',
+        '"variant": result.variant if variant is None else variant,',
+        '"variant": {"original": "modified", "modified": "original"}[result.variant] '
+        "if variant is None else variant,",
         ("study/test_analysis.py",),
     ),
     Mutation(
@@ -354,10 +355,26 @@ MUTATIONS: tuple[Mutation, ...] = (
     ),
     # One rule per claim, the primary p, the sweep and the snapshot (issues 26-27).
     Mutation(
-        "claim 1 reproduced without its estimate in 3-5",
+        "claim 1's four-fold read on the 95 % interval, not the 90 % one",
         "src/ite/study/analysis.py",
-        "if shown and ratio > 1.0 and low <= ratio <= high and meets_four_times(ci_low, ci_high):",
-        "if shown and ratio > 1.0 and meets_four_times(ci_low, ci_high):",
+        "        if four_times_shown(eq_low, eq_high):\n            return REPRODUCED",
+        "        if four_times_shown(ci_low, ci_high):\n            return REPRODUCED",
+        ("study/test_analysis.py",),
+    ),
+    Mutation(
+        "claim 1's band open at its ends",
+        "src/ite/study/analysis.py",
+        "    low, high = FOUR_TIMES_BAND\n"
+        "    return bool(_finite(eq_low, eq_high) and low <= eq_low and eq_high <= high)",
+        "    low, high = FOUR_TIMES_BAND\n"
+        "    return bool(_finite(eq_low, eq_high) and low < eq_low and eq_high < high)",
+        ("study/test_analysis.py",),
+    ),
+    Mutation(
+        "claim 1 needs an effect against 1 again",
+        "src/ite/study/analysis.py",
+        "        if four_times_shown(eq_low, eq_high):\n            return REPRODUCED",
+        "        if shown and four_times_shown(eq_low, eq_high):\n            return REPRODUCED",
         ("study/test_analysis.py",),
     ),
     Mutation(
@@ -412,8 +429,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "a scenario that changes the GP counted as a point of the sweep",
         "src/ite/study/sweep.py",
-        "if not (same_rest and same_design):",
-        "if not same_design:",
+        "if not (same_rest and same_design) or study.placebo:",
+        "if not same_design or study.placebo:",
         ("study/test_sweep.py::test_the_points_are_the_scenarios_that_change_only_the_fitness",),
     ),
     Mutation(
@@ -459,10 +476,10 @@ MUTATIONS: tuple[Mutation, ...] = (
         ("system/test_snapshot.py::test_the_finding_keeps_a_numeric_units_label_apart_from_its_numbers",),
     ),
     Mutation(
-        "the verdict page puts every lateral-variance estimate in the band",
+        "the verdict page puts every lateral-variance 90 % interval inside the band",
         "src/ite/study/robustness.py",
-        'where = "in" if low <= row["ratio"] <= high else ("below" if row["ratio"] < low else "above")',
-        'where = "in"',
+        'inside = "lies" if four_times_shown(row["eq_low"], row["eq_high"]) else "does not lie"',
+        'inside = "lies"',
         ("study/test_claims.py",),
     ),
     Mutation(
@@ -489,7 +506,7 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "the snapshot writer leaves stale files",
         "docs/snapshot.py",
-        "        if old.is_file():\n            old.unlink()",
+        "        if old.is_file() and old.name != DICTIONARY:\n            old.unlink()",
         "        if old.is_file() and False:\n            old.unlink()",
         ("system/test_snapshot.py::test_main_rewrites_a_copy_of_the_snapshot_and_leaves_no_stale_file",),
     ),
@@ -501,6 +518,112 @@ MUTATIONS: tuple[Mutation, ...] = (
         (
             "system/test_snapshot.py::test_run_record_writes_paths_inside_the_checkout_relative_and_refuses_others",
         ),
+    ),
+    # The decisive study: the placebo, map seeds per scenario, scenarios_only, the words, shipped maps.
+    Mutation(
+        "the placebo's second arm adapts with modified maps",
+        "src/ite/study/design.py",
+        'if second is not None and variant == "modified":',
+        'if second is not None and variant == "original":',
+        ("study/test_study.py",),
+    ),
+    Mutation(
+        "a placebo may compare a map with itself",
+        "src/ite/study/design.py",
+        "    if set(seeds) & set(arm):",
+        "    if False:",
+        ("study/test_study.py",),
+    ),
+    Mutation(
+        "a result filed under another arm passes unchecked",
+        "src/ite/study/analysis.py",
+        "    if result.variant != variant or result.map_seed not in (None, map_seed):",
+        "    if False:",
+        ("study/test_analysis.py",),
+    ),
+    Mutation(
+        "a scenario's own map_seed ignored",
+        "src/ite/study/design.py",
+        '        first = study_config["map_seed"]',
+        '        first = config["map_seed"]',
+        ("study/test_study.py",),
+    ),
+    Mutation(
+        "a negative map_seed accepted",
+        "src/ite/study/design.py",
+        '(("seeds", 1), ("map_seeds", 1), ("map_seed", 0))',
+        '(("seeds", 1), ("map_seeds", 1))',
+        ("study/test_study.py",),
+    ),
+    Mutation(
+        "a map already built counted as missing where nothing may be built",
+        "src/ite/study/design.py",
+        "if name not in shipped and not exists(spec)",
+        "if name not in shipped",
+        ("study/test_study.py",),
+    ),
+    Mutation(
+        "scenarios_only runs every scenario",
+        "src/ite/study/design.py",
+        "    return {name: overrides for name, overrides in scenarios.items() if name in names}",
+        "    return scenarios",
+        ("study/test_scenarios_only.py::test_scenarios_only_keeps_the_named_scenarios_in_the_configs_order",),
+    ),
+    Mutation(
+        "scenarios_only accepts a name that is no scenario",
+        "src/ite/study/design.py",
+        "    unknown = [n for n in names if n not in scenarios]",
+        "    unknown = []",
+        ("study/test_scenarios_only.py::test_scenarios_only_keeps_the_named_scenarios_in_the_configs_order",),
+    ),
+    Mutation(
+        "the study-wide verdict decided by the primary p",
+        "src/ite/study/robustness.py",
+        '    p = row["p_replicates_holm"]\n    shown = bool(np.isfinite(p) and p < alpha)',
+        '    p = row["p_holm_scenario"]\n    shown = bool(np.isfinite(p) and p < alpha)',
+        ("study/test_claims.py",),
+    ),
+    Mutation(
+        "the headline reads the effect off the unadjusted interval",
+        "src/ite/study/robustness.py",
+        'effect = "effect shown" if effect_shown(row, alpha) else "no effect shown"',
+        'effect = "effect shown" if row["ci_low"] > 1 else "no effect shown"',
+        ("study/test_claims.py",),
+    ),
+    Mutation(
+        "an interval that misses 1 read as an effect the adjusted test does not show",
+        "src/ite/study/analysis.py",
+        "    only_unadjusted = shown is False and misses_one",
+        "    only_unadjusted = False",
+        ("study/test_analysis.py", "study/test_words.py", "study/test_claims.py"),
+    ),
+    Mutation(
+        "an original shipped map read in metres whatever the unit asked",
+        "src/ite/qd/shipped.py",
+        '    return elites.in_unit(wanted.length_unit) if variant == "original" else elites',
+        "    return elites",
+        ("qd/test_shipped.py::test_a_shipped_map_is_found_by_what_it_is_and_read_from_its_archive",),
+    ),
+    Mutation(
+        "a .map.csv.gz read as it is, not decompressed",
+        "src/ite/qd/maps.py",
+        '    if path.suffix != ".gz":\n        return raw',
+        "    if True:\n        return raw",
+        ("qd/test_shipped.py::test_a_shipped_map_is_found_by_what_it_is_and_read_from_its_archive",),
+    ),
+    Mutation(
+        "the zero dose joined to the curve",
+        "src/ite/study/sweep.py",
+        "on_curve=fitness.w_distance == base.fitness.w_distance and fitness.penalty_weight > 0,",
+        "on_curve=fitness.w_distance == base.fitness.w_distance,",
+        ("study/test_sweep.py::test_the_points_are_the_scenarios_that_change_only_the_fitness",),
+    ),
+    Mutation(
+        "Figure S4 without claim 1's 90 % interval",
+        "src/ite/figures/plots_robustness.py",
+        'S4_TOST_METRICS: tuple[str, ...] = ("lateral_variance", "iterations")',
+        'S4_TOST_METRICS: tuple[str, ...] = ("iterations",)',
+        ("figures/test_plots_robustness.py",),
     ),
 )
 
