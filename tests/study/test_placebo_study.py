@@ -46,6 +46,8 @@ def test_the_placebo_is_judged_by_the_rules_and_is_no_point_of_the_sweep(placebo
     claims = pd.read_csv(placebo / "robustness" / "claims.csv")
     assert set(claims.scenario) == {"placebo"} and len(claims) == 3
     assert set(claims[claims.scenario == "placebo"].verdict) <= set(analysis.VERDICTS)
+    page = (placebo / "robustness" / "verdict.md").read_text()
+    assert "**Placebo:** placebo compares the original fitness with itself" in page
     sweep = pd.read_csv(placebo / "robustness" / "sweep.csv")
     assert "placebo" not in set(sweep.scenario)
     maps = pd.read_csv(placebo / "robustness" / "maps.csv")

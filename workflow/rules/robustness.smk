@@ -51,6 +51,7 @@ rule robustness:
     params:
         scenarios=[s.name for s in PLAN.studies],
         config_scenarios=SCENARIOS_OF_CONFIG,
+        placebos=[s.name for s in PLAN.studies if s.placebo],
         map_names=list(PLAN.maps),
         map_studies=[list(spec.studies) for spec in PLAN.maps.values()],
         map_seeds=sorted({spec.seed for spec in PLAN.maps.values()}),

@@ -37,5 +37,5 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
             "(scenarios_only): the study-wide Holm p and lambda* are over these alone."
         )
     with open(outputs.verdict, "w") as out:
-        out.write(robustness.verdict_markdown(claims, scale, options["alpha"], maps))
+        out.write(robustness.verdict_markdown(claims, scale, options["alpha"], maps, params.placebos))
     print(f"{len(claims)} claims rows, {len(tables['replicates'])} replicate rows, {len(maps)} maps")

@@ -421,7 +421,11 @@ def row_note(row: pd.Series, alpha: float = 0.05) -> str:
 
 
 def verdict_markdown(
-    claims: pd.DataFrame, scale: str, alpha: float = 0.05, maps: pd.DataFrame | None = None
+    claims: pd.DataFrame,
+    scale: str,
+    alpha: float = 0.05,
+    maps: pd.DataFrame | None = None,
+    placebos: Sequence[str] = (),
 ) -> str:
     """Per claim: the paper's words, its rule, and each scenario's verdict with what it rests on.
 
@@ -439,6 +443,10 @@ def verdict_markdown(
         Level of the tests.
     maps : pandas.DataFrame, optional
         :func:`maps_table`'s table.
+    placebos : sequence of str
+        The scenarios that compare the original fitness with itself
+        (:func:`ite.study.design.placebo_seeds`): said so, with what their
+        verdicts should read.
     """
     method = claims["ci_method"].iloc[0] if len(claims) else "t-welch"
     other = "paired t" if method != "t-paired" else "Welch t"
@@ -474,6 +482,16 @@ def verdict_markdown(
         f"Verdicts: {', '.join(VERDICTS)}, each by its claim's rule, stated below.",
         "",
     ]
+    if placebos:
+        lines += [
+            f"**Placebo:** {', '.join(placebos)} compare{'s' if len(placebos) == 1 else ''} the original "
+            "fitness with itself (its second arm, named modified, adapts with original maps of other map "
+            "seeds): no true difference exists. There the rules should read claim 1 not reproduced "
+            "(four-fold ruled out), claim 2 reproduced (equivalence) or inconclusive, and claim 3 not "
+            "reproduced; "
+            "any other verdict, or an effect shown, is a false one.",
+            "",
+        ]
     for claim in CLAIMS:
         rows = claims[claims["claim"] == claim["claim"]]
         equivalence = claim["metric"] == "iterations"
