@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 
 from ite.adapt import mboa
 from ite.cli import main
@@ -173,3 +174,20 @@ def result_document(**change) -> dict:
     for key in drop:
         del document[key]
     return document
+
+
+def stand_in_map(path: str, evaluations: int = 300_000) -> pd.DataFrame:
+    """A one-elite map with the metadata :func:`ite.study.robustness.maps_table` reads (``path`` unused)."""
+    frame = pd.DataFrame({"max_forward": [1.0]})
+    frame.attrs.update(
+        fitness="original",
+        seed=0,
+        length_unit="m",
+        fitness_weights={},
+        evaluations=evaluations,
+        elites=1,
+        coverage=0.0,
+        qd_score=0.0,
+        best_fitness=1.0,
+    )
+    return frame

@@ -43,6 +43,7 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import stand_in_map
 
 from ite.qd import maps
 from ite.study import analysis, design, sweep
@@ -87,23 +88,6 @@ def committed(root: str) -> Path:
     return RESULTS.joinpath(*Path(root).parts[1:])
 
 
-def stand_in_map(path: str) -> pd.DataFrame:
-    """A one-elite map with the metadata :func:`ite.study.robustness.maps_table` reads."""
-    frame = pd.DataFrame({"max_forward": [1.0]})
-    frame.attrs.update(
-        fitness="original",
-        seed=0,
-        length_unit="m",
-        fitness_weights={},
-        evaluations=300_000,
-        elites=1,
-        coverage=0.0,
-        qd_score=0.0,
-        best_fitness=1.0,
-    )
-    return frame
-
-
 def statistics_file(summary: pd.DataFrame, options: dict, path: Path) -> pd.DataFrame:
     """The statistics job (``workflow/scripts/statistics.py``): its table written to ``path``, read back."""
     table = analysis.statistics_table(summary, seed=options["seed"], resamples=options["bootstrap"])
@@ -146,9 +130,11 @@ def regenerated(tmp_path_factory) -> SimpleNamespace:
         log=[str(out / "robustness.log")],
         params=SimpleNamespace(
             scenarios=scenarios,
+            config_scenarios=list(config["scenarios"]),
+            placebos=[s.name for s in plan.studies if s.placebo],
             map_names=list(plan.maps),
             map_studies=[list(spec.studies) for spec in plan.maps.values()],
-            map_seeds=sorted({seed for s in plan.studies for seed in s.map_seeds}),
+            map_seeds=sorted({spec.seed for spec in plan.maps.values()}),
             statistics=config["statistics"],
             points=sweep_points,
         ),

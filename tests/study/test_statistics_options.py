@@ -21,6 +21,7 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import stand_in_map
 from scipy import stats
 
 from ite.qd import maps
@@ -36,6 +37,10 @@ PER_MAP = (
     ((0.011, 0.0105), (10, 11), (0.50, 0.52)),
 )
 METRIC_INDEX = {"lateral_variance": 0, "iterations": 1, "max_forward": 2}
+
+
+def stand_in_map_1000(path):
+    return stand_in_map(path, evaluations=1000)
 
 
 def summary_of(per_map=PER_MAP, damages=("leg-1", "leg-2"), seeds=2) -> pd.DataFrame:
@@ -150,7 +155,10 @@ def test_alpha_decides_whether_an_effect_is_shown_and_the_verdict_and_headline_f
     # The words of the verdict pages follow alpha too.
     page = robustness.verdict_markdown(loose.reset_index(drop=True), "a test scale.", 0.2)
     assert "an effect is shown when it is below 0.2" in page
-    assert f"an effect shown (p {p:.2g}" in page and f"no effect shown (p {p:.2g}" not in page
+    assert (
+        f"an effect shown against 1 (p {p:.2g}" in page
+        and f"no effect shown against 1 (p {p:.2g}" not in page
+    )
     strict_page = robustness.verdict_markdown(strict.reset_index(drop=True), "a test scale.", 0.05)
     assert f"no effect shown (p {p:.2g}" in strict_page
 
@@ -218,22 +226,6 @@ def test_lambda_star_takes_the_primary_intervals_pairing(method, pairing):
     assert star["ci_high"] != pytest.approx(other["ci_high"], rel=1e-6)
 
 
-def stand_in_map(path):
-    frame = pd.DataFrame({"max_forward": [1.0]})
-    frame.attrs.update(
-        fitness="original",
-        seed=0,
-        length_unit="m",
-        fitness_weights={},
-        evaluations=1000,
-        elites=1,
-        coverage=0.0,
-        qd_score=0.0,
-        best_fitness=1.0,
-    )
-    return frame
-
-
 def test_the_robustness_job_passes_alpha_and_the_interval_on(tmp_path, monkeypatch):
     summaries, statistics, points = sweep_study()
     paths = {}
@@ -254,6 +246,8 @@ def test_the_robustness_job_passes_alpha_and_the_interval_on(tmp_path, monkeypat
         log=[str(tmp_path / "robustness.log")],
         params=SimpleNamespace(
             scenarios=list(summaries),
+            config_scenarios=list(summaries),
+            placebos=[],
             map_names=["original"],
             map_studies=[list(summaries)],
             map_seeds=[0, 1, 2, 3],
@@ -261,7 +255,7 @@ def test_the_robustness_job_passes_alpha_and_the_interval_on(tmp_path, monkeypat
             points=points.to_dict("records"),
         ),
     )
-    monkeypatch.setattr(maps, "load_map", stand_in_map)
+    monkeypatch.setattr(maps, "load_map", stand_in_map_1000)
     monkeypatch.syspath_prepend(str(SCRIPTS))
     runpy.run_path(str(SCRIPTS / "robustness.py"), init_globals={"snakemake": job}, run_name="__main__")
     written = pd.read_csv(tmp_path / "claims.csv")
