@@ -160,7 +160,7 @@ def test_alpha_decides_whether_an_effect_is_shown_and_the_verdict_and_headline_f
         and f"no effect shown against 1 (p {p:.2g}" not in page
     )
     strict_page = robustness.verdict_markdown(strict.reset_index(drop=True), "a test scale.", 0.05)
-    assert f"no effect shown (p {p:.2g}" in strict_page
+    assert f"no effect shown against 1 (p {p:.2g}" in strict_page
 
 
 def test_the_unpaired_pooled_t_shows_the_effect_at_either_level(study):
