@@ -8,11 +8,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
-import tempfile
 import time
-import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -144,28 +141,13 @@ def _run_export_model(args: argparse.Namespace) -> int:
 
 
 def read_params(path: Path) -> np.ndarray:
-    """Gaits from a CSV (comma-separated, one gait per row) or .npy file."""
-    if not path.is_file():
-        raise CliError(f"params file {path} does not exist or is not a file")
+    """Gaits from a CSV or .npy file (:func:`ite.sim.controller.read_gaits`); a bad file is a CliError."""
+    from ite.sim.controller import read_gaits
+
     try:
-        if path.suffix == ".npy":
-            array = np.load(path, allow_pickle=False)
-        else:
-            with warnings.catch_warnings():
-                # An empty file is reported below as one line, not as numpy's warning.
-                warnings.simplefilter("ignore", UserWarning)
-                array = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
-    except (ValueError, OSError, EOFError, UnicodeDecodeError) as error:
-        raise CliError(f"cannot read params file {path}: {error}") from None
-    if not isinstance(array, np.ndarray):  # an .npz archive under an .npy name
-        raise CliError(f"params file {path} is not a single .npy array")
-    if not (np.issubdtype(array.dtype, np.integer) or np.issubdtype(array.dtype, np.floating)):
-        raise CliError(f"params file {path} holds {array.dtype} values, not real numbers")
-    if array.ndim == 1:
-        array = array[None, :]
-    if array.ndim != 2 or array.size == 0:
-        raise CliError(f"params file {path} must hold one gait per row, got shape {array.shape}")
-    return array.astype(float)
+        return read_gaits(path)
+    except ValueError as error:
+        raise CliError(str(error)) from None
 
 
 def _add_evaluate(sub: argparse._SubParsersAction) -> None:
@@ -460,17 +442,11 @@ def _run_shipped(args: argparse.Namespace) -> int:
     from ite.qd.shipped import ShippedMapError, default_folder, manifest_table, read_manifest, select
 
     folder = args.folder or default_folder()
-    unit = args.length_unit
-    if unit is not None:
-        try:
-            unit = float(unit)
-        except ValueError:
-            pass  # a name: m, dm, cm or mm, which the selection checks
     try:
         entries = read_manifest(folder)
         if not entries:
             raise CliError(f"{folder} has no {folder / 'manifest.json'}, or it lists no map")
-        chosen = select(entries, args.variant, args.map_seed, unit)
+        chosen = select(entries, args.variant, args.map_seed, args.length_unit)
     except ShippedMapError as error:
         raise CliError(str(error)) from None
     if not chosen:
@@ -519,30 +495,6 @@ def _add_video(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--size", type=_size, default=(640, 480), metavar="WxH", help="default 640x480")
     p.add_argument("-o", "--out", type=Path, required=True, metavar="FILE", help="output MP4 file")
     p.set_defaults(run=_run_video)
-
-
-def _check_writable(path: Path) -> None:
-    """Fail before any rendering if ``path`` cannot be written; nothing is created or left behind.
-
-    Folders ``path`` needs are made only when the video is written, so a run
-    that fails while rendering leaves no empty folders either.
-    """
-    if path.is_dir():
-        raise CliError(f"cannot write {path}: it is a directory")
-    existing = path.parent
-    while not existing.exists() and existing != existing.parent:
-        existing = existing.parent
-    if not existing.is_dir():
-        raise CliError(f"cannot write {path}: {existing} is not a directory")
-    if existing != path.parent:
-        if not os.access(existing, os.W_OK | os.X_OK):
-            raise CliError(f"cannot write {path}: {existing} is not writable")
-        return
-    try:
-        with tempfile.TemporaryFile(dir=path.parent):
-            pass
-    except OSError as error:
-        raise CliError(f"cannot write {path}: {error.strerror or error}") from None
 
 
 def _video_subject(args: argparse.Namespace):
@@ -608,6 +560,7 @@ def _video_subject(args: argparse.Namespace):
 def _run_video(args: argparse.Namespace) -> int:
     from ite.figures.rendering import RenderingError
     from ite.figures.video import check_fps, check_size, replays, write_mp4
+    from ite.files import why_unwritable
 
     try:
         check_fps(args.fps)
@@ -615,7 +568,8 @@ def _run_video(args: argparse.Namespace) -> int:
     except ValueError as error:
         raise CliError(str(error)) from None
     subject, result = _video_subject(args)
-    _check_writable(args.out)
+    if reason := why_unwritable(args.out):  # before any rendering; nothing is created
+        raise CliError(reason)
     started = time.process_time()
     try:
         clip = subject.clip(args.fps, args.size)

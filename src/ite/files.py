@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import tempfile
 from pathlib import Path
 
 
@@ -28,3 +29,29 @@ def write_atomic(path: str | Path, data: bytes | str) -> None:
         with contextlib.suppress(OSError):
             tmp.unlink(missing_ok=True)
         raise
+
+
+def why_unwritable(path: str | Path) -> str:
+    """Why ``path`` cannot be written ('' when it can), found without creating or leaving anything.
+
+    Folders ``path`` needs are made only when it is written, so a command that
+    checks first and fails later leaves no empty folders either.
+    """
+    path = Path(path)
+    if path.is_dir():
+        return f"cannot write {path}: it is a directory"
+    existing = path.parent
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        return f"cannot write {path}: {existing} is not a directory"
+    if existing != path.parent:
+        if not os.access(existing, os.W_OK | os.X_OK):
+            return f"cannot write {path}: {existing} is not writable"
+        return ""
+    try:
+        with tempfile.TemporaryFile(dir=path.parent):
+            pass
+    except OSError as error:
+        return f"cannot write {path}: {error.strerror or error}"
+    return ""

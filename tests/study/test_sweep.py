@@ -240,10 +240,14 @@ def test_the_sweep_table_and_the_nearest_point():
             "ci_high": [2.1, 5.0, 1.1],
             "verdict": ["not reproduced", "reproduced", "inconclusive"],
             "n_maps": 5,
+            "eq_low": [1.2, 3.1, 0.92],
+            "eq_high": [1.9, 4.9, 1.08],
         }
     )
     table = sweep.sweep_table(claims, points)
     assert list(table.columns) == list(sweep.SWEEP_COLUMNS)
+    # The 90 % interval the rules of claims 1 and 2 read travels with each point.
+    assert table[["eq_low", "eq_high"]].values.tolist() == [[1.2, 1.9], [3.1, 4.9]]
     assert table["scenario"].tolist() == ["paper", "unit-dm"]  # "w" has no claims; "other" is no point
     assert sweep.nearest_point(points, 8.5) == "unit-dm"
     assert sweep.nearest_point(points, 3.0) == "unit-dm"  # nearer in log lambda, nearer "paper" in lambda

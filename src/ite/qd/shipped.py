@@ -347,9 +347,17 @@ def select(
     map_seed: int | None = None,
     length_unit: str | float | None = None,
 ) -> dict[str, ShippedMap]:
-    """The entries of that variant, map seed and length unit (None: any); an original map serves any unit."""
+    """The entries of that variant, map seed and length unit (None: any); an original map serves any unit.
+
+    A unit given as text may be a name (``cm``) or a number (``"3.16"``, as a command line gives it).
+    """
     from ite.settings import length_unit as canonical_unit
 
+    if isinstance(length_unit, str):
+        try:
+            length_unit = float(length_unit)
+        except ValueError:
+            pass  # a name, which canonical_unit checks
     unit = None if length_unit is None else canonical_unit(length_unit)
     chosen = {}
     for name, entry in entries.items():

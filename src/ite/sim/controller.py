@@ -32,6 +32,8 @@ References
 from __future__ import annotations
 
 import functools
+import warnings
+from pathlib import Path
 from typing import Literal
 
 import numpy as np
@@ -233,3 +235,35 @@ def check_params(params: np.ndarray, layout: Layout = "36") -> np.ndarray:
         row, col = (int(v) for v in np.argwhere(outside)[0])
         raise ValueError(f"gait {row} parameter {col + 1} is {array[row, col]!r}, outside [0, 1]")
     return array
+
+
+def read_gaits(path: str | Path) -> np.ndarray:
+    """Gaits from a CSV (comma-separated, one gait per row) or .npy file, as a 2-D float array.
+
+    Raises
+    ------
+    ValueError
+        A file that is missing, unreadable, not one array of real numbers, or empty.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"params file {path} does not exist or is not a file")
+    try:
+        if path.suffix == ".npy":
+            array = np.load(path, allow_pickle=False)
+        else:
+            with warnings.catch_warnings():
+                # An empty file is reported below as one line, not as numpy's warning.
+                warnings.simplefilter("ignore", UserWarning)
+                array = np.loadtxt(path, delimiter=",", ndmin=2, comments="#")
+    except (ValueError, OSError, EOFError, UnicodeDecodeError) as error:
+        raise ValueError(f"cannot read params file {path}: {error}") from None
+    if not isinstance(array, np.ndarray):  # an .npz archive under an .npy name
+        raise ValueError(f"params file {path} is not a single .npy array")
+    if not (np.issubdtype(array.dtype, np.integer) or np.issubdtype(array.dtype, np.floating)):
+        raise ValueError(f"params file {path} holds {array.dtype} values, not real numbers")
+    if array.ndim == 1:
+        array = array[None, :]
+    if array.ndim != 2 or array.size == 0:
+        raise ValueError(f"params file {path} must hold one gait per row, got shape {array.shape}")
+    return array.astype(float)
