@@ -15,7 +15,9 @@ have their defaults in the schema alone.
 
 from __future__ import annotations
 
+import json
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any, get_type_hints
@@ -206,11 +208,26 @@ class FitnessSettings:
     length_unit : str or float
         A name of :data:`LENGTH_UNITS` or a number of units per metre; kept
         in canonical form (:func:`length_unit`).
+    function : str or None
+        A user's fitness in place of eq 7 for the modified arm,
+        ``"module:attribute"`` (a module importable on ``sys.path``) or
+        ``"path/to/file.py:attribute"`` (relative to the working directory);
+        see :func:`ite.sim.fitness.resolve`. None (default): eq 7.
+    params : dict or None
+        Keyword arguments of ``function`` (JSON-ready values); ``{}`` when a
+        function is set without them.
+    version : str or None
+        The user's version of ``function``, required with it: the map's
+        identity records it, so changing it rebuilds the function's maps.
     """
 
     w_distance: float = 0.6
     w_variance: float = 0.4
     length_unit: str | float = "m"
+    function: str | None = None
+    # A mapping cannot be hashed: equal settings still hash equal without it.
+    params: dict[str, Any] | None = field(default=None, hash=False)
+    version: str | None = None
 
     def __post_init__(self) -> None:
         for name in ("w_distance", "w_variance"):
@@ -218,6 +235,38 @@ class FitnessSettings:
             if not (math.isfinite(value) and value >= 0):
                 raise ConfigError(f"fitness.{name} must be a finite number >= 0, got {value!r}")
         object.__setattr__(self, "length_unit", length_unit(self.length_unit))
+        if self.function is None:
+            for name in ("params", "version"):
+                if getattr(self, name) is not None:
+                    raise ConfigError(f"fitness.{name} is given without fitness.function, its function")
+            return
+        object.__setattr__(self, "params", _function_params(self.function, self.params))
+        if not isinstance(self.version, str) or not self.version.strip():
+            what = "is missing" if self.version is None else f"must be a string, got {self.version!r}"
+            raise ConfigError(
+                f"fitness.version of fitness function {self.function!r} {what}: the map's identity "
+                'records it, so that a changed function is rebuilt (write it quoted, e.g. "1")'
+            )
+
+    def as_dict(self) -> dict[str, Any]:
+        """The settings as plain data; ``function``, ``params`` and ``version`` only when a function is set.
+
+        Without a function this is what the settings were before user
+        functions existed, so that every map identity and job param of eq 7
+        keeps its value.
+        """
+        data = asdict(self)
+        if self.function is None:
+            for name in ("function", "params", "version"):
+                del data[name]
+        return data
+
+    @property
+    def function_identity(self) -> dict[str, Any] | None:
+        """``{"name", "params", "version"}`` of the user's function, or None for eq 7."""
+        if self.function is None:
+            return None
+        return {"name": self.function, "params": dict(self.params or {}), "version": self.version}
 
     @property
     def unit_scale(self) -> float:
@@ -233,6 +282,38 @@ class FitnessSettings:
         if self.w_distance == 0:
             return math.inf
         return self.unit_scale * self.w_variance / self.w_distance
+
+
+def _function_params(function: str, params: Any) -> dict[str, Any]:
+    """``params`` as a plain dict with string keys and JSON-ready values (a map's identity hashes them).
+
+    Raises
+    ------
+    ConfigError
+        Params that are not a mapping, a key that is not a string, or a
+        value JSON cannot write, naming ``function``.
+    """
+    if not isinstance(function, str) or ":" not in function:
+        raise ConfigError(
+            f"fitness.function must be 'module:attribute' or 'path/to/file.py:attribute', got {function!r}"
+        )
+    if params is None:
+        return {}
+    if not isinstance(params, Mapping):
+        raise ConfigError(
+            f"fitness.params of fitness function {function!r} must be a mapping of keyword arguments, "
+            f"got {params!r}"
+        )
+    bad = [key for key in params if not isinstance(key, str)]
+    if bad:
+        raise ConfigError(f"fitness.params of fitness function {function!r}: key {bad[0]!r} is not a string")
+    try:
+        return json.loads(json.dumps(dict(params), sort_keys=True, allow_nan=False))
+    except (TypeError, ValueError) as error:
+        raise ConfigError(
+            f"fitness.params of fitness function {function!r} must hold finite numbers, strings, "
+            f"booleans, lists and mappings: {error}"
+        ) from None
 
 
 #: Readings of the paper's "null" initial cell performance.
@@ -441,7 +522,8 @@ class Settings:
         return cls(**{name: section_from_mapping(hints[name], name, config.get(name)) for name in sections})
 
     def as_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        """Every section as plain data (the fitness section as :meth:`FitnessSettings.as_dict` gives it)."""
+        return asdict(self) | {"fitness": self.fitness.as_dict()}
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):

@@ -1,6 +1,5 @@
 """The config files, the schema and the settings module agree on every default."""
 
-from dataclasses import asdict
 from pathlib import Path
 
 import yaml
@@ -11,15 +10,21 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def schema_defaults(node):
+    """The defaults a schema fills in; a key without one (fitness.function and its params) is left out."""
     if node.get("type") == "object" and "properties" in node:
-        return {key: schema_defaults(child) for key, child in node["properties"].items()}
+        return {
+            key: schema_defaults(child)
+            for key, child in node["properties"].items()
+            if "default" in child or "properties" in child
+        }
     return node.get("default")
 
 
 def test_schema_defaults_equal_the_settings_defaults():
     schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
     defaults = schema_defaults(schema)
-    for section, values in asdict(Settings()).items():
+    # Settings.as_dict leaves out the fitness function's keys when none is set, as the schema does.
+    for section, values in Settings().as_dict().items():
         assert defaults[section] == values, section
 
 

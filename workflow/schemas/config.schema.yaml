@@ -96,6 +96,15 @@ properties:
       # A name (m, dm, cm, mm) or a number of units per metre > 0; the
       # package's settings check the value and name what is accepted.
       length_unit: {type: [string, number], default: m}
+      # The modified arm's own fitness in place of eq 7 (docs/extending.md):
+      # "module:attribute" on sys.path or "path/to/file.py:attribute"
+      # relative to the working directory. No defaults: absent, eq 7 is used
+      # and every eq 7 map keeps its identity. params (a mapping of keyword
+      # arguments) and version (a string, required with function) are
+      # checked by the package, whose messages name the function.
+      function: {type: string, minLength: 1}
+      params: {}
+      version: {}
 
   map_elites:
     type: object

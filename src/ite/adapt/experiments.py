@@ -71,8 +71,12 @@ def gp_scale(settings: AdaptationSettings, fitness_settings: FitnessSettings) ->
     """Fitness units per unit of M-BOA's Gaussian process.
 
     ``gp_units = "metres"``: the length unit's factor (100 in centimetres),
-    so the model sees performance in metres; ``"fitness"``: 1.
+    so the model sees performance in metres; ``"fitness"``: 1. A user's
+    fitness function has no length unit (it sees metres, its values are
+    used as they are): 1 whatever ``gp_units`` says.
     """
+    if fitness_settings.function is not None:
+        return 1.0
     return fitness_settings.unit_scale if settings.gp_units == "metres" else 1.0
 
 

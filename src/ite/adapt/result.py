@@ -176,7 +176,7 @@ class AdaptationResult:
             method=adaptation.method,
             damage=damage,
             seed=int(seed),
-            fitness={"name": elites.fitness, **asdict(elites.fitness_settings)},
+            fitness={"name": elites.fitness, **elites.fitness_settings.as_dict()},
             adaptation=asdict(settings.adaptation),
             simulation=asdict(settings.simulation),
             reality_gap=asdict(settings.reality_gap),

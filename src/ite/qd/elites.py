@@ -8,7 +8,7 @@ is scaled to that unit; a modified map must have been built in it.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -16,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from ite.arrays import as_matrix, as_vector
+from ite.qd.identity import function_keys
 from ite.qd.maps import MapError, load_map
 from ite.settings import FitnessSettings, Settings
 from ite.sim.controller import N_LEGS, n_params
@@ -140,7 +141,8 @@ def map_fitness(attrs: Mapping[str, Any]) -> tuple[str, FitnessSettings]:
     """The fitness name, weights and length unit a map's metadata records.
 
     The keys are those :func:`map_metadata` writes: ``fitness`` (the name),
-    ``fitness_weights`` (``w_distance``, ``w_variance``) and ``length_unit``.
+    ``fitness_weights`` (``w_distance``, ``w_variance``), ``length_unit``
+    and, for a map of a user's fitness function, ``fitness_function``.
 
     Raises
     ------
@@ -163,6 +165,7 @@ def map_fitness(attrs: Mapping[str, Any]) -> tuple[str, FitnessSettings]:
             w_distance=float(weights["w_distance"]),
             w_variance=float(weights["w_variance"]),
             length_unit=attrs["length_unit"],
+            **function_keys(attrs.get("fitness_function")),
         )
     except (TypeError, ValueError) as error:
         raise ValueError(f"the map's fitness settings are unusable: {error}") from None
@@ -203,7 +206,8 @@ def load_elites(
         return elites.in_unit(fitness.length_unit)
     if elites.fitness_settings != fitness:
         raise MapError(
-            f"map {map_path} was built with the fitness settings {asdict(elites.fitness_settings)}, "
-            f"not the study's {asdict(fitness)}: a modified map serves only its own weights and unit"
+            f"map {map_path} was built with the fitness settings {elites.fitness_settings.as_dict()}, "
+            f"not the study's {fitness.as_dict()}: a modified map serves only its own weights and unit "
+            "(or function)"
         )
     return elites

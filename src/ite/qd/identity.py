@@ -3,10 +3,13 @@
 A map is fixed by its variant, its map seed, the ``simulation`` section
 (backend included), the ``map_elites`` section (less ``checkpoint_every``,
 which changes no map) and, for the modified fitness only, the eq 7 weights
-and the length unit. The original fitness (distance forward) ignores the
-weights, and its value in centimetres or millimetres is its value in metres
-scaled, so its elites are the same in every unit: an original map is built
-and stored in metres once and read in the unit a study asks for
+and the length unit and, when the config names a fitness function of its
+own for the modified arm, that function's name, params and version (absent
+otherwise, so that every eq 7 map keeps its digest). The original fitness
+(distance forward) ignores the weights, and its value in centimetres or
+millimetres is its value in metres scaled, so its elites are the same in
+every unit: an original map is built and stored in metres once and read in
+the unit a study asks for
 (:func:`ite.qd.elites.load_elites`).
 
 The identity names the map's directory (:meth:`MapIdentity.name`), gives
@@ -34,6 +37,19 @@ class IdentityError(ValueError):
     """Map metadata that does not describe a map this version can identify."""
 
 
+def function_keys(recorded: Any) -> dict[str, Any]:
+    """The :class:`FitnessSettings` keys of a map's ``fitness_function`` metadata item ({} when absent).
+
+    The item is ``{"name", "params", "version"}``
+    (:attr:`FitnessSettings.function_identity`).
+    """
+    if recorded is None:
+        return {}
+    if not isinstance(recorded, Mapping) or set(recorded) != {"name", "params", "version"}:
+        raise IdentityError(f"the map's fitness_function metadata is unusable: {recorded!r}")
+    return {"function": recorded["name"], "params": recorded["params"], "version": recorded["version"]}
+
+
 @dataclass(frozen=True)
 class MapIdentity:
     """One distinct map.
@@ -48,8 +64,9 @@ class MapIdentity:
     map_elites : MapElitesSettings
         ``checkpoint_every`` is ignored (set to its default).
     fitness : FitnessSettings or None
-        The eq 7 weights and length unit: None for the original variant,
-        whose map does not depend on them.
+        The eq 7 weights and length unit (and the user's fitness function,
+        if any): None for the original variant, whose map does not depend
+        on them.
     """
 
     variant: str
@@ -84,7 +101,8 @@ class MapIdentity:
 
     def as_dict(self) -> dict[str, Any]:
         """The identity as JSON-ready data (what :attr:`digest` hashes)."""
-        fitness = {} if self.fitness is None else asdict(self.fitness)
+        # FitnessSettings.as_dict names a function only when one is set: eq 7's digests stay.
+        fitness = {} if self.fitness is None else self.fitness.as_dict()
         return {
             "variant": self.variant,
             "seed": self.seed,
@@ -137,7 +155,7 @@ class MapIdentity:
         """The config sections the map's build job receives (its Snakemake params)."""
         return {
             "simulation": asdict(self.simulation),
-            "fitness": asdict(self.fitness_settings()),
+            "fitness": self.fitness_settings().as_dict(),
             "map_elites": self._map_elites(),
         }
 
@@ -169,7 +187,12 @@ class MapIdentity:
                 )
             return cls(variant, seed, simulation, map_elites)
         try:
-            fitness = FitnessSettings(float(weights["w_distance"]), float(weights["w_variance"]), unit)
+            fitness = FitnessSettings(
+                float(weights["w_distance"]),
+                float(weights["w_variance"]),
+                unit,
+                **function_keys(metadata.get("fitness_function")),
+            )
         except (KeyError, TypeError, ValueError) as error:
             raise IdentityError(f"the map's fitness settings are unusable: {error}") from None
         return cls(variant, seed, simulation, map_elites, fitness)

@@ -51,6 +51,7 @@ from ite.qd.maps import (
     save_map,
 )
 from ite.settings import FitnessSettings, Settings, SimulationSettings, section_from_mapping
+from ite.sim.fitness import resolve
 
 if TYPE_CHECKING:
     from ite.sim.simulation import Evaluator
@@ -316,6 +317,11 @@ def build_map(
     MapError
         Bad arguments, an unusable output or checkpoint directory, a damaged
         checkpoint or one of another run. Nothing in ``out`` is touched then.
+    ite.sim.fitness.FitnessFunctionError
+        The modified arm's fitness function (``settings.fitness.function``)
+        cannot be imported (before anything is written), or returns values
+        of the wrong shape, NaN, infinity or different values for the same
+        paths (at the first batch, before any checkpoint or map is written).
     """
     from ite.sim.simulation import check_backend, make_evaluator
 
@@ -331,6 +337,11 @@ def build_map(
         raise MapError(str(error)) from None
     # An original map is built in metres whatever the unit asked for: it serves every unit.
     map_elites = MapElites(fitness, seed, identity.settings())
+    function = identity.fitness_settings().function
+    if function is not None:
+        # A function that cannot be imported fails here, before any directory is made;
+        # its values are checked on the first batch (ite.sim.fitness.user_fitness).
+        resolve(function)
 
     out = Path(out)
     build = _Build(identity, checkpoint_dir(out), checkpoint_every, progress)

@@ -187,11 +187,15 @@ def map_metadata(identity: MapIdentity) -> dict[str, Any]:
     fingerprint, the grid, the package version. Nothing that changes no map
     is here (threads, checkpoint interval, paths, times), so that equal
     arguments give equal files. An original map records the default eq 7
-    weights in metres, which it does not depend on.
+    weights in metres, which it does not depend on. A map of a user's
+    fitness function records it as ``fitness_function`` (name, params,
+    version); eq 7's maps have no such item, so their files are unchanged.
     """
     options = identity.map_elites
     fitness = identity.fitness_settings()
+    function = {} if fitness.function is None else {"fitness_function": fitness.function_identity}
     return {
+        **function,
         "fitness": identity.variant,
         "fitness_weights": {"w_distance": fitness.w_distance, "w_variance": fitness.w_variance},
         "length_unit": fitness.length_unit,

@@ -98,11 +98,8 @@ class Evaluation:
         return behaviour.lateral_variance(self.path)
 
     def fitness(self, name: str, settings: FitnessSettings | None = None) -> np.ndarray:
-        """Fitness ``name`` of every path, in the settings' length unit."""
-        settings = settings or FitnessSettings()
-        return fitness.evaluate(
-            name, self.path * settings.unit_scale, settings.w_distance, settings.w_variance
-        )
+        """Fitness ``name`` of every path, as :func:`ite.sim.fitness.score` computes it."""
+        return fitness.score(name, self.path, settings)
 
     @classmethod
     def concatenate(cls, parts: list[Evaluation]) -> Evaluation:

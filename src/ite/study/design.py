@@ -51,7 +51,7 @@ from __future__ import annotations
 import copy
 import re
 from collections.abc import Callable, Mapping
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from ite.qd.identity import MapIdentity
@@ -249,7 +249,9 @@ class Study:
 
     def sections(self, *names: str) -> dict[str, Any]:
         """The config sections a job reads, as its params (so that a change reruns it)."""
-        return {name: asdict(getattr(self.settings, name)) for name in names}
+        # The fitness section names a function only when one is set, so eq 7's params stay.
+        data = self.settings.as_dict()
+        return {name: data[name] for name in names}
 
     def replicate(self, map_seed: int) -> str:
         """The path part of replicate ``map_seed``: empty for the first, ``map-seed{r}/`` for others."""

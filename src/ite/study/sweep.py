@@ -104,7 +104,9 @@ def penalty_points(plan: Plan) -> list[PenaltyPoint]:
         same_rest = replace(settings, fitness=base.fitness) == base
         # A point may have more maps than another (where the claims are decided); a placebo is none.
         same_design = all(config.get(k) == base_config.get(k) for k in ("damages", "seeds"))
-        if not (same_rest and same_design) or study.placebo:
+        # A user's fitness function has no penalty weight: neither it nor a change beside it is a point.
+        own_function = settings.fitness.function is not None or base.fitness.function is not None
+        if not (same_rest and same_design) or study.placebo or own_function:
             continue
         fitness = settings.fitness
         points.append(
