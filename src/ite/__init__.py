@@ -71,6 +71,7 @@ _SURFACE: dict[str, tuple[str, ...]] = {
     "ite.sim.behaviour": ("descriptor", "forward_distance", "lateral_variance", "max_forward"),
     "ite.sim.controller": ("check_params", "joint_targets", "random_gaits", "tripod"),
     "ite.sim.evaluation": ("Evaluation", "Status"),
+    "ite.sim.fitness": ("FitnessFunctionError", "score"),
     "ite.sim.robot": ("build_model", "parse_damage"),
     "ite.sim.simulation": ("Evaluator", "make_evaluator"),
     "ite.qd.checkpoint": (

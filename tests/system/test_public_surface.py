@@ -87,3 +87,17 @@ def test_importing_the_package_and_its_phases_stays_light():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_every_ite_name_of_the_python_and_extending_pages_imports_from_ite():
+    # What a reader of these two pages writes as ite.<name> must be on the public surface.
+    pages = [ROOT / "docs" / "python.md", ROOT / "docs" / "extending.md"]
+    used = {m[1] for page in pages for m in re.finditer(r"\bite\.([A-Za-z_][A-Za-z0-9_]*)", page.read_text())}
+    assert {"build_map", "score", "FitnessSettings", "FitnessFunctionError"} <= used
+    for name in sorted(used):
+        if name.startswith("__") or name in ite.PHASES:
+            continue  # ite.__all__ itself, and ite.sim, the phase a page points into
+        assert name in ite.__all__, f"ite.{name} is used by the docs but not in ite.__all__"
+        namespace = {}
+        exec(f"from ite import {name}", namespace)
+        assert namespace[name] is getattr(ite, name)
