@@ -219,8 +219,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "a modified map's length unit not read back from its metadata",
         "src/ite/qd/identity.py",
-        'FitnessSettings(float(weights["w_distance"]), float(weights["w_variance"]), unit)',
-        'FitnessSettings(float(weights["w_distance"]), float(weights["w_variance"]))',
+        '                float(weights["w_variance"]),\n                unit,\n',
+        '                float(weights["w_variance"]),\n',
         ("qd/test_shipped.py::test_a_modified_map_of_its_own_weights_and_unit_ships_under_its_own_identity",),
     ),
     # --- the Slurm fit check -----------------------------------------------------------------
@@ -429,8 +429,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "a scenario that changes the GP counted as a point of the sweep",
         "src/ite/study/sweep.py",
-        "if not (same_rest and same_design) or study.placebo:",
-        "if not same_design or study.placebo:",
+        "if not (same_rest and same_design) or study.placebo or own_function:",
+        "if not same_design or study.placebo or own_function:",
         ("study/test_sweep.py::test_the_points_are_the_scenarios_that_change_only_the_fitness",),
     ),
     Mutation(

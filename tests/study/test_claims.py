@@ -451,7 +451,7 @@ def test_the_verdict_page_says_where_the_study_wide_verdict_differs_and_which_ma
     primary = robustness._p(changed.loc[at, "p_holm_scenario"])
     assert (
         f"With the study-wide Holm p (0.2) deciding instead of the primary one ({primary}), b would be "
-        "**inconclusive**, not not reproduced."
+        "**inconclusive** instead of not reproduced."
     ) in text
     assert "- The same 2 original maps (map seeds 0, 1) serve every scenario (3)" in text
     assert "- The same 2 modified maps (map seeds 0, 1) serve a, b:" in text

@@ -208,7 +208,16 @@ def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
             assert row.verdict == verdict and bool(row.agrees) == (verdict == "reproduced"), row
     assert (tiny / "robustness" / "damages.csv").stat().st_size > 0
     verdict = (tiny / "robustness" / "verdict.md").read_text()
-    assert verdict.count("## ") == 3 and "improved by four times" in verdict and "**Primary p**" in verdict
+    # One section per claim, and one naming the maps base and rho-0.4 share.
+    headings = [line for line in verdict.splitlines() if line.startswith("## ")]
+    assert headings == [
+        "## lateral variance",
+        "## iterations",
+        "## max forward",
+        "## Maps shared between scenarios",
+    ]
+    assert "improved by four times" in verdict and "**Primary p**" in verdict
+    assert "serve base, rho-0.4: across these scenarios they are the same maps adapted again" in verdict
 
 
 def test_the_sweep_has_the_points_that_change_only_eq_7(tiny):

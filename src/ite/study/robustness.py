@@ -547,7 +547,7 @@ def verdict_markdown(
             lines.append(
                 f"With the study-wide Holm p ({_p(row['p_replicates_holm'])}) deciding instead of the "
                 f"primary one ({_p(row['p_holm_scenario'])}), {row['scenario']} would be "
-                f"**{row['verdict_study_wide']}**, not {row['verdict']}."
+                f"**{row['verdict_study_wide']}** instead of {row['verdict']}."
             )
         if len(differ):
             lines.append("")
