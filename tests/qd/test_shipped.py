@@ -404,9 +404,18 @@ def test_a_map_that_is_not_shipped_names_the_nearest_identities():
     nearest = message.split("the nearest: ")[1].split("; ")
     assert len(nearest) == 3 and all("fitness.length_unit" in words for words in nearest)
     with pytest.raises(
-        shipped.ShippedMapError, match="eq 7's keywords are w_distance, w_variance, length_unit"
+        shipped.ShippedMapError, match="the fitness keywords are function, length_unit, params"
     ):
         ite.shipped_map("modified", 0, folder=ROOT / "maps", unit="cm")
+    # A map of a user's fitness function is looked up by it too: none is shipped, the nearest named.
+    with pytest.raises(shipped.ShippedMapError, match=r"the nearest: .*fitness\.function None"):
+        ite.shipped_map(
+            "modified",
+            0,
+            folder=ROOT / "maps",
+            function="docs/examples/heading.py:heading_penalty",
+            version="1",
+        )
 
 
 def test_a_damaged_archive_read_directly_is_refused_naming_it(tmp_path):

@@ -421,9 +421,10 @@ def shipped_map(
         The shipped-map folder: by default ``maps/`` of the working
         directory, else the repository's (:func:`default_folder`).
     **fitness
-        ``w_distance``, ``w_variance``, ``length_unit``: eq 7's settings,
-        replacing those of ``settings``. An original map, stored in metres,
-        is read in the ``length_unit`` given.
+        ``w_distance``, ``w_variance``, ``length_unit`` (eq 7's settings) and
+        ``function``, ``params``, ``version`` (a fitness function of the
+        user's, docs/extending.md), replacing those of ``settings``. An
+        original map, stored in metres, is read in the ``length_unit`` given.
 
     Raises
     ------
@@ -437,10 +438,11 @@ def shipped_map(
     from ite.sim.controller import n_params
 
     settings = settings or _Settings()
-    unknown = sorted(set(fitness) - {"w_distance", "w_variance", "length_unit"})
+    keys = {"w_distance", "w_variance", "length_unit", "function", "params", "version"}
+    unknown = sorted(set(fitness) - keys)
     if unknown:
         raise ShippedMapError(
-            f"shipped_map got {', '.join(unknown)}; eq 7's keywords are w_distance, w_variance, length_unit"
+            f"shipped_map got {', '.join(unknown)}; the fitness keywords are {', '.join(sorted(keys))}"
         )
     wanted = FitnessSettings(**{**asdict(settings.fitness), **fitness})
     identity = MapIdentity.of(replace(settings, fitness=wanted), variant, map_seed)
