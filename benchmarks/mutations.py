@@ -362,11 +362,9 @@ MUTATIONS: tuple[Mutation, ...] = (
         ("study/test_analysis.py",),
     ),
     Mutation(
-        "claim 1's band open at its ends",
+        "the bands of claims 1 and 2 open at their ends",
         "src/ite/study/analysis.py",
-        "    low, high = FOUR_TIMES_BAND\n"
         "    return bool(_finite(eq_low, eq_high) and low <= eq_low and eq_high <= high)",
-        "    low, high = FOUR_TIMES_BAND\n"
         "    return bool(_finite(eq_low, eq_high) and low < eq_low and eq_high < high)",
         ("study/test_analysis.py",),
     ),
@@ -579,8 +577,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "the study-wide verdict decided by the primary p",
         "src/ite/study/robustness.py",
-        '    p = row["p_replicates_holm"]\n    shown = bool(np.isfinite(p) and p < alpha)',
-        '    p = row["p_holm_scenario"]\n    shown = bool(np.isfinite(p) and p < alpha)',
+        '    shown = _significant(row["p_replicates_holm"], alpha)',
+        '    shown = _significant(row["p_holm_scenario"], alpha)',
         ("study/test_claims.py",),
     ),
     Mutation(

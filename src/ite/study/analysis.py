@@ -336,8 +336,7 @@ def claim_verdict(
             return NOT_REPRODUCED
         return INCONCLUSIVE
     if metric == "iterations":
-        low, high = EQUIVALENCE_BAND
-        if _finite(eq_low, eq_high) and low <= eq_low and eq_high <= high:
+        if equivalent(eq_low, eq_high):
             return REPRODUCED
         if shown:
             return NOT_REPRODUCED
@@ -359,10 +358,15 @@ def meets_four_times(ci_low: float, ci_high: float) -> bool:
     return ci_high >= low and ci_low <= high
 
 
+def _inside(band: tuple[float, float], eq_low: float, eq_high: float) -> bool:
+    """Two one-sided tests at 5 %: the 90 % interval ``[eq_low, eq_high]`` inside ``band``, ends included."""
+    low, high = band
+    return bool(_finite(eq_low, eq_high) and low <= eq_low and eq_high <= high)
+
+
 def equivalent(eq_low: float, eq_high: float) -> bool:
     """TOST at 5 %: the 90 % interval ``[eq_low, eq_high]`` lies inside :data:`EQUIVALENCE_BAND`."""
-    low, high = EQUIVALENCE_BAND
-    return bool(_finite(eq_low, eq_high) and low <= eq_low and eq_high <= high)
+    return _inside(EQUIVALENCE_BAND, eq_low, eq_high)
 
 
 def four_times_shown(eq_low: float, eq_high: float) -> bool:
@@ -372,8 +376,7 @@ def four_times_shown(eq_low: float, eq_high: float) -> bool:
     tests (ratio above 3, ratio below 5) reject at 5 %. False without a 90 %
     interval (one map per variant).
     """
-    low, high = FOUR_TIMES_BAND
-    return bool(_finite(eq_low, eq_high) and low <= eq_low and eq_high <= high)
+    return _inside(FOUR_TIMES_BAND, eq_low, eq_high)
 
 
 def interval_reading(metric: str, ci_low: float, ci_high: float, shown: bool | None = None) -> str:

@@ -220,7 +220,7 @@ def claims_table(
             )
     table = pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
     table["p_replicates_holm"] = holm(table["p_replicates"].to_numpy(float))
-    table["effect_shown"] = [bool(np.isfinite(p) and p < alpha) for p in table["p_holm_scenario"]]
+    table["effect_shown"] = [_significant(p, alpha) for p in table["p_holm_scenario"]]
     table["verdict_study_wide"] = [
         _study_wide_verdict(row, alpha) if row["n_maps"] >= 2 else row["verdict"]
         for _, row in table.iterrows()
@@ -234,8 +234,7 @@ def claims_table(
 
 def _study_wide_verdict(row: pd.Series, alpha: float) -> str:
     """A map-level row's verdict by its rule, the study-wide Holm p deciding whether an effect is shown."""
-    p = row["p_replicates_holm"]
-    shown = bool(np.isfinite(p) and p < alpha)
+    shown = _significant(row["p_replicates_holm"], alpha)
     return claim_verdict(
         row["metric"], row["ratio"], row["ci_low"], row["ci_high"], row["eq_low"], row["eq_high"], shown
     )
@@ -341,7 +340,11 @@ def _p(value: float) -> str:
 
 def effect_shown(row: pd.Series, alpha: float = 0.05) -> bool:
     """Whether a claims row shows an effect against 1: its primary p (Holm in the scenario) below alpha."""
-    p = row["p_holm_scenario"]
+    return _significant(row["p_holm_scenario"], alpha)
+
+
+def _significant(p: float, alpha: float) -> bool:
+    """Whether a p-value shows an effect at level ``alpha`` (a NaN shows none)."""
     return bool(np.isfinite(p) and p < alpha)
 
 
