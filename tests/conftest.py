@@ -62,12 +62,18 @@ def snakemake(workdir: Path, *args: str, check: bool = True, **kwargs) -> subpro
     )
 
 
+def run_to_the_end(workdir: Path, *configs: Path) -> Path:
+    """The workflow on these configs in ``workdir`` on 2 cores, failing with its stderr; returns results/."""
+    result = snakemake(workdir, "--configfile", *map(str, configs), "--cores", "2", check=False)
+    assert result.returncode == 0, result.stderr[-4000:]
+    return workdir / "results"
+
+
 @pytest.fixture(scope="session")
 def smoke_run(tmp_path_factory) -> Path:
     """The smoke workflow on 2 cores, then its report; returns its results/ folder."""
     workdir = tmp_path_factory.mktemp("smoke")
-    result = snakemake(workdir, "--configfile", str(SMOKE), "--cores", "2", check=False)
-    assert result.returncode == 0, result.stderr[-4000:]
+    run_to_the_end(workdir, SMOKE)
     report = snakemake(workdir, "--configfile", str(SMOKE), "--report", "results/report.html", check=False)
     assert report.returncode == 0, report.stderr[-4000:]
     return workdir / "results"

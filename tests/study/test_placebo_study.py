@@ -4,7 +4,7 @@ import json
 
 import pandas as pd
 import pytest
-from conftest import ROOT, SMOKE, snakemake
+from conftest import ROOT, SMOKE, run_to_the_end
 
 from ite.study import analysis
 
@@ -14,10 +14,7 @@ PLACEBO = ROOT / "tests" / "data" / "robustness-placebo.yaml"
 @pytest.fixture(scope="module")
 def placebo(tmp_path_factory):
     """tests/data/robustness-placebo.yaml on the smoke config, run once; returns its results/ folder."""
-    work = tmp_path_factory.mktemp("placebo")
-    result = snakemake(work, "--configfile", str(SMOKE), str(PLACEBO), "--cores", "2", check=False)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return work / "results"
+    return run_to_the_end(tmp_path_factory.mktemp("placebo"), SMOKE, PLACEBO)
 
 
 def test_the_second_arm_adapts_with_original_maps_of_the_other_seeds(placebo):

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT, SMOKE, STUDY_TABLES, snakemake
+from conftest import ROOT, SMOKE, STUDY_TABLES, run_to_the_end
 
 from ite.study import analysis, robustness
 
@@ -16,10 +16,7 @@ SCENARIOS = ["base", "unit-cm", "rho-0.4"]
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
     """tests/data/robustness-tiny.yaml on the smoke config, run once; returns its results/ folder."""
-    work = tmp_path_factory.mktemp("robustness")
-    result = snakemake(work, "--configfile", str(SMOKE), str(TINY), "--cores", "2", check=False)
-    assert result.returncode == 0, result.stderr[-4000:]
-    return work / "results"
+    return run_to_the_end(tmp_path_factory.mktemp("robustness"), SMOKE, TINY)
 
 
 def test_each_scenario_is_a_complete_study(tiny):
