@@ -16,7 +16,10 @@ Then the bookkeeping of one batch against an archive filled to ``--fill``
 cells (what a 300,000-evaluation map reaches), split into ask (selection,
 mutation), tell (fitness, GridArchive insertion) and statistics.
 
-Targets (issue 3): map building at >= 0.95 of the evaluator's throughput,
+``--fitness pareto`` measures a Pareto map's build (src/ite/qd/pareto.py) the
+same way: its archive (fronts per cell, pruning) is the bookkeeping.
+
+Targets: map building at >= 0.95 of the evaluator's throughput,
 bookkeeping <= 5 % of wall time, peak memory <= 1 GiB.
 
     python benchmarks/map_elites.py                                  # 2,048 evaluations, ~1 min
@@ -37,6 +40,7 @@ import pandas as pd
 from ite.qd import maps
 from ite.qd.map_build import build_map
 from ite.qd.map_elites import MapElites
+from ite.qd.pareto import ParetoMapElites
 from ite.settings import MapElitesSettings, Settings, SimulationSettings
 from ite.sim.controller import random_gaits
 from ite.sim.simulation import Evaluation, Evaluator, make_evaluator
@@ -79,30 +83,51 @@ def recorded_map(settings: Settings, fitness: str, evaluations: int, threads: in
     return frame, log, wall, batches
 
 
-def bookkeeping_per_batch(settings: Settings, fill: int, repeats: int) -> dict[str, float]:
-    """Seconds per batch of ask, tell and summary with about ``fill`` occupied cells."""
+def filled_archive(probe: Settings, fitness: str, fill: int, members: int, rng: np.random.Generator):
+    """An archive of ``fitness`` with ``fill`` occupied cells; a Pareto one offered ``members`` per cell."""
+    # Distinct cells at their centres: exactly `fill` occupied cells before the probe.
+    cells = rng.choice(maps.N_CELLS, size=fill, replace=False)
+    centres = maps.cell_bins(cells) / (maps.N_BINS - 1)
+    if fitness != "pareto":
+        m = MapElites(fitness, seed=0, settings=probe)
+        measures = np.zeros((fill, 3))
+        m.insert(random_gaits(rng, fill), rng.normal(size=fill), centres, np.ones(fill, bool), measures)
+        return m
+    m = ParetoMapElites(seed=0, settings=probe)
+    n = fill * members
+    # Along a front: farther at some time costs lateral variance, so most offers stay.
+    max_forward = rng.uniform(0, 2, n)
+    measures = np.column_stack([max_forward - rng.uniform(0, 0.5, n), max_forward, max_forward**2 / 20])
+    m.insert(
+        random_gaits(rng, n), np.repeat(centres, members, axis=0), np.ones(n, bool), measures, np.arange(n)
+    )
+    return m
+
+
+def bookkeeping_per_batch(
+    settings: Settings, fitness: str, fill: int, repeats: int, members: int = 1
+) -> tuple[dict[str, float], int]:
+    """Seconds per batch of ask, tell and summary with ``fill`` occupied cells, and the archive's size."""
     rng = np.random.default_rng(1)
     batch = settings.map_elites.batch_size
     probe = Settings(
         simulation=settings.simulation, map_elites=MapElitesSettings(batch_size=batch, random_init=0)
     )
-    m = MapElites("original", seed=0, settings=probe)
-    # Distinct cells at their centres: exactly `fill` elites before the probe.
-    cells = rng.choice(maps.N_CELLS, size=fill, replace=False)
-    centres = maps.cell_bins(cells) / (maps.N_BINS - 1)
-    m.insert(random_gaits(rng, fill), rng.normal(size=fill), centres, np.ones(fill, bool))
+    m = filled_archive(probe, fitness, fill, members, rng)
+    size = m.summary()["elites"]
     samples = settings.simulation.n_samples
     results = []
     for _ in range(repeats + 1):
         contacts = rng.random((batch, samples, 6)) < rng.random((batch, 1, 6))
         path = np.zeros((batch, samples, 2))
-        path[:, -1, 1] = rng.normal(size=batch)
+        path[:, :, 1] = np.linspace(0, 1, samples) * rng.normal(size=(batch, 1))
+        path[:, :, 0] = rng.normal(scale=0.05, size=(batch, samples))
         results.append(Evaluation(path=path, contacts=contacts, status=np.zeros(batch, np.int8)))
     m.ask(batch)  # the batch holding the tripod, untimed
     m.tell(results[0])
     times = {
         "ask (selection, mutation)": 0.0,
-        "tell (fitness, GridArchive)": 0.0,
+        "tell (fitness, insertion)": 0.0,
         "summary (statistics)": 0.0,
     }
     for result in results[1:]:
@@ -114,9 +139,9 @@ def bookkeeping_per_batch(settings: Settings, fill: int, repeats: int) -> dict[s
         m.summary()
         done = time.perf_counter()
         times["ask (selection, mutation)"] += asked - start
-        times["tell (fitness, GridArchive)"] += told - asked
+        times["tell (fitness, insertion)"] += told - asked
         times["summary (statistics)"] += done - told
-    return {k: v / repeats for k, v in times.items()}
+    return {k: v / repeats for k, v in times.items()}, size
 
 
 def main() -> None:
@@ -126,8 +151,16 @@ def main() -> None:
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--timestep", type=float, default=SimulationSettings().timestep)
     parser.add_argument("--batch-size", type=int, default=MapElitesSettings().batch_size)
-    parser.add_argument("--fitness", default="original", choices=("original", "modified"))
+    parser.add_argument(
+        "--fitness",
+        default="original",
+        choices=("original", "modified", "pareto"),
+        help="pareto: a Pareto map (src/ite/qd/pareto.py), its archive's share measured the same way",
+    )
     parser.add_argument("--fill", type=int, default=13_000, help="occupied cells for the bookkeeping probe")
+    parser.add_argument(
+        "--members", type=int, default=20, help="members offered per cell to the Pareto probe (default 20)"
+    )
     args = parser.parse_args()
     if args.evaluations < 2 * args.batch_size or args.repeats < 1:
         parser.error(f"--evaluations must be at least two batches ({2 * args.batch_size}), --repeats >= 1")
@@ -143,7 +176,9 @@ def main() -> None:
 
     start = time.perf_counter()
     # The first archive imports ribs (scikit-learn, numba) and loads its compiled kernels.
-    MapElites(args.fitness, 0, settings).insert(np.full((1, 36), 0.5), [0.0], np.zeros((1, 6)), [True])
+    MapElites("original", 0, settings).insert(
+        np.full((1, 36), 0.5), [0.0], np.zeros((1, 6)), [True], np.zeros((1, 3))
+    )
     startup = time.perf_counter() - start
 
     rates: dict[str, list[float]] = {"map": [], "map steady": [], "replay": [], "random": []}
@@ -159,7 +194,9 @@ def main() -> None:
         gaits = random_gaits(np.random.default_rng(round_ + 1), args.evaluations)
         rates["random"].append(bare_evaluator(settings, np.array_split(gaits, len(batches)), args.threads))
     mean = {k: float(np.mean(v)) for k, v in rates.items()}
-    per_batch = bookkeeping_per_batch(settings, args.fill, repeats=20)
+    per_batch, size = bookkeeping_per_batch(
+        settings, args.fitness, args.fill, repeats=20, members=args.members
+    )
     batch_eval_s = args.batch_size / mean["replay"]
     peak_mib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
@@ -176,14 +213,15 @@ def main() -> None:
         f"{mean['map steady'] / mean['random']:.3f} against random gaits"
     )
     print(f"bookkeeping share of the map's loop (its own log): {', '.join(f'{s:.2%}' for s in shares)}")
-    print(f"bookkeeping of one batch with {args.fill} elites (vs {batch_eval_s * 1e3:.0f} ms of simulation):")
+    held = f"{args.fill} cells, {size} members" if args.fitness == "pareto" else f"{args.fill} elites"
+    print(f"bookkeeping of one batch with {held} (vs {batch_eval_s * 1e3:.0f} ms of simulation):")
     for name, seconds in per_batch.items():
         print(f"  {name:28s} {seconds * 1e3:7.2f} ms  = {seconds / batch_eval_s:.2%}")
     total = sum(per_batch.values())
     print(f"  {'total':28s} {total * 1e3:7.2f} ms  = {total / batch_eval_s:.2%}")
     print(
-        f"map reached {len(frame)} elites ({len(frame) / maps.N_CELLS:.1%}), "
-        f"best {frame['fitness'].max():.4g}"
+        f"map reached {frame.attrs['elites']} {'members' if args.fitness == 'pareto' else 'elites'} "
+        f"({frame.attrs['coverage']:.1%} of cells), best {frame.attrs['best_fitness']:.4g}"
     )
     print(
         f"projected {PAPER_EVALUATIONS:,} evaluations: {PAPER_EVALUATIONS / mean['map steady'] / 60:.1f} min "

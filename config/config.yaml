@@ -7,6 +7,10 @@ seeds: 10
 baselines: [none, map-best, random-map]
 map_seed: 0
 map_seeds: 1
+# Where the maps come from: dedicated (one MAP-Elites map per fitness and map
+# seed) or pareto (one Pareto map per map seed; each fitness's map extracted).
+maps:
+  source: dedicated
 # name -> partial config; when set, the study is the scenarios (see
 # config/robustness.yaml and config/README.md).
 scenarios: {}

@@ -12,7 +12,8 @@ only the phases before it (``tests/system/test_architecture.py`` holds it):
     and the two fitness functions (eq 7-8).
 ``ite.qd``
     MAP-Elites and the behaviour-performance map it fills: the map file,
-    checkpoints, the build loop, a map's identity, shipped maps.
+    checkpoints, the build loop, a map's identity, shipped maps; the Pareto
+    map that serves every fitness, and the maps extracted from it.
 ``ite.adapt``
     M-BOA after damage: the Gaussian process whose prior mean is the map,
     acquisition, stopping, one experiment and its result document.
@@ -24,7 +25,7 @@ only the phases before it (``tests/system/test_architecture.py`` holds it):
     rendering.
 
 Below them sit ``settings`` (the typed config), ``files``, ``arrays`` and,
-above them all, ``cli`` and ``cluster``. The names of :data:`__all__` are
+above them all, ``cli`` (with ``cli_base`` and ``cli_maps``) and ``cluster``. The names of :data:`__all__` are
 the public surface, importable from ``ite`` itself and loaded on first use
 (ribs and matplotlib take seconds). The modules that lived at the top of
 the package before it was split by phase (``ite.maps``, ``ite.mboa``, ...)
@@ -50,7 +51,18 @@ _rendering.CHOICE = _rendering.select_backend()
 #: The phases in the order they may import one another, each with its modules.
 PHASES: dict[str, tuple[str, ...]] = {
     "sim": ("behaviour", "controller", "evaluation", "fitness", "robot", "simulation", "warp_backend"),
-    "qd": ("checkpoint", "elites", "identity", "map_build", "map_elites", "maps", "shipped"),
+    "qd": (
+        "checkpoint",
+        "elites",
+        "extraction",
+        "identity",
+        "map_build",
+        "map_elites",
+        "maps",
+        "pareto",
+        "pareto_maps",
+        "shipped",
+    ),
     "adapt": ("experiments", "gp", "mboa", "result"),
     "study": ("analysis", "claims", "design", "inference", "robustness", "sweep", "verdict"),
     "figures": ("captions", "plots", "plots_robustness", "plots_sweep", "rendering", "video"),
@@ -82,6 +94,9 @@ _SURFACE: dict[str, tuple[str, ...]] = {
         "write_checkpoint",
     ),
     "ite.qd.elites": ("ElitesMap", "load_elites", "map_fitness"),
+    "ite.qd.extraction": ("ExtractionError", "extract_map", "write_extracted_map"),
+    "ite.qd.pareto": ("ParetoMapElites",),
+    "ite.qd.pareto_maps": ("load_pareto",),
     "ite.qd.identity": ("MapIdentity",),
     "ite.qd.shipped": ("shipped_map",),
     "ite.qd.map_build": ("build_map", "upgrade_map"),
@@ -127,13 +142,24 @@ _PUBLIC: dict[str, str] = {name: module for module, names in _SURFACE.items() fo
 __all__ = sorted(_PUBLIC)
 
 #: Former top-level module -> where it lives now. ``design``, ``elites``, ``result``,
-#: ``sweep``, ``captions`` and ``plots_sweep`` are new; the former ``ite.study`` is the
-#: study phase, which offers its names.
+#: ``sweep``, ``captions``, ``plots_sweep``, ``extraction``, ``pareto`` and ``pareto_maps`` are new; the
+#: former ``ite.study`` is the study phase, which offers its names.
 FORMER_MODULES: dict[str, str] = {
     f"ite.{module}": f"ite.{phase}.{module}"
     for phase, modules in PHASES.items()
     for module in modules
-    if module not in ("design", "elites", "result", "sweep", "captions", "plots_sweep")
+    if module
+    not in (
+        "design",
+        "elites",
+        "result",
+        "sweep",
+        "captions",
+        "plots_sweep",
+        "extraction",
+        "pareto",
+        "pareto_maps",
+    )
 }
 
 

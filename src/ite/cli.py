@@ -16,103 +16,25 @@ from pathlib import Path
 import numpy as np
 
 from ite import __version__
-
-
-class CliError(Exception):
-    """A problem with the user's input, reported as one line and exit status 1."""
-
-
-def _int_in_range(minimum: int, maximum: int | None, description: str) -> Callable[[str], int]:
-    """An argparse type accepting integers from ``minimum`` to ``maximum`` (None: no bound)."""
-
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            value = minimum - 1
-        if value < minimum or (maximum is not None and value > maximum):
-            raise argparse.ArgumentTypeError(f"expected {description}, got {text!r}")
-        return value
-
-    return parse
-
-
-_positive_int = _int_in_range(1, None, "a positive integer")
-_non_negative_int = _int_in_range(0, None, "an integer >= 0")
-#: `evaluate` keeps every path in memory (about 11 kB a gait): a bound keeps
-#: a typo from exhausting the machine.
-MAX_RANDOM_GAITS = 100_000
-
-
-def _settings(args: argparse.Namespace):
-    """The settings of ``--config``, with ``--backend`` where the command has it.
-
-    A config with ``scenarios`` (a workflow's study) gives its base settings;
-    each scenario is still checked, so that a bad one is an error here too.
-    """
-    from dataclasses import replace
-
-    from ite.settings import Settings, read_config
-
-    path = getattr(args, "config", None)
-    if path is None:
-        settings = Settings()
-    else:
-        data = read_config(path)
-        settings = Settings.from_mapping(data)
-        _check_scenarios(data)
-    backend = getattr(args, "backend", None)
-    if backend is not None:
-        settings = replace(settings, simulation=replace(settings.simulation, backend=backend))
-    return settings
-
-
-def _check_scenarios(data: dict) -> None:
-    from ite.settings import ConfigError, Settings
-    from ite.study.design import check_scenarios, layer
-
-    for name, overrides in check_scenarios(data.get("scenarios")).items():
-        try:
-            Settings.from_mapping(layer(data, overrides))
-        except ConfigError as error:
-            raise ConfigError(f"scenario {name!r}: {error}") from None
-
-
-def _add_backend(parser: argparse.ArgumentParser) -> None:
-    from ite.settings import BACKENDS
-
-    parser.add_argument(
-        "--backend",
-        choices=BACKENDS,
-        help="physics engine (default: simulation.backend of the config, else mujoco)",
-    )
-
-
-def _check_damage(name: str) -> str:
-    from ite.sim.robot import parse_damage
-
-    parse_damage(name)
-    return name
-
-
-def write_output(path: Path, text: str) -> None:
-    """Write a command's output file atomically (:func:`ite.files.write_atomic`).
-
-    Raises
-    ------
-    CliError
-        When the file cannot be written; nothing is left behind then.
-    """
-    from ite.files import write_atomic
-
-    if path.is_dir():
-        raise CliError(f"cannot write {path}: it is a directory")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomic(path, text)
-    except OSError as error:
-        raise CliError(f"cannot write {path}: {error.strerror or error}") from None
-
+from ite.cli_base import (
+    MAX_RANDOM_GAITS,
+    CliError,
+    _add_backend,
+    _check_damage,
+    _int_in_range,
+    _non_negative_int,
+    _positive_int,
+    _settings,
+    write_output,
+)
+from ite.cli_maps import (
+    _add_build_map,
+    _add_check_maps,
+    _add_extract_map,
+    _add_ship_map,
+    _add_shipped,
+    _add_upgrade_map,
+)
 
 # --- export-model ---------------------------------------------------------
 
@@ -265,197 +187,6 @@ def _run_adapt(args: argparse.Namespace) -> int:
     return 0
 
 
-# --- build-map ---------------------------------------------------------------
-
-
-def _add_build_map(sub: argparse._SubParsersAction) -> None:
-    from ite.sim.fitness import NAMES
-
-    p = sub.add_parser("build-map", help="build a behaviour-performance map with MAP-Elites (phase 1)")
-    p.add_argument("--fitness", required=True, choices=NAMES, help="fitness the elites compete on")
-    p.add_argument(
-        "--evaluations", required=True, type=_positive_int, metavar="N", help="budget, tripod included"
-    )
-    p.add_argument("--seed", required=True, type=_non_negative_int, metavar="S")
-    p.add_argument(
-        "-o",
-        "--out",
-        required=True,
-        type=Path,
-        metavar="DIR",
-        help="output directory (map.csv, log.csv); checkpoints go to its sibling DIR.checkpoint",
-    )
-    p.add_argument(
-        "--threads", type=_positive_int, default=1, metavar="T", help="simulation threads (any T, same map)"
-    )
-    p.add_argument(
-        "--checkpoint-every",
-        type=_positive_int,
-        metavar="K",
-        help="evaluations between checkpoints (default: map_elites.checkpoint_every of the config)",
-    )
-    p.add_argument("--config", type=Path, metavar="FILE", help="config (simulation, fitness, map_elites)")
-    _add_backend(p)
-    p.add_argument("--overwrite", action="store_true", help="replace a finished map in DIR")
-    p.set_defaults(run=_run_build_map)
-
-
-def _run_build_map(args: argparse.Namespace) -> int:
-    from ite.qd.map_build import build_map
-    from ite.qd.maps import MapError
-
-    settings = _settings(args)
-    try:
-        frame = build_map(
-            args.fitness,
-            args.evaluations,
-            args.seed,
-            args.out,
-            settings,
-            threads=args.threads,
-            checkpoint_every=args.checkpoint_every,
-            overwrite=args.overwrite,
-        )
-    except MapError as error:
-        raise CliError(str(error)) from None
-    except OSError as error:  # e.g. a full disk while writing the map or a checkpoint
-        raise CliError(f"cannot write the map in {args.out}: {error.strerror or error}") from None
-    attrs = frame.attrs
-    print(
-        f"map written to {args.out / 'map.csv'}: {attrs['elites']} elites "
-        f"({attrs['coverage']:.1%} of cells), best fitness {attrs['best_fitness']:.4g}"
-    )
-    return 0
-
-
-# --- upgrade-map -------------------------------------------------------------
-
-
-def _add_upgrade_map(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "upgrade-map",
-        help="rewrite a map of an older file format in the current one (re-evaluates its elites)",
-    )
-    p.add_argument("map", type=Path, metavar="DIR", help="map directory (or its map.csv)")
-    p.add_argument("--threads", type=_positive_int, default=1, metavar="T", help="simulation threads")
-    p.set_defaults(run=_run_upgrade_map)
-
-
-def _run_upgrade_map(args: argparse.Namespace) -> int:
-    from ite.qd.map_build import upgrade_map
-    from ite.qd.maps import FORMAT_VERSION, MapError
-
-    try:
-        found, elites = upgrade_map(args.map, threads=args.threads)
-    except MapError as error:
-        raise CliError(str(error)) from None
-    except OSError as error:
-        raise CliError(f"cannot rewrite the map in {args.map}: {error.strerror or error}") from None
-    if elites == 0 and found == FORMAT_VERSION:
-        print(f"{args.map} already has format {FORMAT_VERSION}: nothing to do")
-    else:
-        print(
-            f"{args.map}: format {found} -> {FORMAT_VERSION}, {elites} elites re-evaluated "
-            "(descriptors and fitness reproduced exactly)"
-        )
-    return 0
-
-
-# --- ship-map, check-maps ---------------------------------------------------------
-
-
-def _add_ship_map(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "ship-map",
-        help="compress finished maps into a shipped-map folder and record them in its manifest",
-    )
-    p.add_argument("maps", type=Path, nargs="+", metavar="DIR", help="map directories (map.csv and log.csv)")
-    p.add_argument("--folder", type=Path, default=Path("maps"), help="shipped-map folder (default: maps)")
-    p.add_argument("--built-by", default="", metavar="TEXT", help="where and how the maps were built")
-    p.set_defaults(run=_run_ship_map)
-
-
-def _run_ship_map(args: argparse.Namespace) -> int:
-    from ite.qd.maps import MapError
-    from ite.qd.shipped import ship, write_readme_table
-
-    shipped = 0
-    try:
-        for directory in args.maps:
-            try:
-                entry = ship(directory, args.folder, args.built_by)
-            except MapError as error:
-                raise CliError(str(error)) from None
-            except OSError as error:
-                raise CliError(f"cannot write into {args.folder}: {error.strerror or error}") from None
-            shipped += 1
-            size = (args.folder / entry.map_archive).stat().st_size
-            elites = entry.summary["elites"]
-            print(f"{directory} -> {args.folder / entry.map_archive} ({size / 1e6:.2f} MB, {elites} elites)")
-    finally:
-        # Maps shipped before a failing one are in the manifest: the README's table follows it.
-        if shipped and write_readme_table(args.folder):
-            print(f"rewrote the table of {args.folder / 'README.md'}")
-    return 0
-
-
-def _add_check_maps(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser(
-        "check-maps", help="verify every map of a shipped-map folder (checksums and identities)"
-    )
-    p.add_argument("--folder", type=Path, default=Path("maps"), help="shipped-map folder (default: maps)")
-    p.set_defaults(run=_run_check_maps)
-
-
-def _run_check_maps(args: argparse.Namespace) -> int:
-    from ite.qd.shipped import ShippedMapError, read_manifest, verify
-
-    try:
-        entries = read_manifest(args.folder)
-        if not entries:
-            raise CliError(f"{args.folder} has no {args.folder / 'manifest.json'}, or it lists no map")
-        for entry in entries.values():
-            verify(args.folder, entry)
-            print(f"ok {entry.name}")
-    except ShippedMapError as error:
-        raise CliError(str(error)) from None
-    print(f"{len(entries)} shipped maps verified")
-    return 0
-
-
-def _add_shipped(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("shipped", help="list the shipped maps as a table (variant, map seed, eq 7 reading)")
-    p.add_argument("--variant", choices=("original", "modified"), help="only maps of this fitness")
-    p.add_argument("--map-seed", type=_non_negative_int, metavar="S", help="only maps of this map seed")
-    p.add_argument(
-        "--length-unit",
-        metavar="UNIT",
-        help="only maps that serve eq 7 in this unit: m, dm, cm, mm or units per metre (original: any)",
-    )
-    p.add_argument(
-        "--folder", type=Path, help="shipped-map folder (default: maps/ here, else the repository's)"
-    )
-    p.set_defaults(run=_run_shipped)
-
-
-def _run_shipped(args: argparse.Namespace) -> int:
-    from ite.qd.shipped import ShippedMapError, default_folder, manifest_table, read_manifest, select
-
-    folder = args.folder or default_folder()
-    try:
-        entries = read_manifest(folder)
-        if not entries:
-            raise CliError(f"{folder} has no {folder / 'manifest.json'}, or it lists no map")
-        chosen = select(entries, args.variant, args.map_seed, args.length_unit)
-    except ShippedMapError as error:
-        raise CliError(str(error)) from None
-    if not chosen:
-        raise CliError(f"no map of {len(entries)} in {folder} matches; `ite shipped` lists them all")
-    print(manifest_table(chosen), end="")
-    print(f"{len(chosen)} of {len(entries)} shipped maps in {folder}")
-    return 0
-
-
 # --- video -------------------------------------------------------------------
 
 
@@ -598,6 +329,7 @@ COMMANDS: list[Callable[[argparse._SubParsersAction], None]] = [
     _add_export_model,
     _add_evaluate,
     _add_build_map,
+    _add_extract_map,
     _add_adapt,
     _add_upgrade_map,
     _add_ship_map,

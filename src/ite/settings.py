@@ -475,6 +475,7 @@ WORKFLOW_KEYS: tuple[str, ...] = (
     "baselines",
     "map_seed",
     "map_seeds",
+    "maps",
     "placebo",
     "scenarios",
     "scenarios_only",

@@ -102,7 +102,8 @@ def test_no_phase_imports_a_later_one_and_the_base_imports_no_phase():
                 # __init__ (the GL backend) may reach into the phases from the top level.
                 continue
             if phase is None:
-                assert module in ("ite", "ite.cli", "ite.cluster"), f"{module} imports {target}"
+                top = ("ite", "ite.cli", "ite.cli_base", "ite.cli_maps", "ite.cluster")
+                assert module in top, f"{module} imports {target}"
             else:
                 later = f"{module} ({order[phase]}) imports {target} ({order[target_phase]})"
                 assert target_phase <= phase, later

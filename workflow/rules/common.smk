@@ -93,6 +93,8 @@ for _study in PLAN.studies:
 # every job: say how to upgrade it before anything runs.
 for _spec in PLAN.maps.values():
     _format = ite_maps.map_format(_spec.path)
+    if _spec.identity.is_pareto:
+        continue
     if os.path.exists(_spec.path) and _format != ite_maps.FORMAT_VERSION:
         raise WorkflowError(
             f"{_spec.path} has map format {_format}, not {ite_maps.FORMAT_VERSION}: "
@@ -143,6 +145,13 @@ if config["shipped_maps"]["restore"]:
         raise WorkflowError(
             f"{error}; or set shipped_maps.restore: false to build every map"
         ) from None
+
+# Maps extracted from a Pareto map (maps: {source: pareto}) that no shipped map restores.
+EXTRACTED = {
+    name: spec
+    for name, spec in PLAN.maps.items()
+    if spec.source is not None and name not in SHIPPED
+}
 
 # With shipped_maps.build false, every map must be shipped or built already: a
 # map seed beyond what maps/ holds stops the run now, naming the studies.
@@ -306,6 +315,12 @@ def path_figure_damage(wildcards):
 def map_spec(wildcards):
     """The map of a build_map job."""
     return PLAN.maps[f"{wildcards.variant}{wildcards.suffix}"]
+
+
+def pareto_files(wildcards):
+    """The Pareto map (and its build log) an extract_map job takes its map from."""
+    source = PLAN.maps[PLAN.maps[wildcards.extracted].source]
+    return {"pareto": source.path, "log": f"{source.directory}/log.csv"}
 
 
 def shipped_files(wildcards):

@@ -8,6 +8,9 @@ rule build_map:
         "results/logs/build_map/{variant}{suffix}.log",
     benchmark:
         "results/benchmarks/build_map/{variant}{suffix}.tsv"
+    wildcard_constraints:
+        # A Pareto map (maps: {source: pareto}) is built by the same job.
+        variant="original|modified|pareto",
     conda:
         "../envs/ite.yaml"
     # Locally Snakemake caps this at --cores; a cluster profile sets it
@@ -48,3 +51,32 @@ if SHIPPED:
             shipped=lambda wildcards: SHIPPED[wildcards.shipped].name,
         script:
             "../scripts/restore_map.py"
+
+
+# With maps: {source: pareto}, a study's maps are taken out of its Pareto maps
+# (seconds each) instead of built.
+if EXTRACTED:
+
+    ruleorder: extract_map > build_map
+
+    rule extract_map:
+        input:
+            unpack(pareto_files),
+        output:
+            map="results/maps/{extracted}/map.csv",
+            progress="results/maps/{extracted}/log.csv",
+        log:
+            "results/logs/extract_map/{extracted}.log",
+        wildcard_constraints:
+            extracted="|".join(re.escape(name) for name in EXTRACTED),
+        localrule: True
+        conda:
+            "../envs/ite.yaml"
+        threads: 1
+        params:
+            variant=lambda wildcards: EXTRACTED[wildcards.extracted].variant,
+            fitness=lambda wildcards: EXTRACTED[wildcards.extracted]
+            .identity.fitness_settings()
+            .as_dict(),
+        script:
+            "../scripts/extract_map.py"

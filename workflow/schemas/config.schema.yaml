@@ -48,6 +48,16 @@ properties:
     type: integer
     minimum: 1
     default: 1
+  maps:
+    description: >-
+      where the maps come from: dedicated (MAP-Elites builds one map per fitness and map
+      seed) or pareto (one Pareto map per map seed, src/ite/qd/pareto.py, from which the
+      map of each fitness is extracted)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      source: {type: string, enum: [dedicated, pareto], default: dedicated}
   scenarios:
     description: >-
       name -> partial config layered on this one; when set, the study is the scenarios,

@@ -16,6 +16,7 @@ properties:
   seeds: {$ref: "config.schema.yaml#/properties/seeds"}
   map_seed: {$ref: "config.schema.yaml#/properties/map_seed"}
   map_seeds: {$ref: "config.schema.yaml#/properties/map_seeds"}
+  maps: {$ref: "config.schema.yaml#/properties/maps"}
   placebo:
     description: >-
       compare the original fitness with itself: the second arm (modified, in every path and

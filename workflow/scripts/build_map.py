@@ -22,4 +22,8 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
         settings,
         threads=snakemake.threads,  # noqa: F821
     )
-    print(f"{len(frame)} elites, best fitness {frame['fitness'].max():.4g}")
+    attrs = frame.attrs
+    if snakemake.wildcards.variant == "pareto":  # noqa: F821
+        print(f"{attrs['elites']} members in {attrs['cells']} cells, best y_T {attrs['best_fitness']:.4g} m")
+    else:
+        print(f"{attrs['elites']} elites, best fitness {attrs['best_fitness']:.4g}")

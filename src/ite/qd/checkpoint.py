@@ -38,6 +38,20 @@ CHECKPOINT_ENTRIES = frozenset({CHECKPOINT_FILE, LOG_FILE, LOCK_FILE})
 _STATE_KEYS = ("evaluations", "cell", "descriptor", "fitness", "measures", "params", "rng")
 
 
+def _state_keys(identity: MapIdentity) -> tuple[str, ...]:
+    """The state entries of a build of ``identity``: a Pareto map's members carry births, no fitness."""
+    from ite.qd.pareto import STATE_KEYS
+
+    return STATE_KEYS if identity.is_pareto else _STATE_KEYS
+
+
+def _metadata(identity: MapIdentity) -> dict[str, Any]:
+    """What the map file of ``identity`` will record: a Pareto map's metadata has its front cap too."""
+    from ite.qd.pareto_maps import pareto_metadata
+
+    return pareto_metadata(identity) if identity.is_pareto else map_metadata(identity)
+
+
 def checkpoint_dir(out: str | Path) -> Path:
     """The checkpoint directory of output ``out``: its sibling ``<out>.checkpoint``."""
     resolved = Path(out).resolve()
@@ -62,13 +76,9 @@ def write_checkpoint(path: Path, identity: MapIdentity, state: dict[str, Any], l
     map the run builds, and with which version and robot model.
     """
     arrays = {
-        "identity": np.array(json.dumps(map_metadata(identity), sort_keys=True)),
+        "identity": np.array(json.dumps(_metadata(identity), sort_keys=True)),
+        **{name: np.asarray(state[name]) for name in _state_keys(identity)},
         "evaluations": np.array(state["evaluations"], np.int64),
-        "cell": state["cell"],
-        "descriptor": state["descriptor"],
-        "fitness": state["fitness"],
-        "measures": state["measures"],
-        "params": state["params"],
         "rng": np.array(state["rng"]),
         "log": np.asarray(log, float).reshape(-1, len(LOG_COLUMNS)),
     }
@@ -92,7 +102,8 @@ def read_checkpoint(path: Path, identity: MapIdentity) -> tuple[dict[str, Any], 
     except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as error:
         raise MapError(f"checkpoint {path} is damaged ({error}); {advice}") from None
     checksum = arrays.pop("checksum", None)
-    expected = {"identity", "log", *_STATE_KEYS}
+    keys = _state_keys(identity)
+    expected = {"identity", "log", *keys}
     if set(arrays) == expected - {"measures"}:
         raise MapError(
             f"checkpoint {path} was written by an older version (its elites lack their path measures); "
@@ -101,14 +112,14 @@ def read_checkpoint(path: Path, identity: MapIdentity) -> tuple[dict[str, Any], 
     if checksum is None or set(arrays) != expected or str(checksum) != _array_digest(arrays):
         raise MapError(f"checkpoint {path} is damaged (checksum mismatch); {advice}")
     stored = json.loads(str(arrays["identity"]))
-    asked = map_metadata(identity)
+    asked = _metadata(identity)
     for key in sorted(set(stored) | set(asked)):
         if stored.get(key) != asked.get(key):
             raise MapError(
                 f"checkpoint {path} belongs to another run ({key} = {stored.get(key)!r}, not "
                 f"{asked.get(key)!r}); rerun with that run's arguments, or {advice}"
             )
-    state = {name: arrays[name] for name in _STATE_KEYS}
+    state = {name: arrays[name] for name in keys}
     return state, arrays["log"]
 
 

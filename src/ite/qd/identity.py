@@ -16,6 +16,13 @@ The identity names the map's directory (:meth:`MapIdentity.name`), gives
 the config sections its build job receives (:meth:`MapIdentity.sections`),
 and is read back from a map file's metadata (:meth:`MapIdentity.from_metadata`)
 to check that a shipped or restored map is the one asked for.
+
+Two more kinds share it. A *Pareto map* (variant ``pareto``,
+:mod:`ite.qd.pareto`) depends on no fitness at all: its identity is its
+seed, simulation and map_elites settings. A map *extracted* from a Pareto
+map (:mod:`ite.qd.extraction`) is an original or modified map whose
+:attr:`MapIdentity.source` names that Pareto map, so that it is never taken
+for the dedicated map of the same fitness and seed, nor the reverse.
 """
 
 from __future__ import annotations
@@ -29,6 +36,10 @@ from typing import Any
 from ite.settings import FitnessSettings, MapElitesSettings, Settings, SimulationSettings
 
 VARIANTS: tuple[str, ...] = ("original", "modified")
+#: The variant of a Pareto map: one archive that serves both fitness functions.
+PARETO = "pareto"
+#: Every kind of map an identity describes.
+KINDS: tuple[str, ...] = (*VARIANTS, PARETO)
 #: The unit every original map is stored in.
 STORED_UNIT = "m"
 
@@ -57,7 +68,7 @@ class MapIdentity:
     Attributes
     ----------
     variant : str
-        ``original`` or ``modified``.
+        ``original``, ``modified`` or ``pareto``.
     seed : int
         The MAP-Elites seed.
     simulation : SimulationSettings
@@ -66,7 +77,10 @@ class MapIdentity:
     fitness : FitnessSettings or None
         The eq 7 weights and length unit (and the user's fitness function,
         if any): None for the original variant, whose map does not depend
-        on them.
+        on them, and for a Pareto map, which serves every weighting.
+    source : str or None
+        For a map extracted from a Pareto map, that Pareto map's name
+        (:meth:`name`); None for a map MAP-Elites built for its fitness.
     """
 
     variant: str
@@ -74,14 +88,21 @@ class MapIdentity:
     simulation: SimulationSettings
     map_elites: MapElitesSettings
     fitness: FitnessSettings | None = None
+    source: str | None = None
 
     def __post_init__(self) -> None:
-        if self.variant not in VARIANTS:
+        if self.variant not in KINDS:
             # The variant is named by its fitness: the same word in every message.
-            raise IdentityError(f"unknown fitness {self.variant!r}; expected one of {', '.join(VARIANTS)}")
-        if (self.fitness is None) != (self.variant == "original"):
+            raise IdentityError(f"unknown fitness {self.variant!r}; expected one of {', '.join(KINDS)}")
+        if (self.fitness is None) != (self.variant != "modified"):
             raise IdentityError(
-                "the modified variant's identity needs its fitness settings, the original's none"
+                "the modified variant's identity needs its fitness settings, the original's and a "
+                "Pareto map's none"
+            )
+        if self.source is not None and (self.variant == PARETO or not str(self.source).startswith(PARETO)):
+            raise IdentityError(
+                f"only an original or modified map is extracted, and from a Pareto map; got a {self.variant} "
+                f"map extracted from {self.source!r}"
             )
         object.__setattr__(self, "seed", int(self.seed))
         # How often the build checkpoints changes no map, so it is no part of one.
@@ -89,10 +110,22 @@ class MapIdentity:
         object.__setattr__(self, "map_elites", MapElitesSettings(**budget))
 
     @classmethod
-    def of(cls, settings: Settings, variant: str, seed: int) -> MapIdentity:
-        """The identity of the ``variant`` map with map seed ``seed`` that ``settings`` asks for."""
+    def of(cls, settings: Settings, variant: str, seed: int, source: str | None = None) -> MapIdentity:
+        """The identity of the ``variant`` map with map seed ``seed`` that ``settings`` asks for.
+
+        ``source`` names the Pareto map it is extracted from, if any.
+        """
         fitness = settings.fitness if variant == "modified" else None
-        return cls(variant, seed, settings.simulation, settings.map_elites, fitness)
+        return cls(variant, seed, settings.simulation, settings.map_elites, fitness, source)
+
+    @property
+    def is_pareto(self) -> bool:
+        """Whether this is a Pareto map (:mod:`ite.qd.pareto`), not a map of one fitness."""
+        return self.variant == PARETO
+
+    def pareto(self) -> MapIdentity:
+        """The identity of the Pareto map of the same seed, simulation and MAP-Elites settings."""
+        return MapIdentity(PARETO, self.seed, self.simulation, self.map_elites)
 
     def _map_elites(self) -> dict[str, Any]:
         options = asdict(self.map_elites)
@@ -103,12 +136,15 @@ class MapIdentity:
         """The identity as JSON-ready data (what :attr:`digest` hashes)."""
         # FitnessSettings.as_dict names a function only when one is set: eq 7's digests stay.
         fitness = {} if self.fitness is None else self.fitness.as_dict()
+        # Only an extracted map names a source: every dedicated map keeps its digest.
+        source = {} if self.source is None else {"source": self.source}
         return {
             "variant": self.variant,
             "seed": self.seed,
             "fitness": fitness,
             "simulation": asdict(self.simulation),
             "map_elites": self._map_elites(),
+            **source,
         }
 
     @classmethod
@@ -128,6 +164,7 @@ class MapIdentity:
                 simulation=SimulationSettings(**data["simulation"]),
                 map_elites=MapElitesSettings(**data["map_elites"]),
                 fitness=FitnessSettings(**fitness) if fitness else None,
+                source=data.get("source"),
             )
         except (KeyError, TypeError, ValueError) as error:
             raise IdentityError(f"not a map identity: {error}") from None
@@ -179,13 +216,14 @@ class MapIdentity:
             seed = metadata["seed"]
         except (KeyError, TypeError, ValueError) as error:
             raise IdentityError(f"the map's metadata does not identify it: {error}") from None
-        if variant == "original":
+        source = metadata.get("source")
+        if variant in ("original", PARETO):
             if unit != STORED_UNIT:
                 raise IdentityError(
                     f"an original map stored in {unit!r}; this version stores original maps in metres "
                     "and reads them in any unit: rebuild it"
                 )
-            return cls(variant, seed, simulation, map_elites)
+            return cls(variant, seed, simulation, map_elites, source=source)
         try:
             fitness = FitnessSettings(
                 float(weights["w_distance"]),
@@ -195,4 +233,4 @@ class MapIdentity:
             )
         except (KeyError, TypeError, ValueError) as error:
             raise IdentityError(f"the map's fitness settings are unusable: {error}") from None
-        return cls(variant, seed, simulation, map_elites, fitness)
+        return cls(variant, seed, simulation, map_elites, fitness, source)

@@ -42,14 +42,16 @@ from ite.qd.maps import (
     MapError,
     check_compatible,
     format_log_row,
-    is_map_file,
     log_text,
     map_frame,
+    map_kind,
     map_metadata,
     map_path,
     read_map_file,
     save_map,
 )
+from ite.qd.pareto import ParetoMapElites
+from ite.qd.pareto_maps import pareto_metadata, save_pareto
 from ite.settings import FitnessSettings, Settings, SimulationSettings, section_from_mapping
 from ite.sim.fitness import resolve
 
@@ -94,7 +96,7 @@ def _check_output(out: Path, overwrite: bool) -> None:
     check_entries(out, {MAP_FILE, LOG_FILE}, "output directory")
     existing = out / MAP_FILE
     if existing.exists():
-        if not is_map_file(existing):
+        if map_kind(existing) is None:
             raise MapError(f"{existing} is not an ite map; choose a new or empty output directory")
         if not overwrite:
             raise MapError(f"{existing} already holds a finished map; pass --overwrite to replace it")
@@ -254,14 +256,15 @@ def _run_batches(build: _Build, map_elites: MapElites, evaluator: Evaluator, row
 
 
 def _write_outputs(
-    out: Path, map_elites: MapElites, identity: MapIdentity, rows: list[np.ndarray]
+    out: Path, map_elites: MapElites | ParetoMapElites, identity: MapIdentity, rows: list[np.ndarray]
 ) -> pd.DataFrame:
     """Write the log, then the map (last, so that a ``map.csv`` is always finished)."""
     frame = map_elites.to_frame()
-    frame.attrs.update(map_metadata(identity))
+    frame.attrs.update(pareto_metadata(identity) if identity.is_pareto else map_metadata(identity))
     frame.attrs.update(map_elites.summary())
     write_atomic(out / LOG_FILE, log_text(np.asarray(rows)).encode())
-    frame.attrs["checksum"] = save_map(frame, out / MAP_FILE)
+    save = save_pareto if identity.is_pareto else save_map
+    frame.attrs["checksum"] = save(frame, out / MAP_FILE)
     return frame
 
 
@@ -289,7 +292,8 @@ def build_map(
     Parameters
     ----------
     fitness : str
-        ``"original"`` or ``"modified"``.
+        ``"original"`` or ``"modified"``, or ``"pareto"`` for a Pareto map
+        (:mod:`ite.qd.pareto`): one archive that serves both.
     evaluations : int or None
         Budget, the tripod included; None takes ``settings.map_elites.evaluations``.
     seed : int
@@ -336,7 +340,10 @@ def build_map(
     except IdentityError as error:
         raise MapError(str(error)) from None
     # An original map is built in metres whatever the unit asked for: it serves every unit.
-    map_elites = MapElites(fitness, seed, identity.settings())
+    if identity.is_pareto:
+        map_elites: MapElites | ParetoMapElites = ParetoMapElites(seed, identity.settings())
+    else:
+        map_elites = MapElites(fitness, seed, identity.settings())
     function = identity.fitness_settings().function
     if function is not None:
         # A function that cannot be imported fails here, before any directory is made;

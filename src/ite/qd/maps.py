@@ -85,6 +85,8 @@ MAP_FILE = "map.csv"
 LOG_FILE = "log.csv"
 FORMAT_VERSION = 2
 _MAGIC = "# ite-map format "
+#: The first line of a Pareto map's file starts so (:mod:`ite.qd.pareto`), then its format.
+PARETO_MAGIC = "# ite-pareto-map format "
 #: Path measures each elite records, in metres, in this order (``map.csv`` columns).
 MEASURE_COLUMNS: tuple[str, ...] = ("forward_distance", "max_forward", "lateral_variance")
 
@@ -194,8 +196,10 @@ def map_metadata(identity: MapIdentity) -> dict[str, Any]:
     options = identity.map_elites
     fitness = identity.fitness_settings()
     function = {} if fitness.function is None else {"fitness_function": fitness.function_identity}
+    source = {} if identity.source is None else {"source": identity.source}
     return {
         **function,
+        **source,
         "fitness": identity.variant,
         "fitness_weights": {"w_distance": fitness.w_distance, "w_variance": fitness.w_variance},
         "length_unit": fitness.length_unit,
@@ -218,14 +222,40 @@ def map_metadata(identity: MapIdentity) -> dict[str, Any]:
 
 
 def map_bytes(
-    frame: pd.DataFrame, metadata: dict[str, Any], version: int = FORMAT_VERSION
+    frame: pd.DataFrame, metadata: dict[str, Any], version: int = FORMAT_VERSION, magic: str = _MAGIC
 ) -> tuple[bytes, str]:
-    """The bytes of a map file holding ``frame`` and ``metadata``, and their checksum."""
+    """The bytes of a map file holding ``frame`` and ``metadata``, and their checksum.
+
+    ``magic`` starts the first line: a Pareto map's file (:mod:`ite.qd.pareto`)
+    has its own, so that neither kind is ever read as the other.
+    """
     body = (
         "# " + json.dumps(metadata, sort_keys=True) + "\n" + frame.to_csv(index=False, lineterminator="\n")
     ).encode()
     digest = hashlib.sha256(body).hexdigest()
-    return f"{_MAGIC}{version}\n# sha256 {digest}\n".encode() + body, digest
+    return f"{magic}{version}\n# sha256 {digest}\n".encode() + body, digest
+
+
+def checked_body(raw: bytes, source: str, what: str = "map file") -> tuple[dict[str, Any], pd.DataFrame, str]:
+    """Metadata, table and checksum of a file's content after its first line, the checksum checked.
+
+    Raises
+    ------
+    MapError
+        A checksum that does not match, or metadata or a table that cannot be read.
+    """
+    checksum_line, _, body = raw.partition(b"\n")
+    stated = checksum_line.decode(errors="replace").removeprefix("# sha256 ")
+    digest = hashlib.sha256(body).hexdigest()
+    if stated != digest:
+        raise MapError(f"{what} {source} is damaged: its checksum does not match its content")
+    try:
+        meta_line, _, table = body.decode().partition("\n")
+        metadata = json.loads(meta_line.removeprefix("# "))
+        frame = pd.read_csv(io.StringIO(table))
+    except (UnicodeDecodeError, json.JSONDecodeError, pd.errors.ParserError, ValueError) as error:
+        raise MapError(f"{what} {source} is damaged: {error}") from None
+    return metadata, frame, digest
 
 
 def save_map(frame: pd.DataFrame, path: str | Path) -> str:
@@ -258,6 +288,20 @@ def is_map_file(path: str | Path) -> bool:
             return handle.read(len(_MAGIC)) == _MAGIC.encode()
     except OSError:
         return False
+
+
+def map_kind(path: str | Path) -> str | None:
+    """``"map"``, ``"pareto"`` (a Pareto map's file), or None for a file that is neither or is missing."""
+    try:
+        with open(map_path(path), "rb") as handle:
+            header = handle.readline(64)
+    except OSError:
+        return None
+    if header.startswith(_MAGIC.encode()):
+        return "map"
+    if header.startswith(PARETO_MAGIC.encode()):
+        return "pareto"
+    return None
 
 
 def map_format(path: str | Path) -> int | None:
@@ -383,6 +427,12 @@ def _read_bytes(path: Path) -> bytes:
 def parse_map(raw: bytes, source: str) -> tuple[int, pd.DataFrame, dict[str, Any], str]:
     """:func:`read_map_file` of content already read; ``source`` names it in messages."""
     header, _, rest = raw.partition(b"\n")
+    if header.startswith(PARETO_MAGIC.encode()):
+        raise MapError(
+            f"map file {source} holds a Pareto map (variant pareto: every controller no other in its "
+            "cell beats on y_T, max_t y_t and the lateral variance), not a map of one fitness: extract "
+            "one with `ite extract-map` (ite.qd.extraction.extract_map)"
+        )
     if not header.startswith(_MAGIC.encode()):
         raise MapError(
             f"map file {source} is not an ite map file "
@@ -394,17 +444,7 @@ def parse_map(raw: bytes, source: str) -> tuple[int, pd.DataFrame, dict[str, Any
             f"map file {source} has format {stated_version!r}; this version reads format {FORMAT_VERSION}"
         )
     version = int(stated_version)
-    checksum_line, _, body = rest.partition(b"\n")
-    stated = checksum_line.decode(errors="replace").removeprefix("# sha256 ")
-    digest = hashlib.sha256(body).hexdigest()
-    if stated != digest:
-        raise MapError(f"map file {source} is damaged: its checksum does not match its content")
-    try:
-        meta_line, _, table = body.decode().partition("\n")
-        metadata = json.loads(meta_line.removeprefix("# "))
-        frame = pd.read_csv(io.StringIO(table))
-    except (UnicodeDecodeError, json.JSONDecodeError, pd.errors.ParserError, ValueError) as error:
-        raise MapError(f"map file {source} is damaged: {error}") from None
+    metadata, frame, digest = checked_body(rest, source)
     _check_frame(frame, metadata, source, measures=version >= 2)
     if frame.empty:
         # An empty table reads as text columns; give it the dtypes of a full one.
@@ -497,7 +537,10 @@ def check_identity(
     if found == identity:
         return
     built, wanted = found.as_dict(), identity.as_dict()
-    for key, value in wanted.items():
+    # An extracted map's identity has a source that a dedicated one lacks (and the reverse).
+    for key in [*wanted, *(k for k in built if k not in wanted)]:
+        value = wanted.get(key)
+        built.setdefault(key, None)
         if built[key] != value:
             if isinstance(value, dict):
                 item = next(k for k in sorted({*value, *built[key]}) if built[key].get(k) != value.get(k))

@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any
 
 from ite.files import write_atomic
 from ite.qd.identity import IdentityError, MapIdentity
-from ite.qd.maps import LOG_FILE, MAP_FILE, MapError, check_identity, load_map, map_from_bytes
+from ite.qd.maps import LOG_FILE, MAP_FILE, MapError, check_identity, load_map, map_from_bytes, map_kind
 
 if TYPE_CHECKING:
     from ite.qd.elites import ElitesMap
@@ -163,6 +163,8 @@ def manifest_table(entries: Mapping[str, ShippedMap]) -> str:
         fitness = identity.fitness
         unit = fitness.length_unit if fitness is not None else "m (any)"
         weights = f"{fitness.w_distance:g} / {fitness.w_variance:g}" if fitness is not None else "any"
+        if identity.is_pareto:
+            unit, weights = "any", "any (a front per cell)"
         rows.append(
             f"| `{name}` | {identity.variant} | {identity.seed} | {unit} | {weights} | "
             f"{summary['elites']:,} | {100 * summary['coverage']:.1f}% | {summary['best_fitness']:.4g} | "
@@ -238,7 +240,7 @@ def verify(folder: str | Path, entry: ShippedMap) -> tuple[bytes, bytes]:
     map_bytes = _read(folder, entry.map_archive, entry.archive_sha256, "archive")
     log_bytes = _read(folder, entry.log_archive, entry.log_sha256, "build log")
     try:
-        frame = map_from_bytes(map_bytes, f"of shipped map {entry.name}", entry.identity.simulation)
+        frame = _frame(map_bytes, entry.identity, f"of shipped map {entry.name}", entry.identity.simulation)
     except MapError as error:
         raise ShippedMapError(str(error)) from None
     if frame.attrs["checksum"] != entry.map_sha256:
@@ -248,6 +250,15 @@ def verify(folder: str | Path, entry: ShippedMap) -> tuple[bytes, bytes]:
     except MapError as error:
         raise ShippedMapError(f"shipped map {entry.name}: {error}") from None
     return map_bytes, log_bytes
+
+
+def _frame(raw: bytes, identity: MapIdentity, source: str, settings: Any = None, asked: Any = None) -> Any:
+    """The map or Pareto map (as ``identity`` says) whose file content is ``raw``, checked."""
+    if identity.is_pareto:
+        from ite.qd.pareto_maps import pareto_from_bytes
+
+        return pareto_from_bytes(raw, source, settings, asked)
+    return map_from_bytes(raw, source, settings, asked)
 
 
 def restore(folder: str | Path, entry: ShippedMap, directory: str | Path) -> Path:
@@ -283,7 +294,12 @@ def ship(directory: str | Path, folder: str | Path, built_by: str = "") -> Shipp
         A map that cannot be read or identified, or a log that is missing.
     """
     directory, folder = Path(directory), Path(folder)
-    frame = load_map(directory)
+    if map_kind(directory) == "pareto":
+        from ite.qd.pareto_maps import load_pareto
+
+        frame = load_pareto(directory)
+    else:
+        frame = load_map(directory)
     try:
         identity = MapIdentity.from_metadata(frame.attrs)
     except IdentityError as error:
@@ -425,6 +441,9 @@ def shipped_map(
         ``function``, ``params``, ``version`` (a fitness function of the
         user's, docs/extending.md), replacing those of ``settings``. An
         original map, stored in metres, is read in the ``length_unit`` given.
+        ``source="pareto"`` extracts the map, in memory, from the shipped
+        Pareto map of that seed (:mod:`ite.qd.extraction`) instead of taking
+        the dedicated one.
 
     Raises
     ------
@@ -438,6 +457,9 @@ def shipped_map(
     from ite.sim.controller import n_params
 
     settings = settings or _Settings()
+    source = fitness.pop("source", "dedicated")
+    if source not in ("dedicated", "pareto"):
+        raise ShippedMapError(f"shipped_map's source is 'dedicated' or 'pareto', not {source!r}")
     keys = {"w_distance", "w_variance", "length_unit", "function", "params", "version"}
     unknown = sorted(set(fitness) - keys)
     if unknown:
@@ -446,6 +468,11 @@ def shipped_map(
         )
     wanted = FitnessSettings(**{**asdict(settings.fitness), **fitness})
     identity = MapIdentity.of(replace(settings, fitness=wanted), variant, map_seed)
+    if source == "pareto":
+        from ite.qd.extraction import check_servable
+
+        check_servable(variant, wanted)
+        identity = identity.pareto()
     folder = Path(folder) if folder is not None else default_folder()
     entries = read_manifest(folder)
     entry = find(entries, identity)
@@ -453,10 +480,15 @@ def shipped_map(
         near = nearest(entries, identity)
         listed = "; ".join(near) if near else f"{folder} ships none"
         raise ShippedMapError(
-            f"no map in {folder} is the {variant} map of seed {map_seed} with these settings; the "
+            f"no map in {folder} is the {'Pareto' if source == 'pareto' else variant} map of seed "
+            f"{map_seed} with these settings; the "
             f"nearest: {listed}"
         )
     map_bytes, _ = verify(folder, entry)
-    frame = map_from_bytes(map_bytes, f"of shipped map {entry.name}", settings, identity)
+    frame = _frame(map_bytes, identity, f"of shipped map {entry.name}", settings, identity)
+    if source == "pareto":
+        from ite.qd.extraction import extract_map
+
+        frame = extract_map(frame, variant, wanted)
     elites = ElitesMap.from_frame(frame, n_params(settings.simulation.layout))
     return elites.in_unit(wanted.length_unit) if variant == "original" else elites

@@ -213,3 +213,25 @@ def score(name: str, xy: np.ndarray, settings: FitnessSettings | None = None) ->
     if name == "modified" and settings.function is not None:
         return user_fitness(xy, settings)
     return evaluate(name, np.asarray(xy) * settings.unit_scale, settings.w_distance, settings.w_variance)
+
+
+def eq7_of_measures(
+    max_forward: np.ndarray, lateral_variance: np.ndarray, settings: FitnessSettings | None = None
+) -> np.ndarray:
+    """Eq 7 from a path's two measures in metres, ``max_t y_t`` and ``v = mean_t x_t^2``.
+
+    With ``s`` units per metre: ``w_d (s max_t y_t) - w_v (s^2 v)``, which is
+    :func:`score`'s value on the path itself (to rounding; exactly for
+    metres). A Pareto map's extraction (:mod:`ite.qd.extraction`) computes
+    eq 7 so.
+    """
+    settings = settings or FitnessSettings()
+    if settings.function is not None:
+        raise FitnessFunctionError(
+            f"fitness function {settings.function!r} is a function of the whole path, not of "
+            "max_t y_t and the lateral variance"
+        )
+    s = settings.unit_scale
+    return settings.w_distance * (s * np.asarray(max_forward, float)) - settings.w_variance * (
+        s * s * np.asarray(lateral_variance, float)
+    )

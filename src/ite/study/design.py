@@ -44,6 +44,13 @@ alone (``results/maps/original``, as ever) and every other map
 SHA-256 of its identity. Distinct maps sharing a name would need a 64-bit
 hash collision, and no name ends in ``.checkpoint`` (the build's
 checkpoint directory) or lies inside another map's directory.
+
+With ``maps: {source: pareto}`` a study's maps are extracted
+(:mod:`ite.qd.extraction`) from one Pareto map per map seed
+(:mod:`ite.qd.pareto`), itself a distinct map of the plan, named
+``pareto-seed{S}-{h}``: every fitness and every weighting of a seed shares
+it. The extracted maps are named as any other, their identity naming
+their Pareto map, so they never share a directory with dedicated maps.
 """
 
 from __future__ import annotations
@@ -69,10 +76,13 @@ SCENARIO_KEYS: tuple[str, ...] = (
     "seeds",
     "map_seed",
     "map_seeds",
+    "maps",
     "placebo",
 )
 #: Keys whose value is a section of settings, layered key by key.
-SECTIONS: tuple[str, ...] = ("simulation", "reality_gap", "fitness", "map_elites", "adaptation")
+SECTIONS: tuple[str, ...] = ("simulation", "reality_gap", "fitness", "map_elites", "adaptation", "maps")
+#: Where a study's maps come from (``maps.source``).
+MAP_SOURCES: tuple[str, ...] = ("dedicated", "pareto")
 #: What a scenario's name must look like: it becomes a directory name.
 NAME = re.compile(r"^[a-z0-9][a-z0-9.-]*$")
 RESULTS = "results"
@@ -192,6 +202,11 @@ class MapSpec:
     def sections(self) -> dict[str, Any]:
         """The config sections its build job receives."""
         return self.identity.sections()
+
+    @property
+    def source(self) -> str | None:
+        """The name of the Pareto map this map is extracted from; None for a map that is built."""
+        return self.identity.source
 
     @property
     def directory(self) -> str:
@@ -334,6 +349,28 @@ def placebo_seeds(config: Mapping[str, Any], label: str | None = None) -> tuple[
     return seeds
 
 
+def map_source(config: Mapping[str, Any], label: str | None = None) -> str:
+    """``maps.source`` of a layered config: ``dedicated`` (the default) or ``pareto``."""
+    maps = config.get("maps") or {}
+    source = maps.get("source", "dedicated") if isinstance(maps, Mapping) else maps
+    if source not in MAP_SOURCES:
+        prefix = f"{label}: " if label else ""
+        raise ConfigError(f"{prefix}maps.source must be one of {', '.join(MAP_SOURCES)}, got {source!r}")
+    return source
+
+
+def _extracted(identity: MapIdentity, label: str | None) -> MapIdentity:
+    """The identity of the map ``identity`` describes, extracted from its seed's Pareto map instead."""
+    from ite.qd.extraction import ExtractionError, check_servable
+
+    try:
+        check_servable(identity.variant, identity.fitness)
+    except ExtractionError as error:
+        prefix = f"{label}: " if label else ""
+        raise ConfigError(f"{prefix}maps.source is pareto, but {error}") from None
+    return replace(identity, source=identity.pareto().name())
+
+
 def plan(config: Mapping[str, Any]) -> Plan:
     """The studies of a (schema-checked, defaults filled) config and their distinct maps.
 
@@ -358,6 +395,7 @@ def plan(config: Mapping[str, Any]) -> Plan:
         first = study_config["map_seed"]
         seeds = tuple(range(first, first + study_config["map_seeds"]))
         second = placebo_seeds(study_config, label)
+        from_pareto = map_source(study_config, label) == "pareto"
         names = {}
         for variant in config["variants"]:
             for index, seed in enumerate(seeds):
@@ -365,12 +403,17 @@ def plan(config: Mapping[str, Any]) -> Plan:
                     identity = MapIdentity.of(settings, "original", second[index])
                 else:
                     identity = MapIdentity.of(settings, variant, seed)
+                if from_pareto:
+                    identity = _extracted(identity, label)
+                    source = identity.source
+                    maps.setdefault(source, MapSpec(source, identity.pareto()))
+                    users.setdefault(source, []).append(name or "base")
                 key = identity.name(plain=identity == plain[variant])
                 maps.setdefault(key, MapSpec(key, identity))
                 users.setdefault(key, []).append(name or "base")
                 names[(variant, seed)] = key
         studies.append(Study(name, root, study_config, settings, seeds, names, second is not None))
-    maps = {key: replace(spec, studies=tuple(users[key])) for key, spec in maps.items()}
+    maps = {key: replace(spec, studies=tuple(dict.fromkeys(users[key]))) for key, spec in maps.items()}
     return Plan(tuple(studies), maps, bool(scenarios), base_settings, base)
 
 
@@ -380,14 +423,21 @@ def unavailable_maps(plan: Plan, shipped: set[str], exists: Callable[[MapSpec], 
     For a run that may build no map (``shipped_maps.build: false``): says
     which map seeds each study asks for beyond what it can find.
     """
-    missing = {name for name, spec in plan.maps.items() if name not in shipped and not exists(spec)}
+    absent = {name for name, spec in plan.maps.items() if name not in shipped and not exists(spec)}
+    # An extracted map needs its Pareto map only: that is what a run that builds nothing lacks.
+    lacking_map = {
+        name: (plan.maps[name].source if plan.maps[name].source in absent else None)
+        if plan.maps[name].source
+        else (name if name in absent else None)
+        for name in plan.maps
+    }
     parts = []
     for study in plan.studies:
         lacking = sorted(
             {
-                (plan.maps[name].variant, plan.maps[name].seed)
+                (plan.maps[lacking_map[name]].variant, plan.maps[lacking_map[name]].seed)
                 for name in study.maps.values()
-                if name in missing
+                if name in absent and lacking_map[name] is not None
             }
         )
         if lacking:
