@@ -182,8 +182,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "shipped map read without its simulation settings (robot model unchecked)",
         "src/ite/qd/shipped.py",
-        'map_from_bytes(map_bytes, f"of shipped map {entry.name}", entry.identity.simulation)',
-        'map_from_bytes(map_bytes, f"of shipped map {entry.name}")',
+        'entry.identity, f"of shipped map {entry.name}", entry.identity.simulation)',
+        'entry.identity, f"of shipped map {entry.name}")',
         (
             "qd/test_shipped.py::test_a_map_built_for_another_robot_model_is_refused_before_anything_is_written",
         ),
@@ -622,6 +622,38 @@ MUTATIONS: tuple[Mutation, ...] = (
         'S4_TOST_METRICS: tuple[str, ...] = ("lateral_variance", "iterations")',
         'S4_TOST_METRICS: tuple[str, ...] = ("iterations",)',
         ("figures/test_plots_robustness.py",),
+    ),
+    Mutation(
+        "the Pareto cap prunes eq 7's maximisers",
+        "src/ite/qd/pareto.py",
+        "    protected[eq7_maximisers(measures[:, 1], measures[:, 2], lambda_max)] = True\n",
+        "",
+        (
+            "qd/test_pareto.py::test_pruning_never_loses_the_best_for_the_original_fitness_nor_for_eq7_up_to_lambda_1000",
+        ),
+    ),
+    Mutation(
+        "a Pareto tie kept twice",
+        "src/ite/qd/pareto.py",
+        "beats = at_least & (better | (b[j] < b[i]))",
+        "beats = at_least & better",
+        ("qd/test_pareto.py::test_the_vectorised_front_is_the_definition",),
+    ),
+    Mutation(
+        "Pareto parents drawn by member, not by cell",
+        "src/ite/qd/pareto.py",
+        "cell = self._rng.integers(0, len(starts), size=n_mutants)",
+        'cell = np.searchsorted(starts, self._rng.integers(0, len(cells), size=n_mutants), side="right") - 1',
+        ("qd/test_pareto.py::test_a_parent_is_a_uniform_cell_then_a_uniform_member",),
+    ),
+    Mutation(
+        "an extracted map taken for the dedicated one",
+        "src/ite/qd/identity.py",
+        '        source = {} if self.source is None else {"source": self.source}',
+        "        source = {}",
+        (
+            "qd/test_extraction.py::test_an_extracted_maps_identity_names_its_pareto_map_and_is_never_the_dedicated_one",
+        ),
     ),
 )
 
