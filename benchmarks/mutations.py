@@ -642,8 +642,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "Pareto parents drawn by member, not by cell",
         "src/ite/qd/pareto.py",
-        "cell = self._rng.integers(0, len(starts), size=n_mutants)",
-        'cell = np.searchsorted(starts, self._rng.integers(0, len(cells), size=n_mutants), side="right") - 1',
+        "cell = self._rng.integers(0, len(starts), size=n)",
+        'cell = np.searchsorted(starts, self._rng.integers(0, sizes.sum(), size=n), side="right") - 1',
         ("qd/test_pareto.py::test_a_parent_is_a_uniform_cell_then_a_uniform_member",),
     ),
     Mutation(

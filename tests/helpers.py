@@ -191,3 +191,47 @@ def stand_in_map(path: str, evaluations: int = 300_000) -> pd.DataFrame:
         best_fitness=1.0,
     )
     return frame
+
+
+def killed_and_resumed(tmp_path, fitness: str, evaluations: int, seed: int) -> tuple[object, object, int]:
+    """`ite build-map` SIGKILLed once its first checkpoint exists, then rerun to the end.
+
+    Both runs build ``fitness`` with 1 s walks, batches of 32 and a
+    checkpoint every 100 evaluations (two threads, then one). Returns the
+    output directory, the finished rerun and the evaluations the checkpoint
+    held when the first run was killed.
+    """
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from ite.qd.checkpoint import CHECKPOINT_FILE, checkpoint_dir
+    from ite.qd.maps import MAP_FILE
+
+    config = tmp_path / "quick.yaml"
+    config.write_text("simulation: {duration: 1.0}\nmap_elites: {batch_size: 32, random_init: 40}\n")
+    out = tmp_path / "killed"
+    argv = [sys.executable, "-m", "ite.cli", "build-map", "--fitness", fitness]
+    argv += ["--evaluations", str(evaluations), "--seed", str(seed), "--out", str(out)]
+    argv += ["--checkpoint-every", "100", "--config", str(config)]
+    checkpoint = checkpoint_dir(out) / CHECKPOINT_FILE
+    process = subprocess.Popen(
+        [*argv, "--threads", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    deadline = time.monotonic() + 120
+    while not checkpoint.exists() and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    os.kill(process.pid, signal.SIGKILL)
+    assert process.wait() == -signal.SIGKILL
+    assert not (out / MAP_FILE).exists()
+    with np.load(checkpoint) as saved:
+        resumed_at = int(saved["evaluations"])
+        assert "measures" in saved.files and ("birth" in saved.files) == (fitness == "pareto")
+    assert 0 < resumed_at < evaluations
+    done = subprocess.run([*argv, "--threads", "1"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert f"at {resumed_at} evaluations" in done.stderr
+    assert not checkpoint.parent.exists()
+    return out, done, resumed_at

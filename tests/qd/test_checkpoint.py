@@ -1,16 +1,11 @@
 """Checkpoints (ite.qd.checkpoint): the file, refusals, and a real SIGKILL and resume of `ite build-map`."""
 
-import os
-import signal
-import subprocess
-import sys
-import time
 from dataclasses import replace
 
 import numpy as np
 import pandas as pd
 import pytest
-from helpers import build_args, cli, quick, run_fake
+from helpers import build_args, cli, killed_and_resumed, quick, run_fake
 
 from ite.qd import maps
 from ite.qd.checkpoint import CHECKPOINT_FILE, checkpoint_dir, read_checkpoint, write_checkpoint
@@ -44,35 +39,12 @@ def test_checkpoints_hold_the_state_and_refuse_damage_and_other_runs(tmp_path):
 
 
 def test_resume_after_sigkill_ends_with_the_same_map(tmp_path):
-    config = tmp_path / "quick.yaml"
-    config.write_text("simulation: {duration: 1.0}\nmap_elites: {batch_size: 32, random_init: 40}\n")
     reference = tmp_path / "reference"
     build_map("modified", 1200, 9, reference, quick(), threads=1, progress=False)
-
-    out = tmp_path / "killed"
-    argv = [sys.executable, "-m", "ite.cli", "build-map", "--fitness", "modified", "--evaluations", "1200"]
-    argv += ["--seed", "9", "--out", str(out), "--checkpoint-every", "100", "--config", str(config)]
-    checkpoint = checkpoint_dir(out) / CHECKPOINT_FILE
-    process = subprocess.Popen(
-        [*argv, "--threads", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    deadline = time.monotonic() + 120
-    while not checkpoint.exists() and process.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.01)
-    os.kill(process.pid, signal.SIGKILL)
-    assert process.wait() == -signal.SIGKILL
-    assert not (out / maps.MAP_FILE).exists()
-    with np.load(checkpoint) as saved:
-        resumed_at = int(saved["evaluations"])
-    assert 0 < resumed_at < 1200
-
-    done = subprocess.run([*argv, "--threads", "1"], capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
-    assert f"at {resumed_at} evaluations" in done.stderr
+    out, _, _ = killed_and_resumed(tmp_path, "modified", 1200, 9)
     assert (out / maps.MAP_FILE).read_bytes() == (reference / maps.MAP_FILE).read_bytes()
     log = pd.read_csv(out / maps.LOG_FILE)
     assert log["evaluations"].tolist() == pd.read_csv(reference / maps.LOG_FILE)["evaluations"].tolist()
-    assert not checkpoint.parent.exists()
 
 
 def test_a_damaged_checkpoint_is_refused_and_the_map_kept(finished, capsys):

@@ -1,19 +1,12 @@
 """The Pareto map (ite.qd.pareto): fronts, the cap, selection, the file, builds and resumes."""
 
-import os
-import signal
-import subprocess
-import sys
-import time
-
 import numpy as np
 import pytest
-from helpers import quick
+from helpers import killed_and_resumed, quick
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ite.qd import maps, pareto, pareto_maps
-from ite.qd.checkpoint import CHECKPOINT_FILE, checkpoint_dir
 from ite.qd.map_build import build_map
 from ite.qd.pareto import ParetoMapElites
 from ite.settings import MapElitesSettings, Settings
@@ -214,26 +207,7 @@ def test_a_pareto_map_whose_member_is_beaten_is_refused_though_its_checksum_hold
 
 
 def test_a_pareto_build_resumed_after_sigkill_ends_with_the_same_bytes(tmp_path):
-    config = tmp_path / "quick.yaml"
-    config.write_text("simulation: {duration: 1.0}\nmap_elites: {batch_size: 32, random_init: 40}\n")
     reference = tmp_path / "reference"
     build_map("pareto", 800, 4, reference, quick(), threads=1, progress=False)
-    out = tmp_path / "killed"
-    argv = [sys.executable, "-m", "ite.cli", "build-map", "--fitness", "pareto", "--evaluations", "800"]
-    argv += ["--seed", "4", "--out", str(out), "--checkpoint-every", "100", "--config", str(config)]
-    checkpoint = checkpoint_dir(out) / CHECKPOINT_FILE
-    process = subprocess.Popen(
-        [*argv, "--threads", "2"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    deadline = time.monotonic() + 120
-    while not checkpoint.exists() and process.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.01)
-    os.kill(process.pid, signal.SIGKILL)
-    assert process.wait() == -signal.SIGKILL
-    with np.load(checkpoint) as saved:
-        assert 0 < int(saved["evaluations"]) < 800
-        assert "birth" in saved.files and "fitness" not in saved.files
-    done = subprocess.run([*argv, "--threads", "1"], capture_output=True, text=True, timeout=300)
-    assert done.returncode == 0, done.stderr
-    assert "resuming" in done.stderr
+    out, _, _ = killed_and_resumed(tmp_path, "pareto", 800, 4)
     assert (out / maps.MAP_FILE).read_bytes() == (reference / maps.MAP_FILE).read_bytes()

@@ -179,7 +179,94 @@ def _make_archive(solution_dim: int, qd_offset: float) -> GridArchive:
     )
 
 
-class MapElites:
+class BatchLoop:
+    """The ask/tell loop both archives share: a batch's origins, its controllers, and the count.
+
+    A subclass says how many parents it can offer (:meth:`_n_parents`), how
+    it chooses them (:meth:`_choose_parents`) and what it does with a told
+    batch (:meth:`_insert_told`). The draws come from the seed's own stream
+    in one order (random controllers, then the parents, then the mutation),
+    so that both archives of a seed start from the same controllers.
+    """
+
+    fitness_name: str
+
+    def __init__(self, seed: int, settings: Settings | None) -> None:
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise MapError(f"seed must be an integer >= 0, got {seed!r}")
+        self.seed = int(seed)
+        self.settings = settings or Settings()
+        self.layout = self.settings.simulation.layout
+        self.n_params = n_params(self.layout)
+        self._options = self.settings.map_elites
+        self._rng = np.random.default_rng([self.seed, _MAP_ELITES_STREAM])
+        self._evaluations = 0
+        self._asked: np.ndarray | None = None
+        self._last_origins = np.zeros(0, np.int8)
+
+    @property
+    def evaluations(self) -> int:
+        """Evaluations told so far."""
+        return self._evaluations
+
+    @property
+    def last_origins(self) -> np.ndarray:
+        """Origin (:data:`TRIPOD`, :data:`RANDOM`, :data:`MUTANT`) of each controller of the last ask."""
+        return self._last_origins.copy()
+
+    def _n_parents(self) -> int:
+        raise NotImplementedError
+
+    def _choose_parents(self, n: int) -> np.ndarray:
+        raise NotImplementedError
+
+    def _insert_told(self, params: np.ndarray, evaluation: Evaluation, birth: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def ask(self, n: int) -> np.ndarray:
+        """The next ``n`` controllers to evaluate, shape ``(n, P)``."""
+        if self._asked is not None:
+            raise RuntimeError("ask() called twice without tell()")
+        if n < 1:
+            raise ValueError(f"ask() needs n >= 1, got {n}")
+        origins = batch_origins(self._evaluations, n, self._options.random_init)
+        params = self._draw(origins)
+        self._asked = params
+        self._last_origins = origins
+        return params.copy()
+
+    def _draw(self, origins: np.ndarray) -> np.ndarray:
+        """The controllers of a batch by origin: the tripod, random ones, mutants of chosen parents.
+
+        Mutants wait for a parent: with an empty archive they become random
+        controllers (``origins`` is updated in place).
+        """
+        if self._n_parents() == 0:
+            origins[origins == MUTANT] = RANDOM
+        params = np.empty((len(origins), self.n_params))
+        params[origins == TRIPOD] = tripod(self.layout)
+        random_rows = origins == RANDOM
+        params[random_rows] = random_gaits(self._rng, int(random_rows.sum()), self.layout)
+        mutant_rows = origins == MUTANT
+        n_mutants = int(mutant_rows.sum())
+        if n_mutants:
+            params[mutant_rows] = mutate(self._rng, self._choose_parents(n_mutants))
+        return params
+
+    def tell(self, evaluation: Evaluation) -> np.ndarray:
+        """Insert the evaluated controllers of the last :meth:`ask`; returns the insertion's status."""
+        if self._asked is None:
+            raise RuntimeError("tell() called without ask()")
+        if len(evaluation) != len(self._asked):
+            raise ValueError(f"asked for {len(self._asked)} controllers, told {len(evaluation)}")
+        birth = self._evaluations + np.arange(len(self._asked))
+        status = self._insert_told(self._asked, evaluation, birth)
+        self._evaluations += len(self._asked)
+        self._asked = None
+        return status
+
+
+class MapElites(BatchLoop):
     """The MAP-Elites archive and its ask/tell loop, one batch at a time.
 
     Parameters
@@ -201,19 +288,9 @@ class MapElites:
     def __init__(self, fitness: str, seed: int, settings: Settings | None = None) -> None:
         if fitness not in NAMES:
             raise MapError(f"unknown fitness {fitness!r}; expected one of {', '.join(NAMES)}")
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise MapError(f"seed must be an integer >= 0, got {seed!r}")
+        super().__init__(seed, settings)
         self.fitness_name = fitness
-        self.seed = int(seed)
-        self.settings = settings or Settings()
-        self.layout = self.settings.simulation.layout
-        self.n_params = n_params(self.layout)
-        self._options = self.settings.map_elites
-        self._rng = np.random.default_rng([self.seed, _MAP_ELITES_STREAM])
         self._archive = _make_archive(self.n_params, self._options.qd_offset)
-        self._evaluations = 0
-        self._asked: np.ndarray | None = None
-        self._last_origins = np.zeros(0, np.int8)
         self._elites: dict[str, np.ndarray] | None = None
 
     # --- state ------------------------------------------------------------
@@ -222,16 +299,6 @@ class MapElites:
     def archive(self) -> GridArchive:
         """The pyribs archive holding the elites."""
         return self._archive
-
-    @property
-    def evaluations(self) -> int:
-        """Evaluations told so far."""
-        return self._evaluations
-
-    @property
-    def last_origins(self) -> np.ndarray:
-        """Origin (:data:`TRIPOD`, :data:`RANDOM`, :data:`MUTANT`) of each controller of the last ask."""
-        return self._last_origins.copy()
 
     def elites(self) -> dict[str, np.ndarray]:
         """The elites sorted by cell: ``cell``, ``descriptor``, ``fitness``, ``measures``, ``params``.
@@ -269,50 +336,19 @@ class MapElites:
 
     # --- the loop ----------------------------------------------------------
 
-    def ask(self, n: int) -> np.ndarray:
-        """The next ``n`` controllers to evaluate, shape ``(n, P)``."""
-        if self._asked is not None:
-            raise RuntimeError("ask() called twice without tell()")
-        if n < 1:
-            raise ValueError(f"ask() needs n >= 1, got {n}")
-        origins = batch_origins(self._evaluations, n, self._options.random_init)
-        params = self._draw(origins, self.elites()["params"])
-        self._asked = params
-        self._last_origins = origins
-        return params.copy()
+    def _n_parents(self) -> int:
+        return len(self.elites()["params"])
 
-    def _draw(self, origins: np.ndarray, parents: np.ndarray) -> np.ndarray:
-        """The controllers of a batch by origin: the tripod, random ones, mutants of ``parents``.
+    def _choose_parents(self, n: int) -> np.ndarray:
+        """``n`` elites drawn uniformly among the occupied cells."""
+        parents = self.elites()["params"]
+        return parents[self._rng.integers(0, len(parents), size=n)]
 
-        Mutants wait for an elite: with an empty archive they become random
-        controllers (``origins`` is updated in place).
-        """
-        if len(parents) == 0:
-            origins[origins == MUTANT] = RANDOM
-        params = np.empty((len(origins), self.n_params))
-        params[origins == TRIPOD] = tripod(self.layout)
-        random_rows = origins == RANDOM
-        params[random_rows] = random_gaits(self._rng, int(random_rows.sum()), self.layout)
-        mutant_rows = origins == MUTANT
-        n_mutants = int(mutant_rows.sum())
-        if n_mutants:
-            chosen = self._rng.integers(0, len(parents), size=n_mutants)
-            params[mutant_rows] = mutate(self._rng, parents[chosen])
-        return params
-
-    def tell(self, evaluation: Evaluation) -> np.ndarray:
-        """Insert the evaluated controllers of the last :meth:`ask`; returns :meth:`insert`'s status."""
-        if self._asked is None:
-            raise RuntimeError("tell() called without ask()")
-        if len(evaluation) != len(self._asked):
-            raise ValueError(f"asked for {len(self._asked)} controllers, told {len(evaluation)}")
+    def _insert_told(self, params: np.ndarray, evaluation: Evaluation, birth: np.ndarray) -> np.ndarray:
         fitness = evaluation.fitness(self.fitness_name, self.settings.fitness)
-        status = self.insert(
-            self._asked, fitness, evaluation.descriptor, evaluation.valid, path_measures(evaluation)
+        return self.insert(
+            params, fitness, evaluation.descriptor, evaluation.valid, path_measures(evaluation)
         )
-        self._evaluations += len(self._asked)
-        self._asked = None
-        return status
 
     def insert(
         self,

@@ -388,6 +388,19 @@ def map_from_bytes(
             f"map file {source} has format {version}, older than this version's {FORMAT_VERSION} "
             f"(its elites lack {', '.join(MEASURE_COLUMNS)}): {advice}"
         )
+    return checked_against(frame, metadata, digest, source, settings, identity)
+
+
+def checked_against(
+    frame: pd.DataFrame,
+    metadata: dict[str, Any],
+    digest: str,
+    source: str | Path,
+    settings: Settings | SimulationSettings | None = None,
+    identity: MapIdentity | None = None,
+) -> pd.DataFrame:
+    """``frame`` with its metadata and checksum in ``attrs``, refused if built with other simulation
+    settings than ``settings`` or as another map than ``identity`` (each check where given)."""
     frame.attrs.update(metadata)
     frame.attrs["checksum"] = digest
     if settings is not None:

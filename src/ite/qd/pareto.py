@@ -79,7 +79,7 @@ import numpy as np
 import pandas as pd
 
 from ite.qd.identity import PARETO
-from ite.qd.map_elites import _MAP_ELITES_STREAM, MUTANT, RANDOM, TRIPOD, batch_origins, mutate, path_measures
+from ite.qd.map_elites import BatchLoop, path_measures
 from ite.qd.maps import (
     MEASURE_COLUMNS,
     N_CELLS,
@@ -87,7 +87,7 @@ from ite.qd.maps import (
     cell_index,
 )
 from ite.settings import Settings
-from ite.sim.controller import N_LEGS, n_params, random_gaits, tripod
+from ite.sim.controller import N_LEGS
 
 if TYPE_CHECKING:
     from ite.sim.simulation import Evaluation
@@ -226,9 +226,10 @@ def eligible_members(measures: np.ndarray, valid: np.ndarray, null_performance: 
     return eligible
 
 
-class ParetoMapElites:
-    """The Pareto archive and its ask/tell loop, one batch at a time; the API of
-    :class:`ite.qd.map_elites.MapElites`, so that one build loop runs both.
+class ParetoMapElites(BatchLoop):
+    """The Pareto archive and its ask/tell loop, one batch at a time: the loop of
+    :class:`ite.qd.map_elites.MapElites` (:class:`~ite.qd.map_elites.BatchLoop`), so that
+    one build loop runs both.
 
     Parameters
     ----------
@@ -244,28 +245,8 @@ class ParetoMapElites:
     fitness_name = PARETO
 
     def __init__(self, seed: int, settings: Settings | None = None) -> None:
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise MapError(f"seed must be an integer >= 0, got {seed!r}")
-        self.seed = int(seed)
-        self.settings = settings or Settings()
-        self.layout = self.settings.simulation.layout
-        self.n_params = n_params(self.layout)
-        self._options = self.settings.map_elites
-        self._rng = np.random.default_rng([self.seed, _MAP_ELITES_STREAM])
-        self._evaluations = 0
-        self._asked: np.ndarray | None = None
-        self._last_origins = np.zeros(0, np.int8)
+        super().__init__(seed, settings)
         self._members = _empty_members(self.n_params)
-
-    @property
-    def evaluations(self) -> int:
-        """Evaluations told so far."""
-        return self._evaluations
-
-    @property
-    def last_origins(self) -> np.ndarray:
-        """Origin of each controller of the last ask (as :attr:`MapElites.last_origins`)."""
-        return self._last_origins.copy()
 
     def members(self) -> dict[str, np.ndarray]:
         """The members by cell, then birth: ``cell``, ``birth``, ``descriptor``, ``measures``, ``params``."""
@@ -296,49 +277,19 @@ class ParetoMapElites:
 
     # --- the loop ----------------------------------------------------------
 
-    def ask(self, n: int) -> np.ndarray:
-        """The next ``n`` controllers to evaluate, shape ``(n, P)``."""
-        if self._asked is not None:
-            raise RuntimeError("ask() called twice without tell()")
-        if n < 1:
-            raise ValueError(f"ask() needs n >= 1, got {n}")
-        origins = batch_origins(self._evaluations, n, self._options.random_init)
-        params = self._draw(origins)
-        self._asked = params
-        self._last_origins = origins
-        return params.copy()
+    def _n_parents(self) -> int:
+        return len(self._members["cell"])
 
-    def _draw(self, origins: np.ndarray) -> np.ndarray:
-        """The tripod, random controllers, and mutants of a uniform cell's uniform member."""
-        cells = self._members["cell"]
-        if len(cells) == 0:
-            origins[origins == MUTANT] = RANDOM
-        params = np.empty((len(origins), self.n_params))
-        params[origins == TRIPOD] = tripod(self.layout)
-        random_rows = origins == RANDOM
-        params[random_rows] = random_gaits(self._rng, int(random_rows.sum()), self.layout)
-        mutant_rows = origins == MUTANT
-        n_mutants = int(mutant_rows.sum())
-        if n_mutants:
-            _, starts, sizes = np.unique(cells, return_index=True, return_counts=True)
-            cell = self._rng.integers(0, len(starts), size=n_mutants)
-            member = self._rng.integers(0, sizes[cell])
-            params[mutant_rows] = mutate(self._rng, self._members["params"][starts[cell] + member])
-        return params
+    def _choose_parents(self, n: int) -> np.ndarray:
+        """``n`` parents: a cell drawn uniformly among the occupied ones, then one of its members."""
+        _, starts, sizes = np.unique(self._members["cell"], return_index=True, return_counts=True)
+        cell = self._rng.integers(0, len(starts), size=n)
+        member = self._rng.integers(0, sizes[cell])
+        return self._members["params"][starts[cell] + member]
 
-    def tell(self, evaluation: Evaluation) -> np.ndarray:
-        """Insert the evaluated controllers of the last :meth:`ask`; returns :meth:`insert`'s status."""
-        if self._asked is None:
-            raise RuntimeError("tell() called without ask()")
-        if len(evaluation) != len(self._asked):
-            raise ValueError(f"asked for {len(self._asked)} controllers, told {len(evaluation)}")
-        birth = self._evaluations + np.arange(len(self._asked))
-        status = self.insert(
-            self._asked, evaluation.descriptor, evaluation.valid, path_measures(evaluation), birth
-        )
-        self._evaluations += len(self._asked)
-        self._asked = None
-        return status
+    def _insert_told(self, params: np.ndarray, evaluation: Evaluation, birth: np.ndarray) -> np.ndarray:
+        measures = path_measures(evaluation)
+        return self.insert(params, evaluation.descriptor, evaluation.valid, measures, birth)
 
     def insert(
         self,

@@ -18,8 +18,7 @@ from ite.qd.maps import (
     PARETO_MAGIC,
     MapError,
     _read_bytes,
-    check_compatible,
-    check_identity,
+    checked_against,
     checked_body,
     map_bytes,
     map_metadata,
@@ -108,13 +107,7 @@ def pareto_from_bytes(
     check_members(members, str(source))
     if not np.array_equal(frame["member"].to_numpy(), member_index(members["cell"])):
         raise MapError(f"Pareto map {source} is damaged: member numbers do not count 0, 1, ... in each cell")
-    frame.attrs.update(metadata)
-    frame.attrs["checksum"] = digest
-    if settings is not None:
-        check_compatible(frame.attrs, settings, source)
-    if identity is not None:
-        check_identity(frame.attrs, identity, source)
-    return frame
+    return checked_against(frame, metadata, digest, source, settings, identity)
 
 
 def load_pareto(
