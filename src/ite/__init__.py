@@ -64,7 +64,16 @@ PHASES: dict[str, tuple[str, ...]] = {
         "shipped",
     ),
     "adapt": ("experiments", "gp", "mboa", "result"),
-    "study": ("analysis", "claims", "design", "inference", "robustness", "sweep", "verdict"),
+    "study": (
+        "analysis",
+        "claims",
+        "design",
+        "inference",
+        "map_comparison",
+        "robustness",
+        "sweep",
+        "verdict",
+    ),
     "figures": ("captions", "plots", "plots_robustness", "plots_sweep", "rendering", "video"),
 }
 
@@ -159,6 +168,7 @@ FORMER_MODULES: dict[str, str] = {
         "extraction",
         "pareto",
         "pareto_maps",
+        "map_comparison",
     )
 }
 
