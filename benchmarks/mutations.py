@@ -353,7 +353,7 @@ MUTATIONS: tuple[Mutation, ...] = (
             "study/test_claims.py::test_the_welch_interval_by_hand_beside_the_paired_one",
         ),
     ),
-    # One rule per claim, the primary p, the sweep and the snapshot (issues 26-27).
+    # One rule per claim, the primary p, the sweep and the snapshot.
     Mutation(
         "claim 1's four-fold read on the 95 % interval, not the 90 % one",
         "src/ite/study/analysis.py",
