@@ -98,9 +98,9 @@ def filled_archive(probe: Settings, fitness: str, fill: int, members: int, rng: 
     # Along a front: farther at some time costs lateral variance, so most offers stay.
     max_forward = rng.uniform(0, 2, n)
     measures = np.column_stack([max_forward - rng.uniform(0, 0.5, n), max_forward, max_forward**2 / 20])
-    m.insert(
-        random_gaits(rng, n), np.repeat(centres, members, axis=0), np.ones(n, bool), measures, np.arange(n)
-    )
+    descriptor = np.repeat(centres, members, axis=0)
+    born_before_the_probe = np.arange(-n, 0)
+    m.insert(random_gaits(rng, n), descriptor, np.ones(n, bool), measures, born_before_the_probe)
     return m
 
 

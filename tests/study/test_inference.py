@@ -205,7 +205,8 @@ def _coverage_module():
 
     from conftest import ROOT
 
-    spec = importlib.util.spec_from_file_location("coverage_benchmark", ROOT / "benchmarks" / "coverage.py")
+    script = ROOT / "benchmarks" / "interval_coverage.py"
+    spec = importlib.util.spec_from_file_location("coverage_benchmark", script)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module, ROOT
@@ -213,7 +214,7 @@ def _coverage_module():
 
 @pytest.mark.parametrize("metric", ["lateral_variance", "iterations", "max_forward"])
 def test_the_map_level_interval_covers_at_two_and_five_maps(metric):
-    # benchmarks/coverage.py, small: 1,500 simulated studies (Monte Carlo sd 0.006).
+    # benchmarks/interval_coverage.py, small: 1,500 simulated studies (Monte Carlo sd 0.006).
     import pandas as pd
 
     coverage, root = _coverage_module()

@@ -1,4 +1,4 @@
-"""benchmarks/coverage.py --placebo: original maps against original maps, on synthetic replicates tables."""
+"""benchmarks/interval_coverage.py --placebo: original maps against original maps, synthetic replicates."""
 
 import dataclasses
 import importlib.util
@@ -17,7 +17,8 @@ CLAIM_NAMES = [claim["claim"] for claim in analysis.CLAIMS]
 
 @pytest.fixture(scope="module")
 def coverage():
-    spec = importlib.util.spec_from_file_location("coverage_benchmark", ROOT / "benchmarks" / "coverage.py")
+    script = ROOT / "benchmarks" / "interval_coverage.py"
+    spec = importlib.util.spec_from_file_location("coverage_benchmark", script)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

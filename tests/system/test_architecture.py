@@ -139,3 +139,22 @@ def test_the_conda_environment_lists_every_runtime_dependency():
         for requirement in entry["pip"] if isinstance(entry, dict) else [entry]:
             listed.add(name(requirement).removesuffix("-base"))  # conda's matplotlib-base
     assert needed <= listed, sorted(needed - listed)
+
+
+def test_no_benchmark_script_shadows_an_installed_module():
+    # `python benchmarks/X.py` puts benchmarks/ first on sys.path: a script named like a
+    # module another package tries to import (numba tries coverage, as the script
+    # coverage.py was once named) is imported in its place.
+    import importlib.machinery
+    import sys
+
+    root = PACKAGE.parents[1]
+    path = [p for p in sys.path if "benchmarks" not in p]
+    scripts = sorted((root / "benchmarks").glob("*.py"))
+    assert scripts
+    for script in scripts:
+        found = importlib.machinery.PathFinder.find_spec(script.stem, path)
+        assert found is None, f"benchmarks/{script.name} shadows the installed {found.origin}"
+        # Modules a dependency imports when they are there, installed or not.
+        assert script.stem not in ("coverage", "cloudpickle", "tbb"), f"numba would import {script.name}"
+    assert importlib.machinery.PathFinder.find_spec("numpy", path) is not None  # the check can see one

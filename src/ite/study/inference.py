@@ -26,7 +26,7 @@ ratios, :math:`\\exp(\\bar\\ell)`, and its interval inverts a t-test on the
 All need R >= 2. :func:`sign_flip_p` is the exact sign-flip (permutation)
 test of the per-map log ratios, which needs no normality but cannot go below
 2 / 2^R (0.0625 at R = 5). A simulation with the spreads measured between and within
-maps (``benchmarks/coverage.py``) finds them at their nominal coverage from
+maps (``benchmarks/interval_coverage.py``) finds them at their nominal coverage from
 R = 2 on, where a bootstrap that resamples maps then experiments does not.
 
 :func:`holm` adjusts a family of p-values (Holm's step-down, family-wise

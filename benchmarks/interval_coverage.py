@@ -16,8 +16,8 @@ whose reported 95 % interval (:func:`ite.study.inference.map_interval`, the one
 ``claims.csv`` gives) contains the true ratio; nominal is 0.95, and with
 ``--studies 4000`` the Monte Carlo standard error is 0.003.
 
-    python benchmarks/coverage.py                       # R = 2, 3, 5, 10; every t method
-    python benchmarks/coverage.py --maps 2 5 --studies 1000 --correlation 0.5
+    python benchmarks/interval_coverage.py                       # R = 2, 3, 5, 10; every t method
+    python benchmarks/interval_coverage.py --maps 2 5 --studies 1000 --correlation 0.5
 
 ``--design`` simulates this study's own design from its real experiments
 instead (:func:`design_coverage`): per scenario of the committed snapshot
@@ -68,9 +68,9 @@ at a true ratio of 1, a false effect or a miss:
 Rates come with their Monte Carlo standard error sqrt(p (1 - p) / studies)
 (0 where none of the studies had it: then below 3 / studies, 95 %).
 
-    python benchmarks/coverage.py --design --maps 5 --studies 4000
-    python benchmarks/coverage.py --lambda-star --studies 2000
-    python benchmarks/coverage.py --placebo --maps 5 10 --studies 4000 --csv placebo.csv
+    python benchmarks/interval_coverage.py --design --maps 5 --studies 4000
+    python benchmarks/interval_coverage.py --lambda-star --studies 2000
+    python benchmarks/interval_coverage.py --placebo --maps 5 10 --studies 4000 --csv placebo.csv
 """
 
 from __future__ import annotations
