@@ -106,34 +106,25 @@ def replace_source(identity):
     return replace(identity, source=None)
 
 
+def pareto_study(**keys):
+    """A study config of one damage and seed whose maps come from Pareto maps, with ``keys`` on top."""
+    base = {"variants": ["original", "modified"], "damages": ["leg-1"], "seeds": 1, "map_seed": 0}
+    return {**base, "map_seeds": 1, "maps": {"source": "pareto"}, **keys}
+
+
 def test_a_fitness_function_of_the_whole_path_cannot_be_extracted_and_a_study_asking_for_it_stops():
     function = FitnessSettings(function="tests/data/heading.py:f", version="1")
     with pytest.raises(ExtractionError, match="cannot serve fitness function"):
         extract_map(hand_pareto(), "modified", function)
-    config = {
-        "variants": ["original", "modified"],
-        "damages": ["leg-1"],
-        "seeds": 1,
-        "map_seed": 0,
-        "map_seeds": 1,
-        "maps": {"source": "pareto"},
-        "fitness": {"function": "tests/data/heading.py:f", "version": "1"},
-    }
+    config = pareto_study(fitness={"function": "tests/data/heading.py:f", "version": "1"})
     with pytest.raises(ite.ConfigError, match=r"maps\.source is pareto, but a Pareto map cannot serve"):
         plan(config)
 
 
 def test_one_pareto_map_per_seed_serves_both_variants_and_every_unit_of_a_study():
-    config = {
-        "variants": ["original", "modified"],
-        "damages": ["leg-1"],
-        "seeds": 1,
-        "map_seed": 0,
-        "map_seeds": 2,
-        "maps": {"source": "pareto"},
-        "scenarios": {"unit-m": {}, "unit-cm": {"fitness": {"length_unit": "cm"}}},
-    }
-    study = plan(config)
+    study = plan(
+        pareto_study(map_seeds=2, scenarios={"unit-m": {}, "unit-cm": {"fitness": {"length_unit": "cm"}}})
+    )
     kinds = sorted(spec.variant for spec in study.maps.values())
     # Two Pareto maps (seeds 0, 1); the original maps are one per seed; eq 7 two units x two seeds.
     assert kinds.count("pareto") == 2 and kinds.count("original") == 2 and kinds.count("modified") == 4
