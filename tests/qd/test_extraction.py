@@ -169,6 +169,8 @@ def test_a_shipped_pareto_map_is_verified_and_serves_shipped_map_with_source_par
     folder = tmp_path / "maps"
     entry = shipped.ship(tiny, folder, built_by="test")
     assert entry.identity.is_pareto
+    row = shipped.manifest_table(shipped.read_manifest(folder)).splitlines()[-1]
+    assert f"| pareto | 5 | any | any (a front per cell) | {entry.summary['elites']:,} members |" in row
     settings = quick(evaluations=400)
     got = ite.shipped_map("modified", 5, settings, folder=folder, source="pareto", length_unit=24)
     expected = extract_map(tiny, "modified", FitnessSettings(length_unit=24))

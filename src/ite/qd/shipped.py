@@ -163,11 +163,13 @@ def manifest_table(entries: Mapping[str, ShippedMap]) -> str:
         fitness = identity.fitness
         unit = fitness.length_unit if fitness is not None else "m (any)"
         weights = f"{fitness.w_distance:g} / {fitness.w_variance:g}" if fitness is not None else "any"
+        elites = f"{summary['elites']:,}"
         if identity.is_pareto:
-            unit, weights = "any", "any (a front per cell)"
+            # A Pareto map's count is of members, several per cell.
+            unit, weights, elites = "any", "any (a front per cell)", f"{elites} members"
         rows.append(
             f"| `{name}` | {identity.variant} | {identity.seed} | {unit} | {weights} | "
-            f"{summary['elites']:,} | {100 * summary['coverage']:.1f}% | {summary['best_fitness']:.4g} | "
+            f"{elites} | {100 * summary['coverage']:.1f}% | {summary['best_fitness']:.4g} | "
             f"{summary['build_seconds'] / 60:.1f} min |"
         )
     return "\n".join(rows) + "\n"
