@@ -28,7 +28,9 @@ import numpy as np
 
 from ite.files import write_atomic
 from ite.qd.identity import MapIdentity
-from ite.qd.maps import LOG_COLUMNS, LOG_FILE, MapError, map_metadata
+from ite.qd.maps import LOG_COLUMNS, LOG_FILE, MapError
+from ite.qd.pareto import STATE_KEYS as PARETO_STATE_KEYS
+from ite.qd.pareto_maps import file_metadata
 
 CHECKPOINT_FILE = "checkpoint.npz"
 LOCK_FILE = "lock"
@@ -40,16 +42,7 @@ _STATE_KEYS = ("evaluations", "cell", "descriptor", "fitness", "measures", "para
 
 def _state_keys(identity: MapIdentity) -> tuple[str, ...]:
     """The state entries of a build of ``identity``: a Pareto map's members carry births, no fitness."""
-    from ite.qd.pareto import STATE_KEYS
-
-    return STATE_KEYS if identity.is_pareto else _STATE_KEYS
-
-
-def _metadata(identity: MapIdentity) -> dict[str, Any]:
-    """What the map file of ``identity`` will record: a Pareto map's metadata has its front cap too."""
-    from ite.qd.pareto_maps import pareto_metadata
-
-    return pareto_metadata(identity) if identity.is_pareto else map_metadata(identity)
+    return PARETO_STATE_KEYS if identity.is_pareto else _STATE_KEYS
 
 
 def checkpoint_dir(out: str | Path) -> Path:
@@ -72,11 +65,11 @@ def _array_digest(arrays: dict[str, np.ndarray]) -> str:
 def write_checkpoint(path: Path, identity: MapIdentity, state: dict[str, Any], log: np.ndarray) -> None:
     """Write a checkpoint atomically: the map's metadata, the run's state and log rows, with a checksum.
 
-    The metadata (:func:`ite.qd.maps.map_metadata` of ``identity``) says which
+    The metadata (:func:`ite.qd.pareto_maps.file_metadata` of ``identity``) says which
     map the run builds, and with which version and robot model.
     """
     arrays = {
-        "identity": np.array(json.dumps(_metadata(identity), sort_keys=True)),
+        "identity": np.array(json.dumps(file_metadata(identity), sort_keys=True)),
         **{name: np.asarray(state[name]) for name in _state_keys(identity)},
         "evaluations": np.array(state["evaluations"], np.int64),
         "rng": np.array(state["rng"]),
@@ -112,7 +105,7 @@ def read_checkpoint(path: Path, identity: MapIdentity) -> tuple[dict[str, Any], 
     if checksum is None or set(arrays) != expected or str(checksum) != _array_digest(arrays):
         raise MapError(f"checkpoint {path} is damaged (checksum mismatch); {advice}")
     stored = json.loads(str(arrays["identity"]))
-    asked = _metadata(identity)
+    asked = file_metadata(identity)
     for key in sorted(set(stored) | set(asked)):
         if stored.get(key) != asked.get(key):
             raise MapError(

@@ -45,13 +45,12 @@ from ite.qd.maps import (
     log_text,
     map_frame,
     map_kind,
-    map_metadata,
     map_path,
     read_map_file,
     save_map,
 )
 from ite.qd.pareto import ParetoMapElites
-from ite.qd.pareto_maps import pareto_metadata, save_pareto
+from ite.qd.pareto_maps import file_metadata, save_pareto
 from ite.settings import FitnessSettings, Settings, SimulationSettings, section_from_mapping
 from ite.sim.fitness import resolve
 
@@ -260,7 +259,7 @@ def _write_outputs(
 ) -> pd.DataFrame:
     """Write the log, then the map (last, so that a ``map.csv`` is always finished)."""
     frame = map_elites.to_frame()
-    frame.attrs.update(pareto_metadata(identity) if identity.is_pareto else map_metadata(identity))
+    frame.attrs.update(file_metadata(identity))
     frame.attrs.update(map_elites.summary())
     write_atomic(out / LOG_FILE, log_text(np.asarray(rows)).encode())
     save = save_pareto if identity.is_pareto else save_map

@@ -290,13 +290,18 @@ def is_map_file(path: str | Path) -> bool:
         return False
 
 
-def map_kind(path: str | Path) -> str | None:
-    """``"map"``, ``"pareto"`` (a Pareto map's file), or None for a file that is neither or is missing."""
+def _first_line(path: str | Path) -> bytes:
+    """The start of the first line of the map file of ``path`` (empty when it cannot be read)."""
     try:
         with open(map_path(path), "rb") as handle:
-            header = handle.readline(64)
+            return handle.readline(64)
     except OSError:
-        return None
+        return b""
+
+
+def map_kind(path: str | Path) -> str | None:
+    """``"map"``, ``"pareto"`` (a Pareto map's file), or None for a file that is neither or is missing."""
+    header = _first_line(path)
     if header.startswith(_MAGIC.encode()):
         return "map"
     if header.startswith(PARETO_MAGIC.encode()):
@@ -306,11 +311,7 @@ def map_kind(path: str | Path) -> str | None:
 
 def map_format(path: str | Path) -> int | None:
     """The format version a map file's first line states; None for a file that is no map."""
-    try:
-        with open(map_path(path), "rb") as handle:
-            header = handle.readline(64)
-    except OSError:
-        return None
+    header = _first_line(path)
     if not header.startswith(_MAGIC.encode()):
         return None
     try:

@@ -46,6 +46,11 @@ def frame_members(frame: pd.DataFrame) -> dict[str, np.ndarray]:
 # --- the file ---------------------------------------------------------------------------------
 
 
+def file_metadata(identity: MapIdentity) -> dict[str, Any]:
+    """What the file of the map ``identity`` records: a map's metadata, or a Pareto map's."""
+    return pareto_metadata(identity) if identity.is_pareto else map_metadata(identity)
+
+
 def pareto_metadata(identity: MapIdentity) -> dict[str, Any]:
     """A Pareto map's metadata: a map's (:func:`ite.qd.maps.map_metadata`) plus its front cap."""
     if not identity.is_pareto:

@@ -424,22 +424,11 @@ def unavailable_maps(plan: Plan, shipped: set[str], exists: Callable[[MapSpec], 
     which map seeds each study asks for beyond what it can find.
     """
     absent = {name for name, spec in plan.maps.items() if name not in shipped and not exists(spec)}
-    # An extracted map needs its Pareto map only: that is what a run that builds nothing lacks.
-    lacking_map = {
-        name: (plan.maps[name].source if plan.maps[name].source in absent else None)
-        if plan.maps[name].source
-        else (name if name in absent else None)
-        for name in plan.maps
-    }
     parts = []
     for study in plan.studies:
-        lacking = sorted(
-            {
-                (plan.maps[lacking_map[name]].variant, plan.maps[lacking_map[name]].seed)
-                for name in study.maps.values()
-                if name in absent and lacking_map[name] is not None
-            }
-        )
+        # An extracted map that is absent needs its Pareto map only: that is what is lacking.
+        needed = {plan.maps[name].source or name for name in study.maps.values() if name in absent}
+        lacking = sorted({(plan.maps[name].variant, plan.maps[name].seed) for name in needed & absent})
         if lacking:
             seeds = ", ".join(f"{variant} seed {seed}" for variant, seed in lacking)
             parts.append(
