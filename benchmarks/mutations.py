@@ -469,8 +469,8 @@ MUTATIONS: tuple[Mutation, ...] = (
     Mutation(
         "the finding runs a numeric unit's label into its lambda",
         "docs/snapshot.py",
-        'named = ", ".join(f"{_point_label(p)} at {_lambda(p.penalty_weight)}"',
-        'named = ", ".join(f"{_point_label(p)} {_lambda(p.penalty_weight)}"',
+        'named = ", ".join(f"{point_label(p)} at {lambda_text(p.penalty_weight)}"',
+        'named = ", ".join(f"{point_label(p)} {lambda_text(p.penalty_weight)}"',
         ("system/test_snapshot.py::test_the_finding_keeps_a_numeric_units_label_apart_from_its_numbers",),
     ),
     Mutation(
@@ -486,6 +486,35 @@ MUTATIONS: tuple[Mutation, ...] = (
         'curve = rows[rows["on_curve"].astype(bool)]',
         "curve = rows",
         ("figures/test_plots_sweep.py",),
+    ),
+    Mutation(
+        "a point of the sweep is named by its config name",
+        "src/ite/study/sweep.py",
+        '    name = f"{point_label(point)} (lambda {lambda_text(weight)})"\n',
+        '    name = str(point["scenario"])\n',
+        (
+            "system/test_snapshot.py::test_the_headline_table_has_each_points_three_verdicts_in_its_own_cells",
+            "figures/test_plots_robustness.py::test_figure_s4_marks_each_verdict_draws_the_maps_and_groups_the_readings",
+        ),
+    ),
+    Mutation(
+        "Figure S4's label of the side below 1 sits on the side above it",
+        "src/ite/figures/panels.py",
+        'xytext=(-3, 2), textcoords="offset points",',
+        'xytext=(60, 2), textcoords="offset points",',
+        (
+            "figures/test_plots_robustness.py::test_figure_s4_labels_each_side_of_1_on_that_side_above_its_panel",
+        ),
+    ),
+    Mutation(
+        "Figures S4 and S5 repeat a legend entry per panel",
+        "src/ite/figures/panels.py",
+        "handles.setdefault(label, handle)",
+        'handles[f"{label}{len(handles)}"] = handle',
+        (
+            "figures/test_plots_robustness.py::test_figure_s4_has_one_legend_for_its_three_panels",
+            "figures/test_plots_sweep.py::test_figure_s5_has_one_legend_that_names_every_region_and_interval_once",
+        ),
     ),
     Mutation(
         "Figure S4 draws no equivalence margin on the trials",

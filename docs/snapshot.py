@@ -28,6 +28,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from ite.study.sweep import lambda_text, point_label, point_name
+
 ROOT = Path(__file__).resolve().parents[1]
 SNAPSHOT = ROOT / "docs" / "results"
 REPORT = ROOT / "docs" / "report.md"
@@ -120,10 +122,6 @@ def _ratio(ratio: float, low: float, high: float) -> str:
     return f"{_number(ratio)} [{_number(low)}, {_number(high)}]"
 
 
-def _lambda(value: float) -> str:
-    return f"{value:#.3g}".rstrip(".")
-
-
 def base_rows(snapshot: Path) -> list[str]:
     """The base study's table: one map per fitness, so every interval is conditional on it."""
     from ite.study.claims import assess, verdict_note
@@ -165,10 +163,6 @@ def _cell(row: pd.Series) -> str:
     return f"**{row['verdict']}**, {_ratio(row['ratio'], row['ci_low'], row['ci_high'])}: {headline(row)}"
 
 
-def _point_name(point: pd.Series) -> str:
-    return f"{point['scenario']} ({_point_label(point)})"
-
-
 def sweep_rows(snapshot: Path) -> list[str]:
     """The headline table: one row per point of the sweep, one cell per claim (at most ten words each)."""
     from ite.study.analysis import CLAIMS
@@ -176,17 +170,13 @@ def sweep_rows(snapshot: Path) -> list[str]:
     sweep = pd.read_csv(snapshot / "sweep.csv")
     claims = pd.read_csv(snapshot / "claims.csv").set_index(["scenario", "metric"], drop=False)
     lines = [
-        "| point of eq 7 | lambda | maps | " + " | ".join(SHORT_NAMES[c["metric"]] for c in CLAIMS) + " |",
-        "| --- | --- | --- |" + " --- |" * len(CLAIMS),
+        "| point of eq 7 | maps | " + " | ".join(SHORT_NAMES[c["metric"]] for c in CLAIMS) + " |",
+        "| --- | --- |" + " --- |" * len(CLAIMS),
     ]
     for _, point in sweep.drop_duplicates("scenario").iterrows():
         cells = [_cell(claims.loc[(point["scenario"], c["metric"])]) for c in CLAIMS]
         maps = int(claims.loc[(point["scenario"], "lateral_variance"), "n_maps"])
-        lines.append(
-            f"| {_point_name(point)} | {_lambda(point['penalty_weight'])} | {maps} | "
-            + " | ".join(cells)
-            + " |"
-        )
+        lines.append(f"| {point_name(point)} | {maps} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -209,12 +199,6 @@ def other_rows(snapshot: Path) -> list[str]:
     return lines
 
 
-def _point_label(point: pd.Series) -> str:
-    if not bool(point["on_curve"]):
-        return f"weights {point['w_distance']:g} / {point['w_variance']:g}"
-    return str(point["length_unit"])
-
-
 def finding(snapshot: Path) -> str:
     """Where four-fold lies along eq 7's penalty weight, and what the other claims do there, in words."""
     from ite.study.analysis import REPRODUCED
@@ -227,7 +211,7 @@ def finding(snapshot: Path) -> str:
     curve = on_curve.drop_duplicates("scenario")
     maps = " or ".join(map(str, sorted(set(sweep["n_maps"]))))
     # "at" keeps a numeric unit's label (1/31.6 m) apart from its lambda.
-    named = ", ".join(f"{_point_label(p)} at {_lambda(p.penalty_weight)}" for _, p in curve.iterrows())
+    named = ", ".join(f"{point_label(p)} at {lambda_text(p.penalty_weight)}" for _, p in curve.iterrows())
     scale = (
         f"Along eq 7's penalty weight lambda = s w_v / w_d ({len(curve)} points: {named}; {maps} maps of "
         "300,000 evaluations per fitness at each)"
@@ -236,15 +220,15 @@ def finding(snapshot: Path) -> str:
         return (
             f"**Where four-fold lies.** {scale}, the lateral-variance ratio crosses 4 at no measured point."
         )
-    low = f"below {_lambda(star['lambda_min'])}" if star["below_range"] else _lambda(star["ci_low"])
-    high = f"above {_lambda(star['lambda_max'])}" if star["above_range"] else _lambda(star["ci_high"])
+    low = f"below {lambda_text(star['lambda_min'])}" if star["below_range"] else lambda_text(star["ci_low"])
+    high = f"above {lambda_text(star['lambda_max'])}" if star["above_range"] else lambda_text(star["ci_high"])
     metre = curve[curve["scenario"] == "paper"]
     times = ""
     if len(metre):
         factor = star["estimate"] / float(metre["penalty_weight"].iloc[0])
         times = f", {factor:.3g} times the metre reading's"
     method = METHOD_WORDS.get(star["method"], star["method"])
-    labels = {p["scenario"]: _point_label(p) for _, p in curve.iterrows()}
+    labels = {p["scenario"]: point_label(p) for _, p in curve.iterrows()}
     bracket = [labels.get(star[end], star[end]) for end in ("bracket_low", "bracket_high")]
     nearest = nearest_point(points, float(star["estimate"]))
     rows = sweep[sweep["scenario"] == nearest].set_index("metric")
@@ -264,13 +248,13 @@ def finding(snapshot: Path) -> str:
     else:
         together = f"the {held[0]} and {held[1]} claims hold there, not the {missing[0]} one"
     readings = ", ".join(
-        f"{_ratio(p['ratio'], p['ci_low'], p['ci_high'])} ({_point_label(p)})"
+        f"{_ratio(p['ratio'], p['ci_low'], p['ci_high'])} ({point_label(p)})"
         for _, p in on_curve[on_curve["metric"] == "lateral_variance"].iterrows()
     )
     counts = []
     for number, metric in enumerate(MEASURE_WORDS, start=1):
         of_claim = on_curve[on_curve["metric"] == metric]
-        units = [_point_label(p) for _, p in of_claim[of_claim["verdict"] == REPRODUCED].iterrows()]
+        units = [point_label(p) for _, p in of_claim[of_claim["verdict"] == REPRODUCED].iterrows()]
         counts.append(f"claim {number} at {', '.join(units) if units else 'none'}")
     summary = (
         f" The lateral-variance ratio original / modified at each point is {readings}; reproduced along the "
@@ -278,26 +262,11 @@ def finding(snapshot: Path) -> str:
     )
     return (
         f"**Where four-fold lies.** {scale}, the lateral-variance ratio original / modified reaches the "
-        f"paper's four at **lambda = {_lambda(star['estimate'])} [95 % interval {low}, {high}]**{times} "
+        f"paper's four at **lambda = {lambda_text(star['estimate'])} [95 % interval {low}, {high}]**{times} "
         f"(interpolated between {bracket[0]} and {bracket[1]}; {method}). At the measured "
-        f"point nearest it, {nearest} ({_point_label(point)}, lambda {_lambda(point['penalty_weight'])}): "
+        f"point nearest it, {point_name(point)}: "
         f"{'; '.join(parts)}: {together}.{summary}"
     )
-
-
-def point_name(point: pd.Series) -> str:
-    """A point of the sweep named one way everywhere: its unit and lambda, e.g. ``1/31.6 m (lambda 21.1)``.
-
-    The metre reading is marked as this study's default reading of eq 7, not the paper's unit (the
-    paper gives none); eq 7 without its penalty is "no penalty".
-    """
-    weight = float(point["penalty_weight"])
-    if weight == 0:
-        return "no penalty (lambda 0)"
-    name = f"{_point_label(point)} (lambda {_lambda(weight)})"
-    if point["scenario"] == "paper":
-        name += ", the default reading"
-    return name
 
 
 def _percent_farther(ratio: float) -> str:
@@ -327,7 +296,7 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
     maps = " or ".join(map(str, sorted(set(claims["n_maps"]))))
     sentences = []
     if "paper" in set(points["scenario"]):
-        weight = _lambda(points.loc[points["scenario"] == "paper", "penalty_weight"].iloc[0])
+        weight = lambda_text(points.loc[points["scenario"] == "paper", "penalty_weight"].iloc[0])
         count = int(by.loc[("paper", "lateral_variance"), "n_maps"])
         sentences.append(
             f"**In metres, this study's default reading of eq 7** (lambda {weight}; {count} maps of 300,000 "
@@ -339,15 +308,15 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
         nearest = nearest_point(points, float(star["estimate"]))
         point = points[points["scenario"] == nearest].iloc[0]
         distance = by.loc[(nearest, "max_forward")]
-        labels = {p["scenario"]: _point_label(p) for _, p in points.iterrows()}
+        labels = {p["scenario"]: point_label(p) for _, p in points.iterrows()}
         factor = ""
         if "paper" in labels:
             weight = float(points.loc[points["scenario"] == "paper", "penalty_weight"].iloc[0])
             factor = f", {star['estimate'] / weight:.3g} times the metre reading's"
         sentences.append(
             "**Four-fold needs a heavier penalty**: the ratio reaches 4 at lambda "
-            f"{_lambda(star['estimate'])} [95 % interval {_lambda(star['ci_low'])}, "
-            f"{_lambda(star['ci_high'])}]{factor}, interpolated between "
+            f"{lambda_text(star['estimate'])} [95 % interval {lambda_text(star['ci_low'])}, "
+            f"{lambda_text(star['ci_high'])}]{factor}, interpolated between "
             f"{labels.get(star['bracket_low'], star['bracket_low'])} and "
             f"{labels.get(star['bracket_high'], star['bracket_high'])}; at the measured point nearest it, "
             f"{point_name(point)}, the lateral variance is {reading(nearest, 'lateral_variance')}, and "
@@ -482,9 +451,9 @@ def shared_words(snapshot: Path) -> str:
     for point in points:
         again = [name for name in others if owners.get(name) and owners.get(name) == owners.get(point)]
         if again:
-            label = _point_label(sweep[sweep["scenario"] == point].iloc[0])
+            name = point_name(sweep[sweep["scenario"] == point].iloc[0])
             words.append(
-                f"{', '.join(again)} adapt{'s' if len(again) == 1 else ''} the maps of {point} ({label}) "
+                f"{', '.join(again)} adapt{'s' if len(again) == 1 else ''} the maps of {name} "
                 "again, under other settings: re-adaptations of the same maps, not replications."
             )
     return " ".join(words) + (" " if words else "")
@@ -740,7 +709,17 @@ def main(
     )
     parser.add_argument("--machine", help="the machine the runs were made on (default: this one, described)")
     parser.add_argument("--note", action="append", default=[], help="a line about how the results were made")
+    parser.add_argument(
+        "--blocks-only",
+        action="store_true",
+        help="only rewrite the README's and the report's blocks from the committed snapshot (after a change "
+        "of their wording; no results needed, no snapshot file touched)",
+    )
     args = parser.parse_args(argv)
+    if args.blocks_only:
+        write_blocks(snapshot, args.readme, report, (snapshot / "claims.csv").exists())
+        print(f"rewrote the results blocks of {args.readme} and {report} from {snapshot}")
+        return
     robustness = args.robustness or args.results
     # Everything is read and checked before docs/results/ is touched.
     records = [run_record(log) for log in args.runs]
@@ -809,18 +788,24 @@ def main(
     lines += ["", "## Files", ""]
     lines += [f"- `{p.name}`" for p in sorted(snapshot.iterdir()) if p.is_file() and p.name != DICTIONARY]
     (snapshot / "SNAPSHOT.md").write_text("\n".join(lines) + "\n")
-    readme_text = replace_block(args.readme.read_text(), results_block(snapshot))
+    write_blocks(snapshot, args.readme, report, has_robustness)
+    print(f"wrote {snapshot} ({len(list(snapshot.iterdir()))} files) and the results blocks of {args.readme}")
+
+
+def write_blocks(snapshot: Path, readme: Path, report: Path, has_robustness: bool) -> None:
+    """Rewrite the README's and the report's generated blocks from the snapshot's files alone."""
+    readme_text = replace_block(readme.read_text(), results_block(snapshot))
     if has_robustness:
         readme_text = replace_block(readme_text, first_screen(snapshot), FIRST_START, FIRST_END)
-    args.readme.write_text(readme_text)
     text = replace_block(
         report.read_text(), report_supplement_block(snapshot), SUPPLEMENT_START, SUPPLEMENT_END
     )
     if has_robustness:
         text = replace_block(text, report_results_block(snapshot))
         text = replace_block(text, finding_block(snapshot), FINDING_START, FINDING_END)
+    # Both made before either is written: a failure leaves both pages as they were.
+    readme.write_text(readme_text)
     report.write_text(text)
-    print(f"wrote {snapshot} ({len(list(snapshot.iterdir()))} files) and the results blocks of {args.readme}")
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from ite.figures import plots_robustness
 from ite.qd import maps
@@ -145,7 +146,11 @@ def replicates_frame(claims):
     return pd.DataFrame(rows)
 
 
-POINTS = pd.DataFrame({"scenario": ["unit-cm", "paper"], "penalty_weight": [66.7, 0.667]})
+POINTS = pd.DataFrame(
+    {"scenario": ["unit-cm", "paper"], "length_unit": ["cm", "m"], "unit_scale": [100.0, 1.0],
+     "w_distance": [0.6, 0.6], "w_variance": [0.4, 0.4], "penalty_weight": [66.7, 0.667],
+     "on_curve": [True, True]}
+)  # fmt: skip
 
 
 def test_figure_s4_marks_each_verdict_draws_the_maps_and_groups_the_readings():
@@ -155,7 +160,12 @@ def test_figure_s4_marks_each_verdict_draws_the_maps_and_groups_the_readings():
     figure = plots_robustness.plot_robustness(claims, replicates_frame(claims), POINTS)
     assert len(figure.axes) == 3
     # The readings of eq 7 first, by lambda, then the other choices, a line between the groups.
-    assert [t.get_text() for t in figure.axes[0].get_yticklabels()] == ["paper", "unit-cm", "rho-0.4"]
+    # Each point of the sweep by its one name, the other scenarios by their config name.
+    assert [t.get_text() for t in figure.axes[0].get_yticklabels()] == [
+        "m (lambda 0.667), the default reading",
+        "cm (lambda 66.7)",
+        "rho-0.4",
+    ]
     groups = [a.get_text() for a in figure.axes[0].texts if a.get_gid() == plots_robustness.S4_GROUP_GID]
     assert groups == ["readings of eq 7", "other choices"]
     assert all(
@@ -175,7 +185,7 @@ def test_figure_s4_marks_each_verdict_draws_the_maps_and_groups_the_readings():
             if hasattr(handle, "get_marker"):
                 drawn = [line for line in ax.lines if line.get_label() == handle.get_label()]
                 assert drawn and drawn[0].get_marker() == handle.get_marker()
-        assert "favoured" in ax.get_title()
+        assert ax.get_title().replace("\n", " ") == claim["title"]
 
 
 def matplotlib_colour(colour):
@@ -194,7 +204,39 @@ def test_figure_s4_shades_each_claims_region_and_the_trials_margin():
     assert bands[0] == (3.0, 5.0)
     assert bands[1] == (0.8, 1.25)  # the equivalence margin on the trials' panel
     assert bands[2][1] == 1.0  # below 1: the modification walks farther
-    assert "above 1" in figure.axes[0].get_title() and "below 1" in figure.axes[2].get_title()
+
+
+def test_figure_s4_labels_each_side_of_1_on_that_side_above_its_panel():
+    from ite.figures import panels
+
+    claims = claims_frame()
+    figure = plots_robustness.plot_robustness(claims, replicates_frame(claims), POINTS)
+    renderer = FigureCanvasAgg(figure).get_renderer()
+    figure.draw(renderer)
+    for ax, claim in zip(figure.axes, analysis.CLAIMS, strict=True):
+        below, above = panels.SIDES[claim["metric"]]
+        sides = {t.get_text().replace("\n", " "): t for t in ax.texts if t.get_gid() == panels.SIDE_GID}
+        assert set(sides) == {f"< {below}", f"{above} >"}
+        one = ax.transData.transform((1.0, 1.0))[0]
+        assert sides[f"< {below}"].get_window_extent(renderer).x1 <= one
+        assert sides[f"{above} >"].get_window_extent(renderer).x0 >= one
+        assert sides[f"{above} >"].get_window_extent(renderer).y0 >= ax.get_window_extent(renderer).y1
+
+
+def test_figure_s4_has_one_legend_for_its_three_panels():
+    claims = claims_frame()
+    claims["eq_low"], claims["eq_high"] = claims["ratio"] / 1.2, claims["ratio"] * 1.2
+    figure = plots_robustness.plot_robustness(claims, replicates_frame(claims), POINTS)
+    assert all(ax.get_legend() is None for ax in figure.axes)
+    (legend,) = figure.legends
+    texts = [t.get_text() for t in legend.get_texts()]
+    assert len(texts) == len(set(texts))
+    assert {
+        "about four times (3-5)",
+        "equivalence margin (0.8-1.25)",
+        "the modification walks farther",
+    } <= set(texts)
+    assert {f"{verdict} (the rule's verdict)" for verdict in analysis.VERDICTS} <= set(texts)
 
 
 def test_figure_s4_labels_ratios_just_above_one_on_narrow_panels():

@@ -3,9 +3,11 @@
 import numpy as np
 import pandas as pd
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import to_hex
 
-from ite.figures import plots_sweep
+from ite.figures import panels, plots_sweep
+from ite.study.analysis import CLAIMS
 
 POINTS = [  # scenario, unit, w_d, w_v, lambda, on the curve
     ("weights-0.8-0.2", "m", 0.8, 0.2, 0.25, False),
@@ -84,7 +86,7 @@ def test_only_the_points_that_keep_w_d_are_joined_and_lambda_star_is_marked():
     assert not by_gid(figure.axes[1], plots_sweep.STAR_GID)  # only on the lateral-variance panel
     (top,) = figure.axes[0].child_axes  # the named readings above the first panel
     names = [t.get_text() for t in top.get_xticklabels()]
-    assert names == ["weights 0.8/0.2", "m", "dm", "cm"]
+    assert names == ["weights 0.8 / 0.2", "m", "dm", "cm"]
 
 
 def test_the_zero_dose_sits_left_of_the_curve_past_a_break_labelled_no_penalty():
@@ -97,7 +99,13 @@ def test_the_zero_dose_sits_left_of_the_curve_past_a_break_labelled_no_penalty()
     )
     figure = plots_sweep.plot_sweep(pd.concat([sweep, zero]), replicates, star)
     (top,) = figure.axes[0].child_axes
-    assert [t.get_text() for t in top.get_xticklabels()] == ["no penalty", "weights 0.8/0.2", "m", "dm", "cm"]
+    assert [t.get_text() for t in top.get_xticklabels()] == [
+        "no penalty",
+        "weights 0.8 / 0.2",
+        "m",
+        "dm",
+        "cm",
+    ]
     # Half a decade below the smallest lambda (0.25), the break between it and the rest.
     ticks = top.get_xticks()
     assert ticks[0] == pytest.approx(0.25 / 10**0.5) and ticks[1] == pytest.approx(0.25)
@@ -131,3 +139,32 @@ def test_the_intervals_claims_1_and_2_read_are_drawn_thick_inside_the_95_ones():
             for line in thick
             for thin in by_gid(ax, plots_sweep.INTERVAL_GID)
         )
+
+
+def test_each_panel_is_titled_with_its_claim_and_labels_each_side_of_1_on_that_side():
+    figure = plots_sweep.plot_sweep(*tables())
+    renderer = FigureCanvasAgg(figure).get_renderer()
+    figure.draw(renderer)
+    for ax, claim in zip(figure.axes[:3], CLAIMS, strict=True):
+        assert ax.get_title(loc="left") == claim["title"]
+        below, above = panels.SIDES[claim["metric"]]
+        sides = {t.get_text(): t for t in ax.texts if t.get_gid() == panels.SIDE_GID}
+        assert set(sides) == {f"{above} (above 1)", f"{below} (below 1)"}
+        # Each label's box lies wholly on its own side of the line at 1, in the panel's pixels.
+        one = ax.transData.transform((1.0, 1.0))[1]
+        assert sides[f"{above} (above 1)"].get_window_extent(renderer).y0 >= one
+        assert sides[f"{below} (below 1)"].get_window_extent(renderer).y1 <= one
+
+
+def test_figure_s5_has_one_legend_that_names_every_region_and_interval_once():
+    sweep, replicates, star = tables()
+    sweep["eq_low"], sweep["eq_high"] = sweep["ratio"] / 1.1, sweep["ratio"] * 1.1
+    figure = plots_sweep.plot_sweep(sweep, replicates, star)
+    assert all(ax.get_legend() is None for ax in figure.axes)
+    (legend,) = figure.legends
+    texts = [t.get_text() for t in legend.get_texts()]
+    assert len(texts) == len(set(texts))
+    assert {"about four times (3-5)", "equivalence margin (0.8-1.25)"} <= set(texts)
+    assert any(t.startswith("the modification walks farther") for t in texts)
+    assert {"reproduced", "inconclusive", "not reproduced", "opposite"} <= set(texts)
+    assert any(t.startswith("90 % interval") for t in texts) and any(t.startswith("95 %") for t in texts)

@@ -107,11 +107,12 @@ def test_the_finding_keeps_a_numeric_units_label_apart_from_its_numbers(tmp_path
     snapshot = snapshot_module()
     verdicts = {"lateral_variance": "reproduced", "iterations": "opposite", "max_forward": "opposite"}
     finding, point, star = finding_with_a_point_at_lambda_star(tmp_path, verdicts)
-    assert f"1/23.7 m at {snapshot._lambda(star)}" in finding and "m at 0.667" in finding
+    assert f"1/23.7 m at {snapshot.lambda_text(star)}" in finding and "m at 0.667" in finding
     lateral = point.loc["lateral_variance"]
     assert f"{snapshot._ratio(lateral['ratio'], lateral['ci_low'], lateral['ci_high'])} (1/23.7 m)" in finding
     assert "claim 1 at 1/23.7 m; claim 2 at none" in finding
-    assert "At the measured point nearest it, unit-x (1/23.7 m, " in finding
+    assert f"At the measured point nearest it, 1/23.7 m (lambda {snapshot.lambda_text(star)}): " in finding
+    assert "unit-x" not in finding  # the config name is where a reader types it, not in the prose
     # The bracketing points by their labels, as the rest of the sentence names them.
     assert re.search(r"\(interpolated between [^;]* and [^;]*; ", finding) and "between unit-" not in finding
 
@@ -165,8 +166,10 @@ def test_the_headline_table_has_each_points_three_verdicts_in_its_own_cells():
     headline = table_with(block(README, snapshot.START, snapshot.END), "point of eq 7")
     assert len(headline) - 1 == len(sweep) >= 3
     for row, point in zip(headline[1:], sweep.itertuples(), strict=True):
-        assert row[0].startswith(point.scenario) and row[1] == snapshot._lambda(point.penalty_weight)
-        for cell, metric in zip(row[3:], ("lateral_variance", "iterations", "max_forward"), strict=True):
+        # One name per point: its unit and lambda, never the config's scenario name.
+        assert row[0] == snapshot.point_name(point._asdict()) and point.scenario not in row[0]
+        assert f"(lambda {snapshot.lambda_text(point.penalty_weight)})" in row[0]
+        for cell, metric in zip(row[2:], ("lateral_variance", "iterations", "max_forward"), strict=True):
             claim = claims.loc[(point.scenario, metric)]
             assert cell.startswith(f"**{claim['verdict']}**, "), (point.scenario, metric)
             assert snapshot._ratio(claim["ratio"], claim["ci_low"], claim["ci_high"]) in cell
@@ -180,7 +183,7 @@ def test_ratios_keep_three_significant_digits_from_one_to_the_millimetre_reading
     assert snapshot._ratio(63.9, 9.97, 110.4) == "63.9 [9.97, 110]"
     assert snapshot._ratio(68.26, 58.2, 80.0) == "68.3 [58.2, 80.0]"
     # lambda, from the weights point's 0.25 to millimetres' 667: three significant digits each.
-    assert [snapshot._lambda(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3)] == ["0.250", "0.667", "21.1", "667"]
+    assert [snapshot.lambda_text(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3)] == ["0.250", "0.667", "21.1", "667"]
 
 
 def test_the_snapshot_names_its_commit_runs_and_machine():

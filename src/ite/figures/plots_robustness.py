@@ -6,6 +6,7 @@ Figure built without pyplot.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 
 import numpy as np
@@ -13,9 +14,11 @@ import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
+from ite.figures.panels import VERDICT_COLOURS, figure_legend, label_sides
 from ite.figures.plots import VARIANT_COLOURS, VARIANT_LABELS
 from ite.settings import FitnessSettings, unit_label, units_per_metre
 from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND
+from ite.study.sweep import scenario_names
 
 #: Colour of a modified map built with other eq 7 weights than the study's base.
 OTHER_WEIGHTS_COLOUR = "#8064a2"
@@ -161,8 +164,6 @@ def _minor_label(value: float, dense: bool) -> str:
     return f"{value:g}" if dense or leading in (2, 5) else ""
 
 
-#: Which side of 1 favours the modification, per claim's metric (the ratio is original / modified).
-FAVOURS = {"lateral_variance": "above 1", "iterations": "above 1", "max_forward": "below 1"}
 #: gid of the artists a test looks for.
 S4_BAND_GID, S4_DOTS_GID, S4_GROUP_GID, S4_TOST_GID = "claim-band", "per-map", "group", "tost-interval"
 #: The claims whose rule reads the 90 % interval (two one-sided tests against a band).
@@ -193,10 +194,13 @@ def plot_robustness(
     seed's ratio as a small dot; below it, in grey, the ratio of pooled
     means with its interval conditional on the maps. Rows are grouped: the
     readings of eq 7 (the points of the penalty-weight sweep, by ``lambda``)
-    and the other choices. Each panel shades the claim's region (the band
-    3-5 of "four times", the equivalence margin 0.8-1.25 for the trials, the
-    side where the modification walks farther) and says which side of 1
-    favours the modification.
+    and the other choices, each point of the sweep by its one name
+    (:func:`ite.study.sweep.point_name`). Each panel is titled with its
+    claim in the paper's words, shades the claim's region (the band 3-5 of
+    "four times", the equivalence margin 0.8-1.25 for the trials, the side
+    where the modification walks farther) and says above the panel what
+    each side of 1 means, each label on its own side. One legend serves the
+    three panels.
 
     Parameters
     ----------
@@ -208,15 +212,14 @@ def plot_robustness(
         ``sweep.csv`` or :func:`ite.study.sweep.points_frame`: which
         scenarios are readings of eq 7.
     """
-    from ite.figures.plots_sweep import VERDICT_COLOURS
-
     groups = _scenario_groups(claims, points)
+    names = scenario_names(points)
     order, labels, separators = [], [], []
     for _, group in groups:
         if order:
             separators.append(len(order))
         order += group
-        labels += group
+        labels += [names.get(scenario, scenario) for scenario in group]
     n = len(order)
     fig = Figure(figsize=(13.5, 2.8 + 0.45 * n), layout="constrained")
     axes = fig.subplots(1, len(CLAIMS), sharey=True)
@@ -246,7 +249,7 @@ def plot_robustness(
             left = min(left, 0.7)
             ax.axvspan(left, 1.0, **PAPER, gid=S4_BAND_GID, label="the modification walks farther")
         ax.axvline(1.0, color="k", lw=0.8)
-        ax.hlines(rows, low, high, color="k", lw=1.5)
+        ax.hlines(rows, low, high, color="k", lw=1.5, label="map-level 95 % interval")
         if metric in S4_TOST_METRICS and "eq_low" in part.columns:
             # The interval the rule reads (two one-sided tests at 5 %): thick, inside the 95 % one.
             eq_low, eq_high = part["eq_low"].to_numpy(float), part["eq_high"].to_numpy(float)
@@ -272,7 +275,7 @@ def plot_robustness(
         for verdict, colour in VERDICT_COLOURS.items():
             chosen = verdicts == verdict
             ax.plot(ratio[chosen], rows[chosen], "o", color=colour, mec="k", ms=7,
-                    label=f"{verdict} (map-level 95 % interval)")  # fmt: skip
+                    label=f"{verdict} (the rule's verdict)")  # fmt: skip
         for separator in separators:
             ax.axhline(rows[separator] + 0.5, color="0.3", lw=0.8, ls="--", gid=S4_GROUP_GID)
         ax.set_xscale("log")
@@ -288,21 +291,19 @@ def plot_robustness(
                 FuncFormatter(lambda value, _, dense=dense: _minor_label(value, dense))
             )
             ax.tick_params(axis="x", which="minor", labelsize=7)
-        ax.set_title(
-            f"{metric.replace('_', ' ')}\n(the modification is favoured {FAVOURS[metric]})", fontsize=10
-        )
+        ax.set_title(textwrap.fill(claim["title"], 34), fontsize=10, pad=24)
+        label_sides(ax, metric)
         ax.set_xlabel("ratio original / modified (log scale)")
         ax.grid(axis="x", alpha=0.3, which="both")
-        # Below the panel, where it hides no interval.
-        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=1, frameon=False)
+    # Below the panels, where it hides no interval.
+    figure_legend(fig, axes)
     axes[0].set_yticks(rows, labels)
     for (name, _), top in zip(groups, rows[[order.index(g[0]) for _, g in groups]], strict=True):
         axes[0].annotate(name, (0, top + 0.45), xycoords=("axes fraction", "data"), xytext=(-4, 0),
                          textcoords="offset points", ha="right", va="bottom", fontsize=8, fontweight="bold",
                          gid=S4_GROUP_GID)  # fmt: skip
     fig.suptitle(
-        "Figure S4. The paper's claims per scenario: map-level 95 % intervals (thick: the 90 % ones that\n"
-        "the rules of claims 1 and 2 read), markers coloured by verdict, each map seed's ratio, and (grey)\n"
-        "the pooled ratio with its interval conditional on the maps"
+        "Figure S4. The paper's claims per scenario: the map-level ratio original / modified, its 95 %\n"
+        "interval (thin) and the 90 % one that claims 1 and 2's rules read (thick), coloured by verdict"
     )
     return fig

@@ -19,17 +19,13 @@ import math
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.ticker import FixedFormatter, FixedLocator, FuncFormatter, NullLocator
 
-from ite.study.analysis import EQUIVALENCE_BAND, FOUR_TIMES_BAND, VERDICTS
+from ite.figures.panels import VERDICT_COLOURS, figure_legend, label_sides
+from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, VERDICTS
+from ite.study.sweep import point_label
 
-#: One colour per verdict, shared by Figures S4 and S5.
-VERDICT_COLOURS: dict[str, str] = {
-    "reproduced": "#2e7d32",
-    "inconclusive": "#9e9e9e",
-    "not reproduced": "#ef6c00",
-    "opposite": "#c62828",
-}
 #: The shading of a panel's region of the paper's claim.
 CLAIM_REGION = {"color": "#9bbb59", "alpha": 0.25}
 #: gid of the artists a test looks for.
@@ -47,21 +43,14 @@ TOST_METRICS: tuple[str, ...] = ("lateral_variance", "iterations")
 #: How far left of the first positive lambda the zero dose sits, in decades.
 ZERO_DOSE_OFFSET = 0.5
 
+#: Each panel's title: its claim in the paper's words.
+TITLES: dict[str, str] = {claim["metric"]: claim["title"] for claim in CLAIMS}
+
 PANELS: tuple[tuple[str, str], ...] = (
     ("lateral_variance", "lateral variance, original / modified"),
     ("iterations", "trials, original / modified"),
     ("max_forward", "max distance forward, original / modified"),
 )
-
-
-def point_label(row: pd.Series) -> str:
-    """A point's name on the axis: its unit (``m``, ``dm``, ``1/3.16 m``), its weights off the curve, or
-    "no penalty" at ``lambda = 0``."""
-    if float(row["penalty_weight"]) == 0:
-        return "no penalty"
-    if not bool(row["on_curve"]):
-        return f"weights {row['w_distance']:g}/{row['w_variance']:g}"
-    return str(row["length_unit"])
 
 
 def x_positions(weights: pd.Series) -> pd.Series:
@@ -72,17 +61,15 @@ def x_positions(weights: pd.Series) -> pd.Series:
     return weights.where(weights > 0, zero)
 
 
-def _shade(ax, metric: str) -> str:
+def _shade(ax, metric: str) -> None:
     if metric == "lateral_variance":
         low, high = FOUR_TIMES_BAND
         ax.axhspan(low, high, gid=BAND_GID, **CLAIM_REGION, label=f"about four times ({low:g}-{high:g})")
-        return "lower lateral variance with the modification above 1"
-    if metric == "iterations":
+    elif metric == "iterations":
         low, high = EQUIVALENCE_BAND
         ax.axhspan(low, high, gid=BAND_GID, **CLAIM_REGION, label=f"equivalence margin ({low:g}-{high:g})")
-        return "more trials with the modification below 1"
-    ax.axhspan(1e-3, 1.0, gid=BAND_GID, **CLAIM_REGION, label="the modification walks farther (below 1)")
-    return "the original walks farther above 1"
+    else:
+        ax.axhspan(1e-3, 1.0, gid=BAND_GID, **CLAIM_REGION, label="the modification walks farther (below 1)")
 
 
 def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame | None = None) -> Figure:
@@ -108,7 +95,7 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
     spread = 0.06  # in log10 lambda: how far apart a point's per-map dots are set
     for ax, (metric, label) in zip(axes, PANELS, strict=True):
         rows = sweep[sweep["metric"] == metric].sort_values("penalty_weight")
-        side = _shade(ax, metric)
+        _shade(ax, metric)
         ax.axhline(1.0, color="black", lw=0.8)
         curve = rows[rows["on_curve"].astype(bool)]
         ax.plot(curve["x"], curve["ratio"], color="#455a64", lw=1, zorder=2, gid=CURVE_GID)
@@ -151,11 +138,11 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
             ax.set_ylim(low / 1.25, high * 1.25)
         ax.set_yscale("log")
         ax.set_ylabel(label)
-        ax.text(0.01, 0.02, side, transform=ax.transAxes, fontsize=7, color="#37474f", va="bottom")
+        ax.set_title(TITLES[metric], fontsize=9, loc="left")
+        label_sides(ax, metric, horizontal=False)
         if metric == "lateral_variance" and star is not None and len(star):
             _draw_star(ax, star.iloc[0])
         ax.grid(True, which="major", axis="y", alpha=0.3)
-    axes[0].legend(loc="upper left", fontsize=7)
     for ax in axes:
         ax.set_xscale("log")
         # Plain numbers on the log axes: 0.6, 1, 2, not 6 x 10^-1.
@@ -171,15 +158,23 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
     top.xaxis.set_major_formatter(FixedFormatter([point_label(row) for _, row in points.iterrows()]))
     top.xaxis.set_minor_locator(NullLocator())
     top.tick_params(axis="x", labelsize=7, labelrotation=30)
-    handles = [bottom.scatter([], [], color=VERDICT_COLOURS[v], marker="s", s=30, label=v) for v in VERDICTS]
-    handles.append(bottom.scatter([], [], color="#607d8b", s=12, label="each map (map seed)"))
-    fig.legend(handles=handles, loc="outside lower center", ncol=5, fontsize=7, frameon=False)
+    # The verdicts' colours, then every panel's region and interval, in one legend below the panels.
+    proxies = [
+        Line2D([], [], ls="", marker="s", ms=6, color=VERDICT_COLOURS[verdict], label=verdict)
+        for verdict in VERDICTS
+    ]
+    proxies += [
+        Line2D([], [], ls="", marker="o", ms=4, color="#607d8b", label="each map (map seed)"),
+        Line2D([], [], color="k", lw=1.2, label="95 % interval, map level"),
+        Line2D([], [], color="k", lw=4, label="90 % interval, which claims 1 and 2 read"),
+    ]
+    figure_legend(fig, axes, ncol=3, first=proxies)
+    shapes = "circles joined: w_d kept; diamond: other weights"
+    if zero_dose:
+        shapes += "; square: no penalty (lambda 0), left of the break"
     fig.suptitle(
         "Figure S5: the price of straightness. Ratio original / modified along eq 7's penalty weight\n"
-        "(bars coloured by verdict: map-level 95 % intervals, thin where the rule reads the thick 90 % one; "
-        "circles joined: w_d kept; "
-        "diamond: other weights"
-        + ("; square: no penalty, lambda 0, left of the break)" if zero_dose else ")"),
+        f"(map-level intervals coloured by verdict; {shapes})",
         fontsize=9,
     )
     return fig

@@ -231,11 +231,13 @@ NOT_REPRODUCED = "not reproduced"
 OPPOSITE = "opposite"
 VERDICTS: tuple[str, ...] = (REPRODUCED, INCONCLUSIVE, NOT_REPRODUCED, OPPOSITE)
 
-#: The paper's claims, quoted, with the metric each one is about and its rule (:func:`claim_verdict`).
+#: The paper's claims, quoted, with the metric each one is about, its rule (:func:`claim_verdict`) and
+#: the title a figure's panel gives it, in the paper's words.
 CLAIMS: tuple[dict[str, str], ...] = (
     {
         "claim": "lateral-variance",
         "metric": "lateral_variance",
+        "title": 'Claim 1: the lateral variance "improved by four times"',
         "quote": (
             "if we compare the mean variance (for all cases) before and after the modification, "
             "we will notice that the algorithm was improved by four times"
@@ -252,6 +254,7 @@ CLAIMS: tuple[dict[str, str], ...] = (
     {
         "claim": "iterations",
         "metric": "iterations",
+        "title": 'Claim 2: the number of trials "not significantly affected"',
         "quote": (
             "the number of iterations was not significantly affected by the modification "
             "despite additional restrictions"
@@ -266,6 +269,7 @@ CLAIMS: tuple[dict[str, str], ...] = (
     {
         "claim": "max-forward",
         "metric": "max_forward",
+        "title": 'Claim 3: "better results" (the maximum distance forward)',
         "quote": (
             "we can say that the adaptation algorithm after adding the modification gave better "
             "results than the previous one"

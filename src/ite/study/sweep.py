@@ -124,6 +124,51 @@ def penalty_points(plan: Plan) -> list[PenaltyPoint]:
     return points
 
 
+def lambda_text(value: float) -> str:
+    """``lambda`` as every page writes it: three significant digits (0.667, 21.1, 667)."""
+    return f"{value:#.3g}".rstrip(".")
+
+
+def point_label(point: Mapping) -> str:
+    """A point's short name, for an axis: its unit (``m``, ``dm``, ``1/31.6 m``), its weights off the
+    curve (``weights 0.8 / 0.2``), or ``no penalty`` at ``lambda = 0``.
+
+    ``point`` is a row of :func:`points_frame` or of ``sweep.csv``.
+    """
+    if float(point["penalty_weight"]) == 0:
+        return "no penalty"
+    if not bool(point["on_curve"]):
+        return f"weights {float(point['w_distance']):g} / {float(point['w_variance']):g}"
+    return str(point["length_unit"])
+
+
+#: What the metre reading is called beside its name: this study's default reading, not the paper's unit.
+DEFAULT_READING = "the default reading"
+
+
+def point_name(point: Mapping) -> str:
+    """A point named one way on every page, table and figure: ``1/31.6 m (lambda 21.1)``.
+
+    The metre reading of the base weights is marked as this study's default reading of eq 7 (the paper
+    states no unit, so metres are this study's choice); eq 7 without its penalty is
+    ``no penalty (lambda 0)``. The config's scenario name is left to where a reader types it.
+    """
+    weight = float(point["penalty_weight"])
+    if weight == 0:
+        return "no penalty (lambda 0)"
+    name = f"{point_label(point)} (lambda {lambda_text(weight)})"
+    if bool(point["on_curve"]) and float(point["unit_scale"]) == 1.0:
+        name += f", {DEFAULT_READING}"
+    return name
+
+
+def scenario_names(points: pd.DataFrame | None) -> dict[str, str]:
+    """Scenario -> :func:`point_name` for the points of ``points``; other scenarios keep their config name."""
+    if points is None or points.empty or "length_unit" not in points.columns:
+        return {}
+    return {row["scenario"]: point_name(row) for _, row in points.drop_duplicates("scenario").iterrows()}
+
+
 def points_frame(points: Sequence[PenaltyPoint]) -> pd.DataFrame:
     """The points as a table (:data:`POINT_COLUMNS`), sorted by ``lambda``."""
     frame = pd.DataFrame([asdict(p) for p in points], columns=list(POINT_COLUMNS))
