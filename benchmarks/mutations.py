@@ -517,6 +517,40 @@ MUTATIONS: tuple[Mutation, ...] = (
         ),
     ),
     Mutation(
+        "Figure 7 draws bars on its log axis",
+        "src/ite/figures/plots.py",
+        '    means_as = "points" if log else "bars"\n',
+        '    means_as = "bars"\n',
+        (
+            "figures/test_plots.py::test_figure_7_draws_its_means_as_points_with_intervals_not_bars_on_its_log_axis",
+        ),
+    ),
+    Mutation(
+        "Figure S2's legend takes a method's first bar, hatching and all",
+        "src/ite/figures/plots.py",
+        "    fig.legend(handles=handles, loc=",
+        "    fig.legend(handles=axes[0].get_legend_handles_labels()[0], loc=",
+        ("figures/test_plots.py::test_baseline_figure_gives_hatching_one_meaning_in_its_legend",),
+    ),
+    Mutation(
+        "Figure S3 repeats the original maps' legend in every row",
+        "src/ite/figures/plots_robustness.py",
+        "    figure_legend(fig, axes[:, 0], ncol=4, last=[median])\n",
+        "    figure_legend(fig, axes[:, 0], ncol=4, last=[median])\n    [ax.legend() for ax in axes[:, 1]]\n",
+        (
+            "figures/test_plots_robustness.py::test_figure_s3_has_one_legend_shared_scales_per_measure_and_a_readable_shape",
+        ),
+    ),
+    Mutation(
+        "Figure S3 scales each row's y axis to the first row's curves",
+        "src/ite/figures/plots_robustness.py",
+        "        axes[0, column].set_ylim(0, 1.45 * peak if peak > 0 else 1.0)",
+        "        axes[0, column].set_ylim(0, 0.5 * peak if peak > 0 else 1.0)",
+        (
+            "figures/test_plots_robustness.py::test_figure_s3_has_one_legend_shared_scales_per_measure_and_a_readable_shape",
+        ),
+    ),
+    Mutation(
         "Figure S4 draws no equivalence margin on the trials",
         "src/ite/figures/plots_robustness.py",
         'ax.axvspan(*EQUIVALENCE_BAND, **PAPER, gid=S4_BAND_GID, label="equivalence margin (0.8-1.25)")',

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 from conftest import ROOT
 from matplotlib.collections import LineCollection
-from matplotlib.container import BarContainer
+from matplotlib.container import BarContainer, ErrorbarContainer
 
 from ite.adapt.result import AdaptationResult
 from ite.figures import plots, rendering
@@ -101,7 +101,29 @@ def bar_sets(ax):
 
 
 def bar_heights(ax):
-    return {label: [bar.get_height() for bar in bars] for label, bars in bar_sets(ax).items()}
+    """Per variant's legend label, its means in group order: bar heights, or the points of Figure 7."""
+    heights = {label: [bar.get_height() for bar in bars] for label, bars in bar_sets(ax).items()}
+    for container in ax.containers:
+        if (
+            isinstance(container, ErrorbarContainer)
+            and container.get_label() in plots.VARIANT_LABELS.values()
+        ):
+            heights[container.get_label()] = list(container.lines[0].get_ydata())
+    return heights
+
+
+def mark_spans(ax):
+    """Per variant's legend label, the x extent of its mark in each group (a bar, or a point's slot)."""
+    spans = {
+        label: [(b.get_x(), b.get_x() + b.get_width()) for b in bars] for label, bars in bar_sets(ax).items()
+    }
+    points = [c for c in ax.containers if isinstance(c, ErrorbarContainer) and c.lines[0] is not None]
+    if points:
+        width = 0.8 / len(points)
+        for container in points:
+            xs = container.lines[0].get_xdata()
+            spans[container.get_label()] = [(x - width / 2, x + width / 2) for x in xs]
+    return spans
 
 
 @pytest.mark.parametrize(("metric", "number"), BY_DAMAGE)
@@ -132,9 +154,8 @@ def test_figures_5_to_7_mark_the_papers_claim_on_the_modified_bar_of_all_damages
     assert len(marks) == 1
     original = summary.loc[summary.variant == "original", metric].mean()
     assert marks[0].get_ydata() == pytest.approx([PAPER_LEVELS[metric] * original] * 2)
-    # Over the modified bar of the last group, all damages.
-    last = bar_sets(ax)["modified IT&E"][-1]
-    assert marks[0].get_xdata() == pytest.approx([last.get_x(), last.get_x() + last.get_width()])
+    # Over the modified mark of the last group, all damages.
+    assert marks[0].get_xdata() == pytest.approx(list(mark_spans(ax)["modified IT&E"][-1]))
     assert any(text.get_text().startswith("the paper: ") for text in ax.get_legend().get_texts())
     if metric == "lateral_variance":
         # The band the project reads as "about four times": the original mean / 5 to / 3.
@@ -151,6 +172,29 @@ def test_figure_7_has_a_log_axis_and_figures_5_and_6_linear_ones():
     # Every experiment inside the axis, leg 6's and the smallest alike.
     low, high = ax.get_ylim()
     assert 0 < low < summary.lateral_variance.min() and high > summary.lateral_variance.max()
+
+
+def test_figure_7_draws_its_means_as_points_with_intervals_not_bars_on_its_log_axis():
+    summary = pd.read_csv(BASE_SUMMARY)
+    ax = by_damage(summary, "lateral_variance", 7)
+    assert ax.get_yscale() == "log" and not bar_sets(ax) and not ax.patches
+    points = {c.get_label(): c for c in ax.containers if isinstance(c, ErrorbarContainer) and c.lines[0]}
+    assert set(points) == set(plots.VARIANT_LABELS.values())
+    damages = sorted(summary.damage.unique())
+    for variant, label in plots.VARIANT_LABELS.items():
+        rows = summary[summary.variant == variant]
+        groups = [
+            *(rows.loc[rows.damage == d, "lateral_variance"] for d in damages),
+            rows["lateral_variance"],
+        ]
+        (bars,) = points[label].lines[2]
+        for segment, values in zip(bars.get_segments(), groups, strict=True):
+            low, high = sorted(segment[:, 1])
+            # Each interval holds its mean and stays inside its experiments' range, above zero.
+            assert values.min() <= low <= values.mean() <= high <= values.max() and low > 0
+    assert "markers: means" in ax.figure.get_suptitle()
+    # Figures 5 and 6, on linear axes, keep their bars.
+    assert bar_sets(by_damage(summary, "iterations", 5)) and bar_sets(by_damage(summary, "max_forward", 6))
 
 
 def test_figures_5_to_7_say_which_maps_and_unit_they_rest_on():
@@ -197,6 +241,20 @@ def test_baseline_figure_hatches_methods_whose_answer_fell():
     hatches = [bar.get_hatch() for bar in figure.axes[0].patches]
     # mboa's bars: seed 2 fell in each damage too, so every bar is hatched.
     assert hatches.count("///") == 4
+
+
+def test_baseline_figure_gives_hatching_one_meaning_in_its_legend():
+    # The tripod falls in one damage only: its first bar is hatched, its legend entry must not be.
+    results = summary_frame().assign(method="mboa", valid=True)
+    tripod = results.assign(method="none")
+    tripod["valid"] = tripod["damage"] != sorted(tripod["damage"].unique())[0]
+    figure = plots.plot_baselines(pd.concat([results, tripod]))
+    (legend,) = figure.legends
+    entries = dict(zip([t.get_text() for t in legend.get_texts()], legend.legend_handles, strict=True))
+    hatched = [text for text, handle in entries.items() if handle.get_hatch()]
+    assert hatched == ["hatched: the answer fell in at least one seed"]
+    assert entries[plots.METHOD_LABELS["none"]].get_hatch() in (None, "")
+    assert sum(bool(bar.get_hatch()) for bar in figure.axes[0].patches) == 1
 
 
 def test_path_figures_put_the_original_first_and_explain_the_end_dots():

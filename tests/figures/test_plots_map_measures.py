@@ -98,8 +98,8 @@ def test_figure_s3_draws_kinds_a_decade_apart_a_decade_apart():
         )
         frames.append(frame)
     figure = plot_map_measures(frames)
-    top = figure.axes[0]  # one column, cm, the original map in it too
-    assert top.get_title() == "fitness lengths in cm"
+    top = figure.axes[0]  # one row, cm, the original map in it too
+    assert top.get_title(loc="left") == "eq 7 at cm (lambda 66.7)"
     modes = {}
     for colour, values, edges, median in lateral_series(top):
         modes[colour] = np.log10(np.sqrt(edges[:-1] * edges[1:])[np.argmax(values)])
@@ -107,7 +107,7 @@ def test_figure_s3_draws_kinds_a_decade_apart_a_decade_apart():
     assert sorted(modes.values()) == pytest.approx([-4.0, -3.0], abs=0.3)
 
 
-def test_figure_s3_orders_its_columns_by_units_per_metre_and_names_numeric_units():
+def test_figure_s3_orders_its_rows_by_units_per_metre_and_names_each_point_one_way():
     rng = np.random.default_rng(4)
     frames = []
     for variant, unit in (("original", "m"), ("modified", "cm"), ("modified", 31.6), ("modified", 3.16)):
@@ -119,5 +119,9 @@ def test_figure_s3_orders_its_columns_by_units_per_metre_and_names_numeric_units
         )
         frames.append(frame)
     figure = plot_map_measures(frames)
-    titles = [ax.get_title() for ax in figure.axes[:3]]
-    assert titles == ["fitness lengths in 1/3.16 m", "fitness lengths in 1/31.6 m", "fitness lengths in cm"]
+    titles = [ax.get_title(loc="left") for ax in figure.axes[0::2]]
+    assert titles == [
+        "eq 7 at 1/3.16 m (lambda 2.11)",
+        "eq 7 at 1/31.6 m (lambda 21.1)",
+        "eq 7 at cm (lambda 66.7)",
+    ]

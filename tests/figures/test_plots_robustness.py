@@ -27,8 +27,14 @@ def map_frame(variant, unit="m", weights=(0.6, 0.4), lateral=1e-3, n=50, seed=0)
     return frame
 
 
-def legend_texts(ax):
-    return [text.get_text() for text in ax.get_legend().get_texts()]
+def legend_texts(figure):
+    (legend,) = figure.legends
+    return [text.get_text() for text in legend.get_texts()]
+
+
+def counts(ax):
+    (text,) = [t for t in ax.texts if t.get_gid() == plots_robustness.S3_COUNTS_GID]
+    return text.get_text().splitlines()
 
 
 def test_figure_s3_puts_the_shared_original_maps_in_every_unit():
@@ -40,17 +46,53 @@ def test_figure_s3_puts_the_shared_original_maps_in_every_unit():
         map_frame("modified", "m", weights=(0.8, 0.2)),
     ]
     figure = plots_robustness.plot_map_measures(frames)
-    axes = np.array(figure.axes).reshape(2, 2)
-    assert [ax.get_title() for ax in axes[0]] == ["fitness lengths in m", "fitness lengths in cm"]
-    metres, centimetres = legend_texts(axes[1, 0]), legend_texts(axes[1, 1])
-    assert any(t.startswith("original") and "(2 maps, 100 elites)" in t for t in metres)
-    assert any(t.startswith("original") and "(2 maps, 100 elites)" in t for t in centimetres)
+    axes = np.array(figure.axes).reshape(2, 2)  # a row per unit: lateral variance, then distance
+    assert [ax.get_title(loc="left") for ax in axes[:, 0]] == [
+        "eq 7 at m (lambda 0.667), the default reading",
+        "eq 7 at cm (lambda 66.7)",
+    ]
+    metres, centimetres = counts(axes[0, 1]), counts(axes[1, 1])
+    assert (
+        "original IT&E: 2 maps, 100 elites" in metres and "original IT&E: 2 maps, 100 elites" in centimetres
+    )
     assert any("weights 0.8 / 0.2" in t for t in metres) and len(metres) == 3 and len(centimetres) == 2
-    # One step histogram per series in each panel, and the cm column's modified elites
+    # One step histogram per series in each panel, and the cm row's modified elites
     # sit an order of magnitude lower in lateral variance.
-    assert len(axes[0, 0].patches) == 3 and len(axes[0, 1].patches) == 2
-    medians = {line.get_color(): line.get_xdata()[0] for line in axes[0, 1].lines}
+    assert len(axes[0, 0].patches) == 3 and len(axes[1, 0].patches) == 2
+    medians = {line.get_color(): line.get_xdata()[0] for line in axes[1, 0].lines}
     assert min(medians.values()) < max(medians.values()) / 5
+
+
+def test_figure_s3_has_one_legend_shared_scales_per_measure_and_a_readable_shape():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    frames = [map_frame("original", seed=1)]
+    frames += [
+        map_frame("modified", unit, lateral=1e-3 / k, seed=k)
+        for k, unit in enumerate(("m", "dm", "cm", "mm"), 1)
+    ]
+    figure = plots_robustness.plot_map_measures(frames)
+    axes = np.array(figure.axes).reshape(4, 2)
+    # The original maps are named once, in the one legend, not once per panel.
+    assert all(ax.get_legend() is None for ax in figure.axes)
+    texts = legend_texts(figure)
+    assert texts.count("original IT&E") == 1 and "median" in texts
+    # Each measure on one scale down its column, and every curve below the top of its panel.
+    for column in (0, 1):
+        assert len({ax.get_ylim() for ax in axes[:, column]}) == 1
+        assert len({ax.get_xlim() for ax in axes[:, column]}) == 1
+        top = axes[0, column].get_ylim()[1]
+        assert all(max(step.get_data()[0]) < top for ax in axes[:, column] for step in ax.patches)
+    # Readable at the README's width: never wider than 1.6:1, a row more making it taller, not wider.
+    width, height = figure.get_size_inches()
+    small_width, small_height = plots_robustness.plot_map_measures(frames[:2]).get_size_inches()
+    assert width / height <= 1.6 and small_width / small_height <= 1.6
+    assert width == small_width and height > small_height
+    # The legend sits below every panel, where it covers no data.
+    renderer = FigureCanvasAgg(figure).get_renderer()
+    figure.draw(renderer)
+    legend_top = figure.legends[0].get_window_extent(renderer).y1
+    assert all(legend_top <= ax.get_window_extent(renderer).y0 for ax in figure.axes)
 
 
 def test_figure_s3_names_the_weights_that_differ_from_the_studys_base():
@@ -62,15 +104,15 @@ def test_figure_s3_names_the_weights_that_differ_from_the_studys_base():
         map_frame("modified", "m", weights=(0.6, 0.4), seed=3),
     ]
     figure = plots_robustness.plot_map_measures(frames, base_weights=(0.8, 0.2))
-    texts = legend_texts(figure.axes[1])
+    texts = legend_texts(figure)
     plain = [t for t in texts if t.startswith("modified") and "weights" not in t]
     named = [t for t in texts if "weights" in t]
-    assert len(texts) == 3 and len(plain) == 1 and len(named) == 1
+    assert len(texts) == 4 and len(plain) == 1 and len(named) == 1
     assert "weights 0.6 / 0.4" in named[0] and "0.8 / 0.2" not in " ".join(texts)
     colours = {line.get_color() for line in figure.axes[0].lines}
     assert plots_robustness.OTHER_WEIGHTS_COLOUR in colours
     # Without base weights, the settings' defaults (0.6 / 0.4) are the base.
-    default = legend_texts(plots_robustness.plot_map_measures(frames).axes[1])
+    default = legend_texts(plots_robustness.plot_map_measures(frames))
     (named_default,) = [t for t in default if "weights" in t]
     assert "weights 0.8 / 0.2" in named_default
 

@@ -51,12 +51,15 @@ def label_sides(ax, metric: str, horizontal: bool = True) -> None:
                     textcoords="offset points", ha="right", va="top", **common)  # fmt: skip
 
 
-def figure_legend(fig: Figure, axes, ncol: int = 3, first: Sequence[Artist] = ()) -> None:
+def figure_legend(
+    fig: Figure, axes, ncol: int = 3, first: Sequence[Artist] = (), last: Sequence[Artist] = ()
+) -> None:
     """One legend for the whole figure, below it: ``first`` (proxy artists), then each label the panels
-    draw, once, in the order they first draw it."""
+    draw, once, in the order they first draw it, then ``last``."""
     handles: dict[str, object] = {artist.get_label(): artist for artist in first}
     for ax in axes:
         for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
             handles.setdefault(label, handle)
+    handles.update({artist.get_label(): artist for artist in last})
     fig.legend(list(handles.values()), list(handles), loc="outside lower center", ncol=ncol, fontsize=7,
                frameon=False)  # fmt: skip

@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.patches import Patch
 
 from ite.figures.captions import map_scope
 from ite.qd.maps import N_BINS, N_CELLS, cell_bins
@@ -360,14 +361,18 @@ def _grouped_bars(
     labels: dict[str, str],
     hatched: dict[str, np.ndarray] | None = None,
     points: bool = True,
+    means_as: str = "bars",
 ) -> tuple[dict[str, np.ndarray], float]:
-    """Per group, side by side, a bar per series: the mean of its values, the 95 % bootstrap
+    """Per group, side by side, one mark per series: the mean of its values, the 95 % bootstrap
     interval of the mean as an error bar, and each value as a dot.
 
-    ``series[name]`` holds one array of values per group; ``hatched[name]``
-    marks, per group, bars to draw hatched. Returns each series' bar
-    centres and the bars' width.
+    ``means_as`` is ``"bars"`` (a bar up to the mean) or ``"points"`` (a marker at the mean, for a log
+    axis, where a bar's length would depend on where the axis happens to start). ``series[name]`` holds
+    one array of values per group; ``hatched[name]`` marks, per group, bars to draw hatched. Returns
+    each series' centres and the marks' width.
     """
+    if means_as not in ("bars", "points"):
+        raise ValueError(f"means_as must be 'bars' or 'points', not {means_as!r}")
     rng = np.random.default_rng(0)
     width = 0.8 / max(len(series), 1)
     x = np.arange(len(groups))
@@ -377,33 +382,45 @@ def _grouped_bars(
         centres[name] = centre
         means = np.array([v.mean() if len(v) else np.nan for v in values])
         intervals = np.array([_interval_of_mean(v, rng) for v in values]).reshape(-1, 2)
-        bars = ax.bar(
-            centre,
-            means,
-            width,
-            yerr=np.abs(np.vstack([means - intervals[:, 0], intervals[:, 1] - means])),
-            capsize=3,
-            color=colours.get(name),
-            label=labels.get(name, name),
-            edgecolor="k",
-            lw=0.5,
-            alpha=0.85,
-        )
+        error = np.abs(np.vstack([means - intervals[:, 0], intervals[:, 1] - means]))
+        if means_as == "points":
+            ax.errorbar(centre, means, yerr=error, fmt="o", ms=7, mec="k", mew=0.6, capsize=3,
+                        elinewidth=1.4, color=colours.get(name), ecolor="k", label=labels.get(name, name),
+                        zorder=4)  # fmt: skip
+        else:
+            bars = ax.bar(
+                centre,
+                means,
+                width,
+                yerr=error,
+                capsize=3,
+                color=colours.get(name),
+                label=labels.get(name, name),
+                edgecolor="k",
+                lw=0.5,
+                alpha=0.85,
+            )
         if points:
             for position, group_values in zip(centre, values, strict=True):
                 jitter = rng.uniform(-0.3, 0.3, len(group_values)) * width
                 ax.plot(position + jitter, group_values, ".", color="k", ms=3, alpha=0.55, zorder=3)
-        if hatched is not None and name in hatched:
+        if means_as == "bars" and hatched is not None and name in hatched:
             for bar, hatch in zip(bars, hatched[name], strict=True):
                 if hatch:
-                    bar.set_hatch("///")
+                    bar.set_hatch(FELL_HATCH)
     ax.set_xticks(x, groups)
     ax.grid(axis="y", alpha=0.3)
     return centres, width
 
 
+#: The hatching of Figure S2's bars whose answer fell in some seed; it means nothing else.
+FELL_HATCH = "///"
+
+
 #: How Figures 5-7 and S2 draw their bars, for titles and captions.
 BARS = "bars: means; lines: 95 % bootstrap intervals of the means; dots: each experiment"
+#: How Figure 7 (a log axis) draws its means instead.
+POINTS = "large markers: means; lines: 95 % bootstrap intervals of the means; dots: each experiment"
 
 
 #: How the paper's claims are marked in Figures 5-7 (Figure S4's colour for them).
@@ -428,7 +445,7 @@ def _mark_paper_claim(ax, metric: str, centre: float, width: float, original: fl
     over the band the project reads as "about four times", /5 to /3);
     iterations "not significantly affected" (a line at the original mean);
     the distance "better results" (a line at the original mean with an arrow
-    up: above it). The mark spans the modified bar of the all-damages group.
+    up: above it). The mark spans the modified mark (bar or point) of the all-damages group.
     """
     if not np.isfinite(original):
         return
@@ -476,12 +493,12 @@ def plot_metric_by_damage(
 ) -> Figure:
     """Figures 5, 6 and 7: a metric per damage and over all damages, original against modified.
 
-    Grouped bars of the mean over the experiments (seeds, and map seeds
+    Grouped bars (points on a log axis, Figure 7) of the mean over the experiments (seeds, and map seeds
     where there are several), each experiment a dot, and the 95 % bootstrap
     interval of the mean as the error bar (where a standard deviation would
     run below zero for a quantity that cannot). A last group pools every
     damage (:data:`ALL_DAMAGES`), where the paper's claims lie; on its
-    modified bar the paper's claim is marked (:func:`_mark_paper_claim`). The
+    modified mark the paper's claim is marked (:func:`_mark_paper_claim`). The
     subtitle says what the experiments rest on (:func:`ite.figures.captions.map_scope`):
     the map seeds, from the summary's ``map_seed`` column, and eq 7's unit.
 
@@ -512,7 +529,9 @@ def plot_metric_by_damage(
     }
     fig = Figure(figsize=(9, 5.2), layout="constrained")
     ax = fig.subplots()
-    centres, width = _grouped_bars(ax, groups, series, VARIANT_COLOURS, VARIANT_LABELS)
+    # On a log axis a bar's length depends on where the axis starts: the means are points there.
+    means_as = "points" if log else "bars"
+    centres, width = _grouped_bars(ax, groups, series, VARIANT_COLOURS, VARIANT_LABELS, means_as=means_as)
     # The pooled group apart from the damages.
     ax.axvline(len(damages) - 0.5, color="0.5", lw=0.8)
     original = series["original"][-1]
@@ -543,7 +562,7 @@ def plot_metric_by_damage(
     )
     scope = map_scope(summary["map_seed"], unit)
     title = BY_DAMAGE_TITLES.get(number, f"Figure {number}")
-    fig.suptitle(f"{title}\n{scope}\n{BARS}", fontsize=10)
+    fig.suptitle(f"{title}\n{scope}\n{POINTS if log else BARS}", fontsize=10)
     return fig
 
 
@@ -625,10 +644,14 @@ def plot_baselines(results: pd.DataFrame, metric: str = "max_forward") -> Figure
         ax.set_title(f"{VARIANT_LABELS[variant]} map")
         ax.set_xlabel("damage")
     axes[0].set_ylabel(metric.replace("_", " ") + (" (m)" if metric != "iterations" else ""))
-    # Below the panels, where it hides no bar.
-    fig.legend(
-        *axes[0].get_legend_handles_labels(), loc="outside lower center", ncol=len(methods), fontsize=9
-    )
+    # Below the panels, where it hides no bar. The methods' patches are drawn plain, whatever their first
+    # bar was, and hatching gets an entry of its own: it means "fell", never a method.
+    handles = [
+        Patch(facecolor=METHOD_COLOURS[m], edgecolor="k", lw=0.5, label=METHOD_LABELS[m]) for m in methods
+    ]
+    handles.append(Patch(facecolor="white", edgecolor="k", lw=0.5, hatch=FELL_HATCH,
+                         label="hatched: the answer fell in at least one seed"))  # fmt: skip
+    fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), fontsize=9)
     fig.suptitle(
         "Figure S2. M-BOA against baselines (bars: means, lines: 95 % bootstrap intervals of the means; "
         "hatched: the answer fell in some seed)"

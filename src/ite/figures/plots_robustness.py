@@ -12,13 +12,14 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
 from ite.figures.panels import VERDICT_COLOURS, figure_legend, label_sides
 from ite.figures.plots import VARIANT_COLOURS, VARIANT_LABELS
 from ite.settings import FitnessSettings, unit_label, units_per_metre
 from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND
-from ite.study.sweep import scenario_names
+from ite.study.sweep import point_name, scenario_names
 
 #: Colour of a modified map built with other eq 7 weights than the study's base.
 OTHER_WEIGHTS_COLOUR = "#8064a2"
@@ -52,20 +53,39 @@ def _per_decade(values: np.ndarray, edges: np.ndarray) -> np.ndarray:
     return counts / (max(len(values), 1) * np.diff(np.log10(edges)))
 
 
+def _row_name(unit: str, base_weights: tuple[float, float]) -> str:
+    """A row's reading of eq 7 by its one name (:func:`ite.study.sweep.point_name`), at the base weights."""
+    scale = units_per_metre(unit)
+    w_distance, w_variance = base_weights
+    point = {"penalty_weight": scale * w_variance / w_distance, "on_curve": w_variance > 0,
+             "unit_scale": scale, "length_unit": unit_label(unit)}  # fmt: skip
+    return point_name(point)
+
+
+#: gid of the text in each row that says how many maps and elites each series pools.
+S3_COUNTS_GID = "counts"
+
+
 def plot_map_measures(
     frames: Sequence[pd.DataFrame], base_weights: tuple[float, float] | None = None
 ) -> Figure:
     """Figure S3: the elites' lateral variance and maximum forward distance, original against modified.
 
-    One column per length unit of the modified fitness, pooled over the map
-    seeds of each kind of map; the original maps, stored in metres and the
-    same in every unit, are in every column; the measures themselves are in metres (the map files'
-    ``lateral_variance`` and ``max_forward`` columns), so columns compare.
-    Lateral variance spans orders of magnitude: it is binned evenly in log10
-    and drawn on a log axis as a density per decade (the share of the kind's
-    elites per factor of 10), so that the area under each step line is 1 and
-    its hump sits at the typical elite. The forward distances are binned
-    evenly in metres, a density per metre. Dotted lines mark the medians.
+    One row per length unit of the modified fitness, by eq 7's penalty
+    weight, each named as every page names its point of the sweep
+    (:func:`ite.study.sweep.point_name`); the left column is the lateral
+    variance, the right one the maximum forward distance, each column on one
+    x and one y scale so that rows compare. Each kind of map is pooled over
+    its map seeds; the original maps, stored in metres and the same in every
+    unit, are in every row, and the measures are in metres (the map files'
+    ``lateral_variance`` and ``max_forward`` columns). Lateral variance
+    spans orders of magnitude: it is binned evenly in log10 and drawn on a
+    log axis as a density per decade (the share of the kind's elites per
+    factor of 10), so that the area under each step line is 1 and its hump
+    sits at the typical elite. The forward distances are binned evenly in
+    metres, a density per metre. Dotted lines mark the medians. One legend,
+    below the panels, names the kinds; each row says in its corner how many
+    maps and elites each of its kinds pools.
 
     Parameters
     ----------
@@ -83,26 +103,21 @@ def plot_map_measures(
         defaults = FitnessSettings()
         base_weights = (defaults.w_distance, defaults.w_variance)
     groups: dict[str, dict[tuple[str, str], list[pd.DataFrame]]] = {}
-    shared = []
+    shared: dict[tuple[str, str], list[pd.DataFrame]] = {}
     for frame in frames:
         unit, label, colour = _map_group(frame, base_weights)
         if frame.attrs["fitness"] == "original":
-            # Stored in metres, an original map serves every unit: it goes in every column.
-            shared.append(((label, colour), frame))
+            # Stored in metres, an original map serves every unit: it goes in every row.
+            shared.setdefault((label, colour), []).append(frame)
             continue
         groups.setdefault(unit, {}).setdefault((label, colour), []).append(frame)
     if not groups:
         groups["m"] = {}
-    for unit in groups:
-        originals: dict[tuple[str, str], list[pd.DataFrame]] = {}
-        for key, frame in shared:
-            originals.setdefault(key, []).append(frame)
-        groups[unit] = {**originals, **groups[unit]}
-    # Left to right by units per metre, which is eq 7's penalty weight at w_d = 0.6.
+    # Top to bottom by units per metre, which is eq 7's penalty weight at the base weights.
     units = sorted(groups, key=units_per_metre)
-    # One column is widened to hold the title's second line.
-    fig = Figure(figsize=(max(4.6 * len(units), 6.2), 7.2), layout="constrained")
-    axes = fig.subplots(2, len(units), squeeze=False)
+    # Never wider than 1.6:1, so that a figure of one or two readings stays readable at a page's width.
+    fig = Figure(figsize=(9.0, max(5.7, 1.0 + 1.9 * len(units))), layout="constrained")
+    axes = fig.subplots(len(units), 2, squeeze=False, sharex="col", sharey="col")
     lateral = np.concatenate([f["lateral_variance"].to_numpy(float) for f in frames])
     positive = lateral[lateral > 0]
     low = max(float(positive.min()) if len(positive) else 1e-6, 1e-8)
@@ -110,36 +125,45 @@ def plot_map_measures(
     lateral_bins = np.geomspace(low, high, 40)
     forward = np.concatenate([f["max_forward"].to_numpy(float) for f in frames])
     forward_bins = np.linspace(min(0.0, float(forward.min())), float(forward.max()) + 1e-9, 40)
-    for column, unit in enumerate(units):
-        top, bottom = axes[0, column], axes[1, column]
-        for (label, colour), members in groups[unit].items():
+    peaks = np.zeros(2)
+    for row, unit in enumerate(units):
+        left, right = axes[row]
+        counts = []
+        for (label, colour), members in {**shared, **groups[unit]}.items():
             elites = pd.concat(members, ignore_index=True)
-            text = f"{label} ({len(members)} map{'s' if len(members) > 1 else ''}, {len(elites):,} elites)"
+            counts.append(
+                f"{label}: {len(members)} map{'s' if len(members) > 1 else ''}, {len(elites):,} elites"
+            )
             values = np.clip(elites["lateral_variance"].to_numpy(float), low, None)
-            top.stairs(_per_decade(values, lateral_bins), lateral_bins, color=colour, lw=1.6)
-            top.axvline(np.median(values), color=colour, ls=":", lw=1)
+            per_decade = _per_decade(values, lateral_bins)
+            left.stairs(per_decade, lateral_bins, color=colour, lw=1.6, label=label)
+            left.axvline(np.median(values), color=colour, ls=":", lw=1)
             distances = elites["max_forward"].to_numpy(float)
             per_metre, _ = np.histogram(distances, bins=forward_bins, density=True)
-            bottom.stairs(per_metre, forward_bins, color=colour, lw=1.6, label=text)
-            bottom.axvline(np.median(distances), color=colour, ls=":", lw=1)
-        top.set_xscale("log")
-        top.set(
-            title=f"fitness lengths in {unit_label(unit)}",
-            xlabel="lateral variance of an elite, mean x^2 (m^2; log scale)",
-            ylabel="share of elites per decade",
-        )
-        bottom.set(xlabel="maximum forward distance of an elite (m)", ylabel="share of elites per m")
-        # The long right tail of the distances leaves room for the legend.
-        bottom.legend(fontsize=7, loc="upper right")
-        for ax in (top, bottom):
-            ax.set_ylim(bottom=0)
+            right.stairs(per_metre, forward_bins, color=colour, lw=1.6)
+            peaks = np.maximum(peaks, [per_decade.max(initial=0), per_metre.max(initial=0)])
+            right.axvline(np.median(distances), color=colour, ls=":", lw=1)
+        left.set_title(f"eq 7 at {_row_name(unit, base_weights)}", fontsize=9, loc="left")
+        # In the right panel's upper right, where the long tail of the distances leaves room.
+        right.text(0.98, 0.95, "\n".join(counts), transform=right.transAxes, ha="right", va="top",
+                   fontsize=6.5, color="#37474f", gid=S3_COUNTS_GID)  # fmt: skip
+        left.set_xscale("log")
+        left.set_ylabel("share per decade", fontsize=8)
+        right.set_ylabel("share per m", fontsize=8)
+        for ax in (left, right):
             ax.grid(alpha=0.3)
-    # One column is too narrow for the title on one line.
-    separator = " " if len(units) > 1 else "\n"
+            ax.tick_params(labelsize=7)
+    # One y scale per column, set once every row is drawn, with room above the peaks for the counts.
+    for column, peak in enumerate(peaks):
+        axes[0, column].set_ylim(0, 1.45 * peak if peak > 0 else 1.0)
+    axes[-1, 0].set_xlabel("lateral variance of an elite, mean x^2 (m^2; log scale)")
+    axes[-1, 1].set_xlabel("maximum forward distance of an elite (m)")
+    median = Line2D([], [], color="0.3", ls=":", lw=1, label="median")
+    figure_legend(fig, axes[:, 0], ncol=4, last=[median])
     fig.suptitle(
-        f"Figure S3. What each fitness does to the map{separator}"
-        "(densities per decade, top, and per m, bottom; dotted: medians)",
-        fontsize=11,
+        "Figure S3. What each fitness does to the map: the elites' lateral variance (left, density per\n"
+        "decade) and maximum forward distance (right, density per m), one row per reading of eq 7",
+        fontsize=10,
     )
     return fig
 
