@@ -358,6 +358,8 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
         "scenarios and the details: [Results](#results) below.",
         "",
         f"![figS5_sweep]({links}/figS5_sweep.png)",
+        "",
+        readme_caption("figS5_sweep", snapshot),
         FIRST_END,
     ]
     return "\n".join(lines)
@@ -383,6 +385,7 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
         ]
         if (snapshot / "sweep.csv").exists():
             lines += [*sweep_rows(snapshot), "", f"![figS5_sweep]({links}/figS5_sweep.png)", ""]
+            lines += [readme_caption("figS5_sweep", snapshot), ""]
             lines += [finding(snapshot), ""]
         lines += [
             "**The study's other choices** (eq 7 in metres unless the name says otherwise):",
@@ -404,13 +407,10 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
         f"[verdict.md]({links}/verdict.md); every experiment: [summary.csv]({links}/summary.csv).",
         "",
     ]
-    for name in sorted(p.stem for p in snapshot.glob("fig[34]_paths_*.png")):
-        lines.append(f"![{name}]({links}/{name}.png)")
-    for name in FIGURES:
-        lines.append(f"![{name}]({links}/{name}.png)")
-    for name in BASELINE_FIGURES + ROBUSTNESS_FIGURES[1:]:
-        if (snapshot / f"{name}.png").exists():
-            lines.append(f"![{name}]({links}/{name}.png)")
+    names = [*sorted(p.stem for p in snapshot.glob("fig[34]_paths_*.png")), *FIGURES]
+    names += [n for n in BASELINE_FIGURES + ROBUSTNESS_FIGURES[1:] if (snapshot / f"{n}.png").exists()]
+    for name in names:
+        lines += [f"![{name}]({links}/{name}.png)", "", readme_caption(name, snapshot), ""]
     gifs = sorted(snapshot.glob("*.gif"))
     if gifs:
         lines += [
@@ -433,6 +433,46 @@ def _base_scope(snapshot: Path) -> str:
     from ite.figures.captions import map_scope
 
     return map_scope(pd.read_csv(snapshot / "summary.csv")["map_seed"], "m")
+
+
+#: What each figure of the README shows, before its scale (:func:`readme_caption`).
+README_WORDS = {
+    "fig3": "Figure 3. The paths of M-BOA's answers after losing {damage}, original (a) and modified (b)",
+    "fig4": "Figure 4. The paths of M-BOA's answers after losing {damage}, original (a) and modified (b)",
+    "fig5_iterations": "Figure 5. Trials to adapt, per damage and over all damages",
+    "fig6_distance": "Figure 6. Maximum distance forward, per damage and over all damages",
+    "fig7_variance": "Figure 7. Lateral variance (mean x^2), per damage and over all damages",
+    "figS2_baselines": "Figure S2. M-BOA against the tripod, the map's best gait and random elites",
+    "figS5_sweep": "Figure S5. The three claims along eq 7's penalty weight lambda",
+    "figS4_robustness": "Figure S4. The three claims in every scenario",
+    "figS3_map_measures": "Figure S3. The elites' lateral variance and forward distance per reading of eq 7",
+}
+
+
+def readme_caption(name: str, snapshot: Path) -> str:
+    """One line under a README figure: what it shows and its scale (maps, map seeds, reading of eq 7)."""
+    if name == "figS5_sweep":
+        sweep = pd.read_csv(snapshot / "sweep.csv")
+        maps = " or ".join(map(str, sorted(set(sweep["n_maps"]))))
+        points = sweep["scenario"].nunique()
+        return f"*{README_WORDS[name]}: {points} points of eq 7, {maps} maps per fitness at each.*"
+    if name == "figS4_robustness":
+        claims = pd.read_csv(snapshot / "claims.csv")
+        maps = " or ".join(map(str, sorted(set(claims["n_maps"]))))
+        return (
+            f"*{README_WORDS[name]}: {claims['scenario'].nunique()} scenarios, {maps} maps per fitness each.*"
+        )
+    if name == "figS3_map_measures":
+        maps = pd.read_csv(snapshot / "maps.csv")
+        seeds = _seeds(maps["map_seed"])
+        return (
+            f"*{README_WORDS[name]}: {len(maps)} maps of 300,000 evaluations ({seeds}), each kind "
+            "pooled over its seeds.*"
+        )
+    key = name[:4] if name.startswith(("fig3", "fig4")) else name
+    damage = name.rsplit("_", 1)[-1].replace("leg", "leg ")
+    words = README_WORDS[key].format(damage=damage)
+    return f"*{words}: {_base_scope(snapshot)}.*"
 
 
 def shared_words(snapshot: Path) -> str:

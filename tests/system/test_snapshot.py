@@ -183,7 +183,12 @@ def test_ratios_keep_three_significant_digits_from_one_to_the_millimetre_reading
     assert snapshot._ratio(63.9, 9.97, 110.4) == "63.9 [9.97, 110]"
     assert snapshot._ratio(68.26, 58.2, 80.0) == "68.3 [58.2, 80.0]"
     # lambda, from the weights point's 0.25 to millimetres' 667: three significant digits each.
-    assert [snapshot.lambda_text(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3)] == ["0.250", "0.667", "21.1", "667"]
+    assert [snapshot.lambda_text(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3)] == [
+        "0.250",
+        "0.667",
+        "21.1",
+        "667",
+    ]
 
 
 def test_the_snapshot_names_its_commit_runs_and_machine():
@@ -480,3 +485,19 @@ def test_the_snapshot_config_names_the_maps_behind_the_claims():
     for scenario, counts in maps.items():
         wanted = (config["scenarios"].get(scenario) or {}).get("map_seeds", config["map_seeds"])
         assert list(counts) == [wanted], scenario
+
+
+def test_every_figure_of_the_readme_has_a_one_line_caption_with_its_scale():
+    lines = README.splitlines()
+    figures = [number for number, line in enumerate(lines) if line.startswith("![")]
+    assert len(figures) >= 9
+    for number in figures:
+        if lines[number].endswith(".gif)"):
+            continue  # the GIF's line is gif.txt's own, below it
+        caption = next(line for line in lines[number + 1 :] if line.strip())
+        assert caption.startswith("*Figure ") and caption.endswith(".*"), lines[number]
+        # Its scale: how many maps (or which map seed) and, for the robustness figures, over what.
+        assert re.search(r"map seeds? \d|\d+ maps", caption), caption
+        # Its own figure's number: fig3_paths_leg1.png is Figure 3, figS5_sweep.png Figure S5.
+        figure = lines[number].split("/")[-1].split("_")[0].removeprefix("fig")
+        assert caption.startswith(f"*Figure {figure}. "), (figure, caption)
