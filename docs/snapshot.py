@@ -6,8 +6,9 @@ copies the base study's per-experiment summaries, statistics, verdict and
 Figures 3-7, the robustness study's claims, per-map, per-damage, per-map
 quality and sweep tables, each scenario's summary and Figures S3-S5, turns
 the first video of Figures 3-4's damages into a small animated GIF, writes
-docs/results/SNAPSHOT.md (the commit, the runs with their commands, configs
-and times, the machine) and rewrites the README's and the report's results
+docs/results/SNAPSHOT.md (the commit, the runs with their commands and
+configs, the machine; the runs' elapsed times are printed for
+docs/performance.md, the one page that states durations) and rewrites the README's and the report's results
 blocks, and the finding in both, from those files. The scale of each study is
 read from the results themselves. A run whose command or configs name a file
 outside the repository is refused: the snapshot must be rerunnable from the
@@ -820,11 +821,15 @@ def main(
         lines.append(f"Robustness study: {rscale}")
     lines += [f"- {note}" for note in args.note]
     lines += ["", "## How to regenerate it", "", *REGENERATE, "", "## The runs", ""]
+    if records:
+        # One place for every duration: the runs' elapsed times go to docs/performance.md, by hand.
+        lines += ["How long each run took: [docs/performance.md](../performance.md).", ""]
     for record in records:
         lines += [
-            f"- {record['date']}, {record['elapsed']} ({record['done'][0]}):",
+            f"- {record['date']} ({record['done'][0]}):",
             f"  `{record['command']}`; configs {record['configs']}",
         ]
+        print(f"for docs/performance.md: {record['date']}, {record['elapsed']}: {record['command']}")
     lines += ["", "## Files", ""]
     lines += [f"- `{p.name}`" for p in sorted(snapshot.iterdir()) if p.is_file() and p.name != DICTIONARY]
     (snapshot / "SNAPSHOT.md").write_text("\n".join(lines) + "\n")
