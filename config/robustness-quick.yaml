@@ -4,7 +4,7 @@
 # 3 maps of 25,000 evaluations per variant and point of eq 7, at every point
 # (robustness.yaml's ten maps at two points are the paper scale's; 33 distinct
 # maps: 6 original, the placebo's three among them, and 27 modified),
-# 6 legs x 4 seeds per map; measured time in docs/replication-notes.md. Not
+# 6 legs x 4 seeds per map; measured time in docs/performance.md. Not
 # the paper's scale: its verdict is a preview.
 map_seeds: 3
 seeds: 4

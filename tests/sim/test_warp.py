@@ -5,7 +5,7 @@ Skipped, with the reason, where warp-lang or mujoco-warp is not installed;
 ITE_REQUIRE_WARP=1, under which a missing package fails instead of skipping.
 
 Tolerances are about twice the largest differences measured over 257 gaits
-of 5 s (docs/replication-notes.md: 3.0e-4 m of forward distance, 5.8e-6 m^2
+of 5 s (docs/architecture.md: 3.0e-4 m of forward distance, 5.8e-6 m^2
 of lateral variance).
 """
 

@@ -252,7 +252,7 @@ wildcard_constraints:
 
 # --- cluster resources -------------------------------------------------------
 # A job's runtime and memory, as a scheduler needs them, from its size and the
-# rates measured on the project's 2-core machine (docs/replication-notes.md):
+# rates measured on the project's 2-core machine (docs/performance.md):
 # the evaluator makes 157 evaluations/s per core on 2 threads
 # (benchmarks/throughput.py); a map job peaked at 410 MiB; an experiment on a
 # paper-scale map takes under 0.5 s. The margins are wide: a job that runs out

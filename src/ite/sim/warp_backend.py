@@ -13,7 +13,7 @@ as the C backend's, so an :class:`~ite.sim.evaluation.Evaluation` means the same
 whatever the backend.
 
 Warp computes in 32-bit floats and its solver differs in details from the C
-library's: the two agree closely, not bit for bit (docs/replication-notes.md
+library's: the two agree closely, not bit for bit (docs/architecture.md
 has the measured agreement), which is why the backend is part of a map's
 identity. Warp compiles its kernels on first use (about 30 s on a CPU for
 this model) and caches them in ``~/.cache/warp``.
@@ -86,7 +86,7 @@ class WarpEvaluator(BatchEvaluator):
         The robot, as for the C backend.
     settings : SimulationSettings
     batch_size : int
-        Worlds stepped together; a GPU wants thousands (docs/replication-notes.md).
+        Worlds stepped together; a GPU wants thousands (docs/architecture.md).
     device : str, optional
         A Warp device (``"cuda:0"``, ``"cpu"``); default the preferred one.
     """

@@ -455,7 +455,7 @@ def verdict_markdown(
     other = "paired t" if method != "t-paired" else "Welch t"
     history = (
         "; the primary interval was the paired t until a simulation of this design from its real "
-        "experiments chose Welch, docs/replication-notes.md"
+        "experiments chose Welch, docs/statistics.md"
         if method == "t-welch"
         else ""
     )
