@@ -527,7 +527,7 @@ MUTATIONS: tuple[Mutation, ...] = (
     ),
     Mutation(
         "Figure S2's legend takes a method's first bar, hatching and all",
-        "src/ite/figures/plots.py",
+        "src/ite/figures/plots_supplementary.py",
         "    fig.legend(handles=handles, loc=",
         "    fig.legend(handles=axes[0].get_legend_handles_labels()[0], loc=",
         ("figures/test_plots.py::test_baseline_figure_gives_hatching_one_meaning_in_its_legend",),

@@ -18,7 +18,8 @@ With ``--backend warp`` it times MuJoCo Warp instead (``pip install -e
 together (``--worlds``, e.g. 1024,2048,4096,8192,16384 on a GPU, a few
 dozen on a CPU), the device memory per world and the largest batch that
 fits in 80 GiB, and the projected time of a 300,000-evaluation map and of
-config/robustness.yaml's 35 maps.
+a study of ``--study-maps`` maps (default 65, the maps config/robustness.yaml
+plans; ``snakemake -n --configfile config/robustness.yaml`` lists them).
 
     python benchmarks/throughput.py --backend warp --worlds 1024,2048,4096,8192,16384
 """
@@ -48,8 +49,9 @@ def best_of(repeats: int, fn) -> float:
     return min(times)
 
 
-#: Maps of config/robustness.yaml (5 replicates of 7 kinds), each of the paper's 300,000 evaluations.
-ROBUSTNESS_MAPS = 35
+#: Maps config/robustness.yaml plans (tests/qd/test_shipped.py counts them in a dry run), the default of
+#: --study-maps; each of the paper's 300,000 evaluations.
+ROBUSTNESS_MAPS = 65
 MAP_EVALUATIONS = 300_000
 
 
@@ -81,8 +83,8 @@ def warp(args: argparse.Namespace) -> None:
         f"{MAP_EVALUATIONS / best / 60:.1f} min"
     )
     print(
-        f"projected config/robustness.yaml ({ROBUSTNESS_MAPS} maps; experiments not counted): "
-        f"{ROBUSTNESS_MAPS * MAP_EVALUATIONS / best / 3600:.2f} h"
+        f"projected study of {args.study_maps} maps (experiments not counted): "
+        f"{args.study_maps * MAP_EVALUATIONS / best / 3600:.2f} h"
     )
 
 
@@ -95,6 +97,12 @@ def main() -> None:
     parser.add_argument("--python-gaits", type=int, default=32, help="gaits for the slow mj_step loop")
     parser.add_argument("--backend", choices=["mujoco", "warp"], default="mujoco")
     parser.add_argument("--worlds", default="8,16,32", help="warp: comma-separated world counts")
+    parser.add_argument(
+        "--study-maps",
+        type=int,
+        default=ROBUSTNESS_MAPS,
+        help=f"warp: maps of the study to project (default {ROBUSTNESS_MAPS}, config/robustness.yaml's)",
+    )
     args = parser.parse_args()
     if args.backend == "warp":
         warp(args)

@@ -74,7 +74,16 @@ PHASES: dict[str, tuple[str, ...]] = {
         "sweep",
         "verdict",
     ),
-    "figures": ("captions", "plots", "plots_robustness", "plots_sweep", "rendering", "video"),
+    "figures": (
+        "captions",
+        "panels",
+        "plots",
+        "plots_robustness",
+        "plots_supplementary",
+        "plots_sweep",
+        "rendering",
+        "video",
+    ),
 }
 
 _SURFACE: dict[str, tuple[str, ...]] = {

@@ -9,7 +9,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.container import BarContainer, ErrorbarContainer
 
 from ite.adapt.result import AdaptationResult
-from ite.figures import plots, rendering
+from ite.figures import plots, plots_supplementary, rendering
 from ite.figures.rendering import RenderingError
 from ite.sim.robot import build_model
 
@@ -237,7 +237,7 @@ def test_baseline_figure_hatches_methods_whose_answer_fell():
     results = summary_frame().assign(method="mboa")
     fallen = results.assign(method="none")
     fallen["valid"] = False
-    figure = plots.plot_baselines(pd.concat([results, fallen]))
+    figure = plots_supplementary.plot_baselines(pd.concat([results, fallen]))
     hatches = [bar.get_hatch() for bar in figure.axes[0].patches]
     # mboa's bars: seed 2 fell in each damage too, so every bar is hatched.
     assert hatches.count("///") == 4
@@ -248,12 +248,12 @@ def test_baseline_figure_gives_hatching_one_meaning_in_its_legend():
     results = summary_frame().assign(method="mboa", valid=True)
     tripod = results.assign(method="none")
     tripod["valid"] = tripod["damage"] != sorted(tripod["damage"].unique())[0]
-    figure = plots.plot_baselines(pd.concat([results, tripod]))
+    figure = plots_supplementary.plot_baselines(pd.concat([results, tripod]))
     (legend,) = figure.legends
     entries = dict(zip([t.get_text() for t in legend.get_texts()], legend.legend_handles, strict=True))
     hatched = [text for text, handle in entries.items() if handle.get_hatch()]
     assert hatched == ["hatched: the answer fell in at least one seed"]
-    assert entries[plots.METHOD_LABELS["none"]].get_hatch() in (None, "")
+    assert entries[plots_supplementary.METHOD_LABELS["none"]].get_hatch() in (None, "")
     assert sum(bool(bar.get_hatch()) for bar in figure.axes[0].patches) == 1
 
 
@@ -292,7 +292,7 @@ def test_map_progress_has_three_panels():
             "best_fitness": [0.1, 0.2],
         }
     )
-    figure = plots.plot_map_progress({"original": log, "modified": log})
+    figure = plots_supplementary.plot_map_progress({"original": log, "modified": log})
     assert len(figure.axes) == 3 and all(len(ax.get_lines()) == 2 for ax in figure.axes)
 
 

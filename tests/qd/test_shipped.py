@@ -4,6 +4,7 @@ import gzip
 import hashlib
 import json
 import re
+import runpy
 import shutil
 import warnings
 from dataclasses import replace
@@ -325,6 +326,8 @@ def test_the_robustness_configs_plan_each_distinct_map_once(tmp_path, config, ma
     assert planned.stdout.count("rule build_map:") + restored == maps
     if config == "robustness.yaml":  # every map the project ships belongs to the whole study
         assert restored == len(shipped.read_manifest(ROOT / "maps"))
+        # The throughput benchmark projects the study's build time from the same count.
+        assert runpy.run_path(str(ROOT / "benchmarks" / "throughput.py"))["ROBUSTNESS_MAPS"] == maps
     off = tmp_path / "off.yaml"
     off.write_text("shipped_maps: {restore: false}\n")
     built = snakemake(tmp_path, "--configfile", path, str(off), "-n", check=False)

@@ -53,7 +53,8 @@ _NUMBER = r"\d+(?:,\d{3})*(?:\.\d+)?"
 #: a rate per second (420 eval/s) is no duration.
 DURATION = re.compile(
     rf"\b{_NUMBER}(?:\s*(?:-|to)\s*{_NUMBER})?\s*(?:min(?:utes?)?|h(?:ours?)?|hrs?)\b"
-    r"|\b\d{1,2}:\d{2}:\d{2}\b"
+    # A clock reading after a date (a run's start, 2026-12-18 16:58:26) is a time of day, not a duration.
+    r"|(?<!\d{4}-\d{2}-\d{2} )\b\d{1,2}:\d{2}:\d{2}\b"
     rf"|(?<![\d.,])(?:[1-9]\d+|\d{{1,3}}(?:,\d{{3}})+)(?:\.\d+)?(?:\s*-\s*{_NUMBER})?\s*(?:s|secs?|seconds?)\b",
     re.IGNORECASE,
 )
@@ -86,6 +87,7 @@ def test_the_duration_pattern_finds_build_and_test_times_not_simulated_ones():
         "10 seeds",
         "16 hex digits",
         "300,000 evaluations",
+        "2026-12-18 16:58:26",
     ):
         assert not DURATION.search(other), other
 

@@ -8,7 +8,7 @@ import pandas as pd
 from _job import logged
 
 from ite.adapt.result import AdaptationResult
-from ite.figures import plots
+from ite.figures import plots, plots_supplementary
 
 
 def robot(inputs, params):
@@ -52,13 +52,14 @@ def by_damage(metric, number, label, inputs, params):
 
 def map_progress(inputs, params):
     logs = {v: pd.read_csv(p) for v, p in zip(params.variants, inputs.logs, strict=True)}
-    return plots.plot_map_progress(logs, params.unit)
+    return plots_supplementary.plot_map_progress(logs, params.unit)
 
 
 def baselines(inputs, params):
     adapted = pd.read_csv(inputs.summary)
     adapted.insert(0, "method", "mboa")
-    return plots.plot_baselines(pd.concat([adapted, pd.read_csv(inputs.baselines)], ignore_index=True))
+    results = pd.concat([adapted, pd.read_csv(inputs.baselines)], ignore_index=True)
+    return plots_supplementary.plot_baselines(results)
 
 
 def map_measures(inputs, params):

@@ -151,11 +151,13 @@ def manifest_table(entries: Mapping[str, ShippedMap]) -> str:
     """The shipped maps as a markdown table, one row per map in name order.
 
     An original map is stored in metres and serves every unit and weighting
-    of eq 7, so its unit and weights read "any".
+    of eq 7, so its unit and weights read "any". How long each took to build
+    stays in the manifest (``build_seconds``): docs/performance.md is the one
+    page that states durations.
     """
     rows = [
-        "| map | variant | map seed | unit | eq 7 weights | elites | coverage | best fitness | build |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| map | variant | map seed | unit | eq 7 weights | elites | coverage | best fitness |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for name in sorted(entries):
         entry = entries[name]
@@ -169,8 +171,7 @@ def manifest_table(entries: Mapping[str, ShippedMap]) -> str:
             unit, weights, elites = "any", "any (a front per cell)", f"{elites} members"
         rows.append(
             f"| `{name}` | {identity.variant} | {identity.seed} | {unit} | {weights} | "
-            f"{elites} | {100 * summary['coverage']:.1f}% | {summary['best_fitness']:.4g} | "
-            f"{summary['build_seconds'] / 60:.1f} min |"
+            f"{elites} | {100 * summary['coverage']:.1f}% | {summary['best_fitness']:.4g} |"
         )
     return "\n".join(rows) + "\n"
 
