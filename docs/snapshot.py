@@ -164,8 +164,17 @@ def _cell(row: pd.Series) -> str:
     return f"**{row['verdict']}**, {_ratio(row['ratio'], row['ci_low'], row['ci_high'])}: {headline(row)}"
 
 
-def sweep_rows(snapshot: Path) -> list[str]:
-    """The headline table: one row per point of the sweep, one cell per claim (at most ten words each)."""
+#: The points of the sweep added after seeing the first points' results (metres, centimetres and
+#: millimetres, and the weights 0.8 / 0.2, came first, in 8db5876), with the commit that added each:
+#: they locate the curve and test no hypothesis fixed in advance, and the report's Table 1 says so.
+EXPLORATORY = {"unit-dm": "294b08b", "unit-3.16": "294b08b", "unit-31.6": "294b08b", "unit-24": "64f32f7"}
+
+
+def sweep_rows(snapshot: Path, mark_exploratory: bool = False) -> list[str]:
+    """The headline table: one row per point of the sweep, one cell per claim (at most ten words each).
+
+    With ``mark_exploratory`` (the report's Table 1) a point of :data:`EXPLORATORY` is marked so after its name.
+    """
     from ite.study.analysis import CLAIMS
 
     sweep = pd.read_csv(snapshot / "sweep.csv")
@@ -177,7 +186,10 @@ def sweep_rows(snapshot: Path) -> list[str]:
     for _, point in sweep.drop_duplicates("scenario").iterrows():
         cells = [_cell(claims.loc[(point["scenario"], c["metric"])]) for c in CLAIMS]
         maps = int(claims.loc[(point["scenario"], "lateral_variance"), "n_maps"])
-        lines.append(f"| {point_name(point)} | {maps} | " + " | ".join(cells) + " |")
+        name = point_name(point)
+        if mark_exploratory and point["scenario"] in EXPLORATORY:
+            name += ", exploratory"
+        lines.append(f"| {name} | {maps} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -512,9 +524,10 @@ def report_results_block(snapshot: Path = SNAPSHOT) -> str:
         "",
         "Table 1. Each point of the sweep and claim: the verdict by the claim's rule (Methods), the "
         f"map-level ratio original / modified with its 95 % interval ({_method_words(snapshot)}), "
-        f"and what it rests on ([sweep.csv]({links}/sweep.csv), [claims.csv]({links}/claims.csv)).",
+        f"and what it rests on ([sweep.csv]({links}/sweep.csv), [claims.csv]({links}/claims.csv)). "
+        "Points marked exploratory were added after seeing the first points' results (Discussion).",
         "",
-        *sweep_rows(snapshot),
+        *sweep_rows(snapshot, mark_exploratory=True),
         "",
         f"![Figure S5]({links}/figS5_sweep.png)",
         "",

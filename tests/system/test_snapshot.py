@@ -501,3 +501,15 @@ def test_every_figure_of_the_readme_has_a_one_line_caption_with_its_scale():
         # Its own figure's number: fig3_paths_leg1.png is Figure 3, figS5_sweep.png Figure S5.
         figure = lines[number].split("/")[-1].split("_")[0].removeprefix("fig")
         assert caption.startswith(f"*Figure {figure}. "), (figure, caption)
+
+
+def test_the_reports_table_1_marks_the_points_added_after_seeing_results():
+    snapshot = snapshot_module()
+    table = table_with(block(REPORT, snapshot.START, snapshot.END), "point of eq 7")
+    sweep = pd.read_csv(RESULTS / "sweep.csv").drop_duplicates("scenario")
+    assert len(table) - 1 == len(sweep)
+    for row, point in zip(table[1:], sweep.itertuples(), strict=True):
+        assert row[0].endswith(", exploratory") == (point.scenario in snapshot.EXPLORATORY), row[0]
+    # The README's grid names the points plainly.
+    readme = table_with(block(README, snapshot.START, snapshot.END), "point of eq 7")
+    assert not any("exploratory" in row[0] for row in readme)
