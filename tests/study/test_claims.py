@@ -286,6 +286,22 @@ def test_the_robustness_verdict_states_the_primary_p_and_every_verdict():
         assert f"Rule: {claim['rule']}." in text
 
 
+def test_the_robustness_verdict_names_a_point_of_the_sweep_by_its_unit_and_lambda():
+    summaries = {"unit-x": summary_of(), "rho-x": summary_of()}
+    statistics = {name: analysis.statistics_table(frame, resamples=300) for name, frame in summaries.items()}
+    table, _, _ = robustness.claims_table(summaries, statistics)
+    points = pd.DataFrame(
+        [{"scenario": "unit-x", "length_unit": "1/31.6 m", "unit_scale": 31.6, "w_distance": 0.6,
+          "w_variance": 0.4, "penalty_weight": 21.07, "on_curve": True}]
+    )  # fmt: skip
+    text = robustness.verdict_markdown(table, "a test scale.", points=points)
+    rows = [line for line in text.splitlines() if line.startswith("| ") and "**" in line]
+    assert rows and all(row.startswith(("| 1/31.6 m (lambda 21.1) |", "| rho-x |")) for row in rows)
+    assert "unit-x" not in text  # the config name stays in claims.csv, where a reader types it
+    # Without the points, every scenario keeps its config name.
+    assert "| unit-x |" in robustness.verdict_markdown(table, "a test scale.")
+
+
 def test_the_study_verdict_is_map_level_with_several_maps(assessed):
     summary, table, _ = assessed
     text = verdict.verdict_markdown(table, summary, claims.assess(summary, table), map_evaluations=600)

@@ -37,5 +37,6 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
             "(scenarios_only): the study-wide Holm p and lambda* are over these alone."
         )
     with open(outputs.verdict, "w") as out:
-        out.write(robustness.verdict_markdown(claims, scale, options["alpha"], maps, params.placebos))
+        page = robustness.verdict_markdown(claims, scale, options["alpha"], maps, params.placebos, points)
+        out.write(page)
     print(f"{len(claims)} claims rows, {len(tables['replicates'])} replicate rows, {len(maps)} maps")

@@ -299,8 +299,10 @@ def _seeds(seeds: Sequence[int]) -> str:
     return ", ".join(map(str, seeds))
 
 
-def shared_maps(maps: pd.DataFrame) -> list[str]:
+def shared_maps(maps: pd.DataFrame, display: Mapping[str, str] | None = None) -> list[str]:
     """Which scenarios adapt the same maps (from ``maps.csv``), one sentence per group of them.
+
+    ``display`` gives a scenario's name on the page where it is not its config name (a point of the sweep).
 
     Scenarios that share every map of a variant are not independent replications of each other:
     the same maps adapted again under other settings.
@@ -322,7 +324,7 @@ def shared_maps(maps: pd.DataFrame) -> list[str]:
             if len(scenarios) == len(by_scenario):
                 who = f"every scenario ({len(scenarios)})"
             else:
-                who = ", ".join(scenarios)
+                who = ", ".join((display or {}).get(scenario, scenario) for scenario in scenarios)
             lines.append(
                 f"- The same {len(names)} {variant} maps (map seeds {seeds}) serve {who}: across "
                 "these scenarios they are the same maps adapted again, not independent replications."
@@ -429,8 +431,13 @@ def verdict_markdown(
     alpha: float = 0.05,
     maps: pd.DataFrame | None = None,
     placebos: Sequence[str] = (),
+    points: pd.DataFrame | None = None,
 ) -> str:
     """Per claim: the paper's words, its rule, and each scenario's verdict with what it rests on.
+
+    With ``points`` (the sweep's, :func:`ite.study.sweep.points_frame`) each point of the sweep is
+    named as every page names it (:func:`ite.study.sweep.point_name`); the other scenarios keep their
+    config name, which claims.csv's ``scenario`` column holds for every row.
 
     Where the study-wide Holm p would give another verdict than the primary
     one (Holm within the scenario), a sentence says so; with ``maps``, a
@@ -450,7 +457,14 @@ def verdict_markdown(
         The scenarios that compare the original fitness with itself
         (:func:`ite.study.design.placebo_seeds`): said so, with what their
         verdicts should read.
+    points : pandas.DataFrame, optional
+        The sweep's points, for their names.
     """
+    names = sweep.scenario_names(points)
+
+    def name(scenario: str) -> str:
+        return names.get(scenario, scenario)
+
     method = claims["ci_method"].iloc[0] if len(claims) else "t-welch"
     other = "paired t" if method != "t-paired" else "Welch t"
     history = (
@@ -522,7 +536,7 @@ def verdict_markdown(
         for _, row in rows.iterrows():
             note = row_note(row, alpha)
             cells = [
-                row["scenario"],
+                name(row["scenario"]),
                 _interval(row),
                 _p(row["p_holm_scenario"]),
                 _p(row["p_replicates"]),
@@ -541,20 +555,20 @@ def verdict_markdown(
             lines.append("| " + " | ".join([*cells, f"**{row['verdict']}** ({note})"]) + " |")
         lines.append("")
         for verdict in VERDICTS:
-            names = rows[rows["verdict"] == verdict]["scenario"]
-            if len(names):
-                lines.append(f"- {verdict}: {', '.join(names)}")
+            chosen = rows[rows["verdict"] == verdict]["scenario"]
+            if len(chosen):
+                lines.append(f"- {verdict}: {', '.join(map(name, chosen))}")
         lines.append("")
         differ = rows[rows["verdict_study_wide"] != rows["verdict"]]
         for _, row in differ.iterrows():
             lines.append(
                 f"With the study-wide Holm p ({_p(row['p_replicates_holm'])}) deciding instead of the "
-                f"primary one ({_p(row['p_holm_scenario'])}), {row['scenario']} would be "
+                f"primary one ({_p(row['p_holm_scenario'])}), {name(row['scenario'])} would be "
                 f"**{row['verdict_study_wide']}** instead of {row['verdict']}."
             )
         if len(differ):
             lines.append("")
-    if maps is not None and (shared := shared_maps(maps)):
+    if maps is not None and (shared := shared_maps(maps, names)):
         lines += ["## Maps shared between scenarios", "", *shared, ""]
     return "\n".join(lines)
 
