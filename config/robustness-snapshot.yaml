@@ -41,3 +41,8 @@ scenarios:
   # (0.8, not 0.6).
   weights-0.8-0.2:
     fitness: {w_distance: 0.8, w_variance: 0.2}
+  # The measured four-fold point, 24 units per metre (lambda 16.0), as in
+  # config/robustness.yaml, at the five maps of each fitness shipped so far
+  # (map seeds 0-4; config/robustness.yaml asks for ten).
+  unit-24:
+    fitness: {length_unit: 24}
