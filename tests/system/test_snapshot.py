@@ -328,6 +328,7 @@ def test_claims_csv_recomputes_from_the_committed_per_experiment_summaries():
 def test_the_verdicts_say_what_their_csvs_say():
     from ite.study.analysis import CLAIMS
     from ite.study.claims import assess
+    from ite.study.sweep import scenario_names
 
     statistics = pd.read_csv(RESULTS / "statistics.csv")
     summary = pd.read_csv(RESULTS / "summary.csv")
@@ -346,12 +347,19 @@ def test_the_verdicts_say_what_their_csvs_say():
         assert measured == [float(f"{value:.3g}") for value in expected], assessment.metric
     claims = pd.read_csv(RESULTS / "claims.csv")
     robustness = (RESULTS / "robustness-verdict.md").read_text()
+    # The page names each point of the sweep by its unit and lambda, the other scenarios by their name.
+    names = scenario_names(pd.read_csv(RESULTS / "sweep.csv"))
+    # As a table cell or a list item, where a scenario's name stands (the paper's words name "the paper").
+    config_name = re.compile(
+        "|".join(rf"(?:^- [^\n]*|\| ){re.escape(name)}(?: \||,|$)" for name in names), re.M
+    )
+    assert names and not config_name.search(robustness)
     for claim in CLAIMS:
         section = robustness.split(f"> {claim['quote']}")[1].split("\n## ")[0]
         rows = claims[claims.metric == claim["metric"]]
         for verdict_word in ("reproduced", "inconclusive", "not reproduced", "opposite"):
             named = re.search(rf"^- {verdict_word}: (.*)$", section, flags=re.M)
-            held = rows[rows.verdict == verdict_word].scenario.tolist()
+            held = [names.get(s, s) for s in rows[rows.verdict == verdict_word].scenario]
             assert (named[1] if named else "") == ", ".join(held), (claim["metric"], verdict_word)
 
 
