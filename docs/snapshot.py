@@ -173,7 +173,8 @@ EXPLORATORY = {"unit-dm": "294b08b", "unit-3.16": "294b08b", "unit-31.6": "294b0
 def sweep_rows(snapshot: Path, mark_exploratory: bool = False) -> list[str]:
     """The headline table: one row per point of the sweep, one cell per claim (at most ten words each).
 
-    With ``mark_exploratory`` (the report's Table 1) a point of :data:`EXPLORATORY` is marked so after its name.
+    With ``mark_exploratory`` (the report's Table 1) a point of :data:`EXPLORATORY` is marked so
+    after its name.
     """
     from ite.study.analysis import CLAIMS
 
