@@ -194,8 +194,19 @@ def sweep_rows(snapshot: Path, mark_exploratory: bool = False) -> list[str]:
     return lines
 
 
+def placebos(snapshot: Path) -> list[str]:
+    """The scenarios that compare the original fitness with itself: those that adapt no modified map
+    (``maps.csv`` lists each map's scenarios)."""
+    maps = pd.read_csv(snapshot / "maps.csv")
+    users: dict[str, set[str]] = {}
+    for row in maps.itertuples():
+        for scenario in str(row.scenarios).split(";"):
+            users.setdefault(scenario, set()).add(row.variant)
+    return [scenario for scenario, variants in users.items() if variants == {"original"}]
+
+
 def other_rows(snapshot: Path) -> list[str]:
-    """The scenarios that are no point of the sweep, in the same short form."""
+    """The scenarios that are no point of the sweep, in the same short form; a placebo named so."""
     from ite.study.analysis import CLAIMS
 
     claims = pd.read_csv(snapshot / "claims.csv")
@@ -204,12 +215,16 @@ def other_rows(snapshot: Path) -> list[str]:
         "| scenario | maps | " + " | ".join(SHORT_NAMES[c["metric"]] for c in CLAIMS) + " |",
         "| --- | --- |" + " --- |" * len(CLAIMS),
     ]
+    control = set(placebos(snapshot))
     for scenario, part in claims.groupby("scenario", sort=False):
         if scenario in points:
             continue
         part = part.set_index("metric", drop=False)
         cells = [_cell(part.loc[c["metric"]]) for c in CLAIMS]
-        lines.append(f"| {scenario} | {int(part['n_maps'].iloc[0])} | " + " | ".join(cells) + " |")
+        name = (
+            f"{scenario} (original against original: no true difference)" if scenario in control else scenario
+        )
+        lines.append(f"| {name} | {int(part['n_maps'].iloc[0])} | " + " | ".join(cells) + " |")
     return lines
 
 
@@ -337,6 +352,8 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
             f"{_percent_farther(float(distance['ratio']))} "
             f"({_ratio(distance['ratio'], distance['ci_low'], distance['ci_high'])})."
         )
+    # A placebo compares the original fitness with itself: no claim of the paper's is about it.
+    claims = claims[~claims["scenario"].isin(placebos(snapshot))]
     held = claims[claims["verdict"] == REPRODUCED].groupby("scenario")["claim"].count()
     together = sorted(held[held >= 2].index)
     scenarios = claims["scenario"].nunique()
@@ -372,7 +389,6 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
         "scenarios and the details: [Results](#results) below.",
         "",
         f"![figS5_sweep]({links}/figS5_sweep.png)",
-        "",
         readme_caption("figS5_sweep", snapshot),
         FIRST_END,
     ]
@@ -398,7 +414,7 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
             "",
         ]
         if (snapshot / "sweep.csv").exists():
-            lines += [*sweep_rows(snapshot), "", f"![figS5_sweep]({links}/figS5_sweep.png)", ""]
+            lines += [*sweep_rows(snapshot), "", f"![figS5_sweep]({links}/figS5_sweep.png)"]
             lines += [readme_caption("figS5_sweep", snapshot), ""]
             lines += [finding(snapshot), ""]
         lines += [
@@ -424,7 +440,8 @@ def results_block(snapshot: Path = SNAPSHOT, links: str = "docs/results") -> str
     names = [*sorted(p.stem for p in snapshot.glob("fig[34]_paths_*.png")), *FIGURES]
     names += [n for n in BASELINE_FIGURES + ROBUSTNESS_FIGURES[1:] if (snapshot / f"{n}.png").exists()]
     for name in names:
-        lines += [f"![{name}]({links}/{name}.png)", "", readme_caption(name, snapshot), ""]
+        # The caption on the line below its image: one paragraph, so the caption sits under it.
+        lines += [f"![{name}]({links}/{name}.png)", readme_caption(name, snapshot), ""]
     gifs = sorted(snapshot.glob("*.gif"))
     if gifs:
         lines += [

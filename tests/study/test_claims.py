@@ -470,5 +470,5 @@ def test_the_verdict_page_says_where_the_study_wide_verdict_differs_and_which_ma
         "**inconclusive** instead of not reproduced."
     ) in text
     assert "- The same 2 original maps (map seeds 0, 1) serve every scenario (3)" in text
-    assert "- The same 2 modified maps (map seeds 0, 1) serve a, b:" in text
+    assert "- The same 2 modified maps (map seeds 0, 1) serve a; b:" in text
     assert "serve c" not in text  # a map of one scenario alone is shared with none

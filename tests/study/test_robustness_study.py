@@ -214,7 +214,11 @@ def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
         "## Maps shared between scenarios",
     ]
     assert "improved by four times" in verdict and "**Primary p**" in verdict
-    assert "serve base, rho-0.4: across these scenarios they are the same maps adapted again" in verdict
+    # base is a point of the sweep (it changes no fitness setting): named by its unit and lambda.
+    shared = (
+        "serve m (lambda 0.667), the default reading; rho-0.4: across these scenarios they are the same maps"
+    )
+    assert shared in verdict
 
 
 def test_the_sweep_has_the_points_that_change_only_eq_7(tiny):

@@ -51,3 +51,11 @@ def test_the_workflow_catalog_file_has_the_standardized_usage_keys():
     assert set(usage["mandatory-flags"]) == {"desc", "flags"} and usage["report"] is True
     assert set(usage["software-stack-deployment"]) == {"conda", "apptainer", "apptainer+conda"}
     assert (ROOT / "config" / "README.md").exists() and (ROOT / "workflow" / "envs" / "ite.yaml").exists()
+
+
+def test_the_readme_stays_short_and_links_what_moved_out():
+    readme = (ROOT / "README.md").read_text()
+    # About 200 lines: the finding, the commands and the results; the rest lives on pages it links.
+    assert len(readme.splitlines()) <= 200
+    for page in ("docs/usage.md#what-the-workflow-writes", "docs/statistics.md", "docs/performance.md"):
+        assert f"]({page})" in readme, page

@@ -360,7 +360,7 @@ def test_the_verdicts_say_what_their_csvs_say():
         for verdict_word in ("reproduced", "inconclusive", "not reproduced", "opposite"):
             named = re.search(rf"^- {verdict_word}: (.*)$", section, flags=re.M)
             held = [names.get(s, s) for s in rows[rows.verdict == verdict_word].scenario]
-            assert (named[1] if named else "") == ", ".join(held), (claim["metric"], verdict_word)
+            assert (named[1] if named else "") == "; ".join(held), (claim["metric"], verdict_word)
 
 
 def test_the_snapshot_holds_every_experiment_behind_its_numbers():
@@ -521,3 +521,23 @@ def test_the_reports_table_1_marks_the_points_added_after_seeing_results():
     # The README's grid names the points plainly.
     readme = table_with(block(README, snapshot.START, snapshot.END), "point of eq 7")
     assert not any("exploratory" in row[0] for row in readme)
+
+
+def test_a_placebo_is_named_so_and_left_out_of_the_claims_that_hold_together(tmp_path):
+    snapshot = snapshot_module()
+    for name in ("claims.csv", "sweep.csv", "lambda_star.csv", "maps.csv"):
+        shutil.copy(RESULTS / name, tmp_path / name)
+    maps = pd.read_csv(RESULTS / "maps.csv")
+    originals = maps[maps["variant"] == "original"].copy()
+    # The placebo adapts original maps in both arms; give it two claims "reproduced".
+    originals["scenarios"] = originals["scenarios"].astype(str) + ";placebo"
+    pd.concat([maps[maps["variant"] != "original"], originals]).to_csv(tmp_path / "maps.csv", index=False)
+    claims = pd.read_csv(RESULTS / "claims.csv")
+    placebo = claims[claims["scenario"] == "rho-0.4"].assign(scenario="placebo", verdict="reproduced")
+    pd.concat([claims, placebo]).to_csv(tmp_path / "claims.csv", index=False)
+    assert snapshot.placebos(tmp_path) == ["placebo"]
+    rows = [line for line in snapshot.other_rows(tmp_path) if line.startswith("| placebo")]
+    assert rows and rows[0].startswith("| placebo (original against original: no true difference) |")
+    screen = snapshot.first_screen(tmp_path)
+    assert "hold together in placebo" not in screen and "do two of the paper's three claims hold" in screen
+    assert snapshot.placebos(RESULTS) == [s for s in claims["scenario"].unique() if s == "placebo"]

@@ -324,7 +324,8 @@ def shared_maps(maps: pd.DataFrame, display: Mapping[str, str] | None = None) ->
             if len(scenarios) == len(by_scenario):
                 who = f"every scenario ({len(scenarios)})"
             else:
-                who = ", ".join((display or {}).get(scenario, scenario) for scenario in scenarios)
+                # Semicolons: a point's name may hold a comma ("m (lambda 0.667), the default reading").
+                who = "; ".join((display or {}).get(scenario, scenario) for scenario in scenarios)
             lines.append(
                 f"- The same {len(names)} {variant} maps (map seeds {seeds}) serve {who}: across "
                 "these scenarios they are the same maps adapted again, not independent replications."
@@ -557,7 +558,7 @@ def verdict_markdown(
         for verdict in VERDICTS:
             chosen = rows[rows["verdict"] == verdict]["scenario"]
             if len(chosen):
-                lines.append(f"- {verdict}: {', '.join(map(name, chosen))}")
+                lines.append(f"- {verdict}: {'; '.join(map(name, chosen))}")
         lines.append("")
         differ = rows[rows["verdict_study_wide"] != rows["verdict"]]
         for _, row in differ.iterrows():
