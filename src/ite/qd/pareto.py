@@ -345,9 +345,13 @@ class ParetoMapElites(BatchLoop):
         pool = {name: np.concatenate([old[name][touched], newcomers[name]]) for name in old}
         keep = ~beaten_in_cell(pool["cell"], objectives(pool["measures"]), pool["birth"])
         keep &= self._under_cap(pool, keep)
-        merged = {name: np.concatenate([old[name][~touched], pool[name][keep]]) for name in old}
-        order = np.lexsort((merged["birth"], merged["cell"]))
-        self._members = {name: array[order] for name, array in merged.items()}
+        # The untouched members stay sorted by (cell, birth) and share no cell with the kept pool, so the
+        # pool's rows, sorted, go in at their cells' places: the sort of the whole archive, without it.
+        rest = {name: old[name][~touched] for name in old}
+        kept = {name: pool[name][keep] for name in old}
+        order = np.lexsort((kept["birth"], kept["cell"]))
+        at = np.searchsorted(rest["cell"], kept["cell"][order])
+        self._members = {name: np.insert(rest[name], at, kept[name][order], axis=0) for name in old}
         kept_new = keep[touched.sum() :]
         was_occupied = np.isin(newcomers["cell"], old["cell"])
         status[rows] = np.where(kept_new, np.where(was_occupied, 1, 2), 0)
