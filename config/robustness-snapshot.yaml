@@ -46,3 +46,8 @@ scenarios:
   # (map seeds 0-4; config/robustness.yaml asks for ten).
   unit-24:
     fitness: {length_unit: 24}
+  # The placebo, as in config/robustness.yaml: the original maps of map
+  # seeds 0-4 against those of seeds 5-9, through the same experiments,
+  # statistics and rules.
+  placebo:
+    placebo: {map_seed: 5}
