@@ -530,14 +530,15 @@ def test_a_placebo_is_named_so_and_left_out_of_the_claims_that_hold_together(tmp
     maps = pd.read_csv(RESULTS / "maps.csv")
     originals = maps[maps["variant"] == "original"].copy()
     # The placebo adapts original maps in both arms; give it two claims "reproduced".
-    originals["scenarios"] = originals["scenarios"].astype(str) + ";placebo"
+    originals["scenarios"] = originals["scenarios"].astype(str) + ";placebo-x"
     pd.concat([maps[maps["variant"] != "original"], originals]).to_csv(tmp_path / "maps.csv", index=False)
     claims = pd.read_csv(RESULTS / "claims.csv")
-    placebo = claims[claims["scenario"] == "rho-0.4"].assign(scenario="placebo", verdict="reproduced")
+    placebo = claims[claims["scenario"] == "rho-0.4"].assign(scenario="placebo-x", verdict="reproduced")
     pd.concat([claims, placebo]).to_csv(tmp_path / "claims.csv", index=False)
-    assert snapshot.placebos(tmp_path) == ["placebo"]
-    rows = [line for line in snapshot.other_rows(tmp_path) if line.startswith("| placebo")]
-    assert rows and rows[0].startswith("| placebo (original against original: no true difference) |")
+    assert "placebo-x" in snapshot.placebos(tmp_path)
+    rows = [line for line in snapshot.other_rows(tmp_path) if line.startswith("| placebo-x")]
+    assert rows and rows[0].startswith("| placebo-x (original against original: no true difference) |")
     screen = snapshot.first_screen(tmp_path)
     assert "hold together in placebo" not in screen and "do two of the paper's three claims hold" in screen
-    assert snapshot.placebos(RESULTS) == [s for s in claims["scenario"].unique() if s == "placebo"]
+    # The committed snapshot's placebo is found the same way, and no other scenario is taken for one.
+    assert snapshot.placebos(RESULTS) == ["placebo"]
