@@ -348,12 +348,19 @@ def test_the_snapshot_config_needs_no_map_beyond_the_shipped_ones(tmp_path):
         for name, override in (layer.get("scenarios") or {}).items():
             scenarios[name] = {**scenarios.get(name, {}), **(override or {})}
     readings: dict = {}
+    original_seeds: set[int] = set()
     for override in scenarios.values():
+        count = override.get("map_seeds", map_seeds)
+        original_seeds |= set(range(count))
+        if "placebo" in override:
+            # A placebo's second arm adapts original maps of its own seeds, no modified map.
+            first = override["placebo"]["map_seed"]
+            original_seeds |= set(range(first, first + count))
+            continue
         fitness = override.get("fitness", {})
         reading = (fitness.get("length_unit", "m"), fitness.get("w_distance"), fitness.get("w_variance"))
-        readings[reading] = max(readings.get(reading, 0), override.get("map_seeds", map_seeds))
-    originals = max(readings.values())
-    assert planned.stdout.count("rule restore_map:") == originals + sum(readings.values())
+        readings[reading] = max(readings.get(reading, 0), count)
+    assert planned.stdout.count("rule restore_map:") == len(original_seeds) + sum(readings.values())
 
 
 def test_a_map_built_with_another_mujoco_is_refused(folder, tmp_path):
