@@ -114,6 +114,11 @@ GIF_WIDTH = 480
 GIF_FPS = 10
 
 
+def _map_counts(table: pd.DataFrame) -> str:
+    """The numbers of maps per fitness a table's rows rest on, in words: ``5`` or ``5 or 10``."""
+    return " or ".join(map(str, sorted(set(table["n_maps"]))))
+
+
 def _number(value: float) -> str:
     # Two decimals near 1, three significant digits for the millimetre reading's tens.
     return f"{value:.2f}" if abs(value) < 10 else f"{value:#.3g}".rstrip(".")
@@ -238,7 +243,7 @@ def finding(snapshot: Path) -> str:
     points = sweep.drop_duplicates("scenario")
     on_curve = sweep[sweep["on_curve"].astype(bool)]
     curve = on_curve.drop_duplicates("scenario")
-    maps = " or ".join(map(str, sorted(set(sweep["n_maps"]))))
+    maps = _map_counts(sweep)
     # "at" keeps a numeric unit's label (1/31.6 m) apart from its lambda.
     named = ", ".join(f"{point_label(p)} at {lambda_text(p.penalty_weight)}" for _, p in curve.iterrows())
     scale = (
@@ -322,7 +327,7 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
             f"{_ratio(row['ratio'], row['ci_low'], row['ci_high'])}, {VERDICT_WORDS[metric][row['verdict']]}"
         )
 
-    maps = " or ".join(map(str, sorted(set(claims["n_maps"]))))
+    maps = _map_counts(claims)
     sentences = []
     if "paper" in set(points["scenario"]):
         weight = lambda_text(points.loc[points["scenario"] == "paper", "penalty_weight"].iloc[0])
@@ -484,12 +489,12 @@ def readme_caption(name: str, snapshot: Path) -> str:
     """One line under a README figure: what it shows and its scale (maps, map seeds, reading of eq 7)."""
     if name == "figS5_sweep":
         sweep = pd.read_csv(snapshot / "sweep.csv")
-        maps = " or ".join(map(str, sorted(set(sweep["n_maps"]))))
+        maps = _map_counts(sweep)
         points = sweep["scenario"].nunique()
         return f"*{README_WORDS[name]}: {points} points of eq 7, {maps} maps per fitness at each.*"
     if name == "figS4_robustness":
         claims = pd.read_csv(snapshot / "claims.csv")
-        maps = " or ".join(map(str, sorted(set(claims["n_maps"]))))
+        maps = _map_counts(claims)
         return (
             f"*{README_WORDS[name]}: {claims['scenario'].nunique()} scenarios, {maps} maps per fitness each.*"
         )
