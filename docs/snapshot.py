@@ -70,7 +70,14 @@ FIGURES = ("fig5_iterations", "fig6_distance", "fig7_variance")
 #: The base study's figures that exist only where it ran the baselines.
 BASELINE_FIGURES = ("figS2_baselines",)
 #: The robustness study's tables copied as they are (claims.csv is copied too).
-ROBUSTNESS_TABLES = ("replicates.csv", "damages.csv", "maps.csv", "sweep.csv", "lambda_star.csv")
+ROBUSTNESS_TABLES = (
+    "replicates.csv",
+    "damages.csv",
+    "maps.csv",
+    "sweep.csv",
+    "lambda_star.csv",
+    "zero_dose.csv",
+)
 ROBUSTNESS_FIGURES = ("figS5_sweep", "figS4_robustness", "figS3_map_measures")
 CLAIM_NAMES = {
     "lateral_variance": "lateral variance about 4x lower with the modification",
@@ -300,6 +307,59 @@ def finding(snapshot: Path) -> str:
         f"(interpolated between {bracket[0]} and {bracket[1]}; {method}). At the measured "
         f"point nearest it, {point_name(point)}: "
         f"{'; '.join(parts)}: {together}.{summary}"
+    )
+
+
+def zero_dose_rows(snapshot: Path) -> list[str]:
+    """The zero dose against each point of the curve, lateral variance: how much of each point's
+    effect comes without the penalty, and what the penalty adds (``zero_dose.csv``); none without it."""
+    path = snapshot / "zero_dose.csv"
+    if not path.exists():
+        return []
+    table = pd.read_csv(path)
+    table = table[table["metric"] == "lateral_variance"]
+    if table.empty:
+        return []
+    points = pd.read_csv(snapshot / "sweep.csv").drop_duplicates("scenario").set_index("scenario")
+    lines = [
+        "| point of eq 7 | original maps | lateral-variance ratio original / modified: no penalty | "
+        "at the point | share without the penalty | the penalty's own effect, no penalty / point "
+        "[95 % CI, Welch] |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for row in table.itertuples():
+        lines.append(
+            f"| {point_label(points.loc[row.point])} (lambda {lambda_text(row.penalty_weight)}) | "
+            f"{row.n_original} | {_number(row.ratio_zero)} | {_number(row.ratio_point)} | "
+            f"{100 * row.share:.0f} % | {_ratio(row.penalty_ratio, row.penalty_low, row.penalty_high)} |"
+        )
+    return lines
+
+
+def zero_dose_words(snapshot: Path) -> str:
+    """The zero dose at the curve's lowest point, in one sentence (empty without a zero dose)."""
+    rows = zero_dose_rows(snapshot)
+    if not rows:
+        return ""
+    table = pd.read_csv(snapshot / "zero_dose.csv")
+    first = table[table["metric"] == "lateral_variance"].sort_values("penalty_weight").iloc[0]
+    points = pd.read_csv(snapshot / "sweep.csv").drop_duplicates("scenario").set_index("scenario")
+    name = point_name(points.loc[first["point"]])
+    low, high = first["penalty_low"], first["penalty_high"]
+    if low > 1:
+        penalty = "the penalty itself lowers the lateral variance further, the interval wholly above 1"
+    elif high < 1:
+        penalty = "with the penalty the lateral variance is higher, the interval wholly below 1"
+    else:
+        penalty = "the penalty's own effect is not shown: its interval holds 1"
+    return (
+        f"At the curve's lowest point, {name}, eq 7 without its penalty already gives "
+        f"{100 * first['share']:.0f} % of the log lateral-variance ratio ({_number(first['ratio_zero'])} "
+        f"of {_number(first['ratio_point'])}, over the {int(first['n_original'])} original maps both "
+        "adapt): that part comes from taking the maximum forward position instead of the position at 5 s. "
+        "No penalty / "
+        f"{point_label(points.loc[first['point']])}: "
+        f"{_ratio(first['penalty_ratio'], low, high)}, {penalty}."
     )
 
 
@@ -535,6 +595,26 @@ def shared_words(snapshot: Path) -> str:
     return " ".join(words) + (" " if words else "")
 
 
+def zero_dose_section(snapshot: Path, links: str) -> list[str]:
+    """The report's zero dose: its sentence and Table 1b, each followed by a blank line; none without it."""
+    rows = zero_dose_rows(snapshot)
+    if not rows:
+        return []
+    return [
+        "### The zero dose",
+        "",
+        zero_dose_words(snapshot),
+        "",
+        "Table 1b. Eq 7 without its penalty (`lambda` 0) against each point of the curve, lateral variance, "
+        "over the original maps both adapt: the ratios original / modified, the share of the point's log "
+        "ratio that the zero dose already gives, and the penalty's own effect, the zero dose's modified maps "
+        f"over the point's ([zero_dose.csv]({links}/zero_dose.csv)).",
+        "",
+        *rows,
+        "",
+    ]
+
+
 def report_results_block(snapshot: Path = SNAPSHOT) -> str:
     """The report's Results: the sweep, the other choices and the maps, each table and figure captioned."""
     links = "results"
@@ -563,6 +643,7 @@ def report_results_block(snapshot: Path = SNAPSHOT) -> str:
         "a dotted break where the snapshot has it: eq 7 without its penalty (`lambda` 0); dashed line and "
         "band: the `lambda` of four-fold with its 95 % interval.",
         "",
+        *zero_dose_section(snapshot, links),
         "### The study's other choices",
         "",
         "Table 2. The scenarios that change something else than eq 7 (its Gaussian process, the reality "

@@ -255,6 +255,58 @@ def test_the_sweep_table_and_the_nearest_point():
     assert sweep.nearest_point(points, math.nan) == ""
 
 
+def zero_dose_study():
+    # The zero dose "none" (3 maps) and the curve point "m" (5 maps) share original maps 0-2; the
+    # original maps' log means are d_s (maps 3 and 4 far off, so using them would show), the zero
+    # dose's modified ones -log 2 + a_s, the point's -log 8 + b_s, a and b of mean 0.
+    a, b = np.array([-0.2, 0.0, 0.2]), np.array([-0.3, -0.1, 0.0, 0.1, 0.3])
+    d = np.array([0.1, -0.1, 0.0, 3.0, 3.0])
+    replicates = pd.concat(
+        [
+            per_map_rows("none", np.exp(d[:3]), np.exp(-math.log(2) + a)),
+            per_map_rows("m", np.exp(d), np.exp(-math.log(8) + b)),
+            per_map_rows("other-weights", np.exp(d[:3]), np.exp(a)),
+        ]
+    )
+    points = pd.DataFrame(
+        {
+            "scenario": ["none", "other-weights", "m"],
+            "w_distance": [0.6, 0.8, 0.6],
+            "penalty_weight": [0.0, 0.0, 2 / 3],
+            "on_curve": [False, False, True],
+        }
+    )
+    return replicates, points, a, b
+
+
+def test_the_zero_dose_share_and_the_penalty_s_own_effect_by_hand():
+    replicates, points, a, b = zero_dose_study()
+    table = sweep.zero_dose_table(replicates, points, level=0.95)
+    assert list(table.columns) == list(sweep.ZERO_DOSE_COLUMNS)
+    # Only the zero dose of the curve's w_d (0.6) is set against the curve: "other-weights" has w_d 0.8.
+    (row,) = table.to_dict("records")
+    assert (row["zero_dose"], row["point"], row["metric"]) == ("none", "m", "lateral_variance")
+    assert (row["n_zero"], row["n_point"], row["n_original"]) == (3, 5, 3)
+    # Over the shared original maps 0-2 (mean log 0): ratios 2 and 8, so log 2 / log 8 = 1/3 of the
+    # point's log ratio comes without a penalty, and the penalty itself lowers the variance 4-fold.
+    assert row["ratio_zero"] == pytest.approx(2.0)
+    assert row["ratio_point"] == pytest.approx(8.0)
+    assert row["share"] == pytest.approx(1 / 3)
+    assert row["penalty_ratio"] == pytest.approx(4.0)
+    va, vb = np.var(a, ddof=1) / 3, np.var(b, ddof=1) / 5
+    df = (va + vb) ** 2 / (va**2 / 2 + vb**2 / 4)
+    reach = stats.t.ppf(0.975, df) * math.sqrt(va + vb)
+    assert row["penalty_low"] == pytest.approx(4.0 * math.exp(-reach))
+    assert row["penalty_high"] == pytest.approx(4.0 * math.exp(reach))
+
+
+def test_without_a_zero_dose_or_a_curve_the_zero_dose_table_is_empty_with_its_columns():
+    replicates, points, _, _ = zero_dose_study()
+    for kept in (["other-weights", "m"], ["none", "other-weights"]):
+        table = sweep.zero_dose_table(replicates, points[points["scenario"].isin(kept)])
+        assert table.empty and list(table.columns) == list(sweep.ZERO_DOSE_COLUMNS)
+
+
 # --- one knob ------------------------------------------------------------------------------
 
 

@@ -542,3 +542,34 @@ def test_a_placebo_is_named_so_and_left_out_of_the_claims_that_hold_together(tmp
     assert "hold together in placebo" not in screen and "do two of the paper's three claims hold" in screen
     # The committed snapshot's placebo is found the same way, and no other scenario is taken for one.
     assert snapshot.placebos(RESULTS) == ["placebo"]
+
+
+def test_the_zero_dose_says_its_share_and_the_penalty_s_own_effect_from_its_table(tmp_path):
+    snapshot = snapshot_module()
+    shutil.copy(RESULTS / "sweep.csv", tmp_path / "sweep.csv")
+    assert snapshot.zero_dose_section(tmp_path, "results") == []  # no zero_dose.csv: no section
+    from ite.study.sweep import ZERO_DOSE_COLUMNS as columns
+
+    rows = [
+        # The share and the ratios are read from their columns (0.6 is not log 1.3 / log 1.55).
+        ["none", "paper", 2 / 3, "lateral_variance", 5, 5, 5, 1.3, 1.55, 0.6, 1.19, 0.8, 1.7, 0.95],
+        ["none", "unit-dm", 20 / 3, "lateral_variance", 5, 5, 5, 1.3, 3.0, 0.24, 2.3, 1.4, 3.9, 0.95],
+        ["none", "paper", 2 / 3, "iterations", 5, 5, 5, 1.0, 1.1, 0.0, 1.1, 0.9, 1.3, 0.95],
+    ]
+    pd.DataFrame(rows, columns=list(columns)).to_csv(tmp_path / "zero_dose.csv", index=False)
+    section = snapshot.zero_dose_section(tmp_path, "results")
+    words = snapshot.zero_dose_words(tmp_path)
+    assert words in section and "[zero_dose.csv](results/zero_dose.csv)" in "\n".join(section)
+    assert "m (lambda 0.667), the default reading" in words
+    assert "already gives 60 % of the log lateral-variance ratio (1.30 of 1.55, over the 5 original" in words
+    assert "1.19 [0.80, 1.70], the penalty's own effect is not shown: its interval holds 1" in words
+    # One row per curve point, lateral variance only.
+    table = table_with("\n".join(section), "share without the penalty")
+    assert [row[0] for row in table[1:]] == ["m (lambda 0.667)", "dm (lambda 6.67)"]
+    assert table[2][3:] == ["3.00", "24 %", "2.30 [1.40, 3.90]"]
+    # An interval wholly above 1 says the penalty lowers the variance further.
+    frame = pd.read_csv(tmp_path / "zero_dose.csv")
+    frame.loc[0, ["penalty_low", "penalty_high"]] = [1.05, 1.4]
+    frame.to_csv(tmp_path / "zero_dose.csv", index=False)
+    words = snapshot.zero_dose_words(tmp_path)
+    assert "lowers the lateral variance further, the interval wholly above 1" in words

@@ -437,6 +437,7 @@ def final_targets():
                 "verdict.md",
                 "sweep.csv",
                 "lambda_star.csv",
+                "zero_dose.csv",
             ],
         )
         figures = ["figS3_map_measures", "figS4_robustness"]

@@ -42,6 +42,11 @@ rule robustness:
             caption="../report/lambda_star.rst",
             category="Robustness",
         ),
+        zero_dose=report(
+            "results/robustness/zero_dose.csv",
+            caption="../report/zero_dose.rst",
+            category="Robustness",
+        ),
     log:
         "results/logs/robustness.log",
     localrule: True

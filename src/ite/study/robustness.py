@@ -575,7 +575,7 @@ def verdict_markdown(
 
 
 #: The tables :func:`study_tables` gives, by the robustness rule's output names.
-STUDY_TABLES: tuple[str, ...] = ("claims", "replicates", "damages", "sweep", "lambda_star")
+STUDY_TABLES: tuple[str, ...] = ("claims", "replicates", "damages", "sweep", "lambda_star", "zero_dose")
 
 
 def study_tables(
@@ -592,7 +592,8 @@ def study_tables(
     interval's pairing: ``t-paired`` where the primary interval is paired,
     else the unpaired, Welch one (``t-unpaired``'s pooled variance has no
     counterpart across two points' modified maps and their shared
-    original ones).
+    original ones); and :func:`ite.study.sweep.zero_dose_table` at the
+    primary level.
 
     Parameters
     ----------
@@ -613,4 +614,5 @@ def study_tables(
         "damages": damages,
         "sweep": sweep.sweep_table(claims, points),
         "lambda_star": sweep.lambda_star_frame(star),
+        "zero_dose": sweep.zero_dose_table(replicates, points, level=1 - alpha),
     }

@@ -17,6 +17,7 @@ is the zero dose (``w_v = 0``, ``lambda = 0``: eq 7's ``max y`` without the
 penalty, which is not the original fitness's ``y_T``).
 
 :func:`sweep_table` gathers each point's three claims;
+:func:`zero_dose_table` sets the zero dose against the curve's points;
 :func:`lambda_star` estimates the ``lambda`` at which the lateral-variance
 ratio original / modified equals 4, with a confidence interval from the
 map-level data, by inverting a t-test along the curve interpolated linearly
@@ -72,6 +73,22 @@ LAMBDA_STAR_COLUMNS: tuple[str, ...] = (
     "method",
     "level",
     "points",
+)
+ZERO_DOSE_COLUMNS: tuple[str, ...] = (
+    "zero_dose",
+    "point",
+    "penalty_weight",
+    "metric",
+    "n_zero",
+    "n_point",
+    "n_original",
+    "ratio_zero",
+    "ratio_point",
+    "share",
+    "penalty_ratio",
+    "penalty_low",
+    "penalty_high",
+    "level",
 )
 
 
@@ -356,6 +373,92 @@ def lambda_star(
             above_range=bool(max(accepted) >= logs[-1]),
         )
     return result
+
+
+def zero_dose_table(replicates: pd.DataFrame, points: pd.DataFrame, level: float = 0.95) -> pd.DataFrame:
+    """How much of each curve point's effect the zero dose already has, and what the penalty adds.
+
+    The zero dose (``penalty_weight`` 0, the curve's ``w_d``) is eq 7's
+    ``max_t y_t`` without its penalty. Against a curve point ``p``, over the
+    original maps that both adapt (the same maps, shared), with ``o`` the
+    mean over those maps of the log per-map mean, and ``z`` and ``m_p`` the
+    same over the zero dose's and over the point's modified maps:
+
+    - ``ratio_zero = exp(o - z)`` and ``ratio_point = exp(o - m_p)``, the
+      ratios original / modified over the same original maps;
+    - ``share = (o - z) / (o - m_p)``: the part of the point's log ratio that
+      the switch from ``y_T`` to ``max y`` gives without any penalty (1: all
+      of it, 0: none);
+    - ``penalty_ratio = exp(z - m_p)`` with its Welch interval at ``level``:
+      what the penalty itself changes, no penalty / with it. The two sets of
+      modified maps are different maps (another fitness), so they are taken
+      as independent samples; the shared original maps cancel.
+
+    Parameters
+    ----------
+    replicates : pandas.DataFrame
+        ``replicates.csv``.
+    points : pandas.DataFrame
+        :func:`points_frame`.
+    level : float
+
+    Returns
+    -------
+    pandas.DataFrame
+        :data:`ZERO_DOSE_COLUMNS`, one row per zero dose, curve point (by ``lambda``) and metric;
+        empty where the study has no zero dose or no curve point.
+    """
+    rows = []
+    curve = points[points["on_curve"].astype(bool)].sort_values("penalty_weight")
+    zeros = points[(points["penalty_weight"] == 0) & points["w_distance"].isin(set(curve["w_distance"]))]
+    for zero in zeros["scenario"]:
+        for point in curve.itertuples():
+            for metric in replicates["metric"].drop_duplicates():
+                of_metric = replicates[replicates["metric"] == metric]
+                a = of_metric[of_metric["scenario"] == zero].set_index("map_seed")
+                b = of_metric[of_metric["scenario"] == point.scenario].set_index("map_seed")
+                shared = sorted(set(a.index) & set(b.index))
+                if len(a) < 2 or len(b) < 2 or not shared:
+                    continue
+                with np.errstate(divide="ignore"):
+                    original = float(np.mean(np.log(a.loc[shared, "mean_original"].to_numpy(float))))
+                    z = np.log(a["mean_modified"].to_numpy(float))
+                    m = np.log(b["mean_modified"].to_numpy(float))
+                low, high = _welch_interval(z, m, level)
+                effect_zero, effect_point = original - z.mean(), original - m.mean()
+                rows.append(
+                    {
+                        "zero_dose": zero,
+                        "point": point.scenario,
+                        "penalty_weight": point.penalty_weight,
+                        "metric": metric,
+                        "n_zero": len(z),
+                        "n_point": len(m),
+                        "n_original": len(shared),
+                        "ratio_zero": math.exp(effect_zero),
+                        "ratio_point": math.exp(effect_point),
+                        "share": effect_zero / effect_point if effect_point else math.nan,
+                        "penalty_ratio": math.exp(z.mean() - m.mean()),
+                        "penalty_low": low,
+                        "penalty_high": high,
+                        "level": level,
+                    }
+                )
+    return pd.DataFrame(rows, columns=list(ZERO_DOSE_COLUMNS))
+
+
+def _welch_interval(a: np.ndarray, b: np.ndarray, level: float) -> tuple[float, float]:
+    """The Welch interval of ``exp(mean a - mean b)`` for two independent samples of logs."""
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        return math.nan, math.nan
+    parts = [(a.var(ddof=1) / len(a), len(a) - 1), (b.var(ddof=1) / len(b), len(b) - 1)]
+    variance = sum(v for v, _ in parts)
+    difference = a.mean() - b.mean()
+    if variance == 0:
+        return math.exp(difference), math.exp(difference)
+    df = variance**2 / sum(v**2 / d for v, d in parts)
+    reach = float(scipy_stats.t.ppf(0.5 + level / 2, df)) * math.sqrt(variance)
+    return math.exp(difference - reach), math.exp(difference + reach)
 
 
 def lambda_star_frame(result: Mapping) -> pd.DataFrame:
