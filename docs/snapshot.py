@@ -209,12 +209,10 @@ def sweep_rows(snapshot: Path, mark_exploratory: bool = False) -> list[str]:
 def placebos(snapshot: Path) -> list[str]:
     """The scenarios that compare the original fitness with itself: those that adapt no modified map
     (``maps.csv`` lists each map's scenarios)."""
-    maps = pd.read_csv(snapshot / "maps.csv")
-    users: dict[str, set[str]] = {}
-    for row in maps.itertuples():
-        for scenario in str(row.scenarios).split(";"):
-            users.setdefault(scenario, set()).add(row.variant)
-    return [scenario for scenario, variants in users.items() if variants == {"original"}]
+    from ite.study.robustness import maps_by_scenario
+
+    users = maps_by_scenario(pd.read_csv(snapshot / "maps.csv"))
+    return [scenario for scenario, variants in users.items() if set(variants) == {"original"}]
 
 
 def other_rows(snapshot: Path) -> list[str]:
@@ -573,14 +571,12 @@ def readme_caption(name: str, snapshot: Path) -> str:
 
 def shared_words(snapshot: Path) -> str:
     """Which of Table 2's scenarios adapt a sweep point's maps again, in a sentence each ('' if none)."""
+    from ite.study.robustness import maps_by_scenario
+
     maps = pd.read_csv(snapshot / "maps.csv")
     sweep = pd.read_csv(snapshot / "sweep.csv")
     points = list(dict.fromkeys(sweep["scenario"]))
-    modified = maps[maps["variant"] == "modified"]
-    owners: dict[str, set[str]] = {}
-    for row in modified.itertuples():
-        for scenario in str(row.scenarios).split(";"):
-            owners.setdefault(scenario, set()).add(row.map)
+    owners = {scenario: of.get("modified") for scenario, of in maps_by_scenario(maps).items()}
     claims = pd.read_csv(snapshot / "claims.csv")
     others = [name for name in dict.fromkeys(claims["scenario"]) if name not in points]
     words = []

@@ -246,3 +246,17 @@ def test_the_new_map_columns_are_in_every_map(tiny):
     for directory in (tiny / "maps").iterdir():
         frame = load_map(directory)
         assert all(np.isfinite(frame[c]).all() for c in MEASURE_COLUMNS)
+
+
+def test_maps_by_scenario_reads_each_maps_scenarios_by_variant():
+    maps = pd.DataFrame(
+        {
+            "map": ["o0", "o5", "m0"],
+            "variant": ["original", "original", "modified"],
+            "scenarios": ["paper;placebo", "placebo", "paper"],
+        }
+    )
+    assert robustness.maps_by_scenario(maps) == {
+        "paper": {"original": {"o0"}, "modified": {"m0"}},
+        "placebo": {"original": {"o0", "o5"}},
+    }

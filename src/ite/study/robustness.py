@@ -299,6 +299,16 @@ def _seeds(seeds: Sequence[int]) -> str:
     return ", ".join(map(str, seeds))
 
 
+def maps_by_scenario(maps: pd.DataFrame) -> dict[str, dict[str, set[str]]]:
+    """Scenario -> variant -> the names of the maps it adapts, from ``maps.csv`` (its ``scenarios``
+    column lists each map's scenarios, ``;``-separated), in the order the scenarios first appear."""
+    out: dict[str, dict[str, set[str]]] = {}
+    for row in maps.itertuples():
+        for scenario in str(row.scenarios).split(";"):
+            out.setdefault(scenario, {}).setdefault(row.variant, set()).add(row.map)
+    return out
+
+
 def shared_maps(maps: pd.DataFrame, display: Mapping[str, str] | None = None) -> list[str]:
     """Which scenarios adapt the same maps (from ``maps.csv``), one sentence per group of them.
 
@@ -310,10 +320,7 @@ def shared_maps(maps: pd.DataFrame, display: Mapping[str, str] | None = None) ->
     lines = []
     for variant in ("original", "modified"):
         rows = maps[maps["variant"] == variant]
-        by_scenario: dict[str, set[str]] = {}
-        for row in rows.itertuples():
-            for scenario in str(row.scenarios).split(";"):
-                by_scenario.setdefault(scenario, set()).add(row.map)
+        by_scenario = {scenario: of[variant] for scenario, of in maps_by_scenario(rows).items()}
         groups: dict[frozenset[str], list[str]] = {}
         for scenario, names in by_scenario.items():
             groups.setdefault(frozenset(names), []).append(scenario)
