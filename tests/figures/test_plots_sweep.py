@@ -168,3 +168,25 @@ def test_figure_s5_has_one_legend_that_names_every_region_and_interval_once():
     assert any(t.startswith("the modification walks farther") for t in texts)
     assert {"reproduced", "inconclusive", "not reproduced", "opposite"} <= set(texts)
     assert any(t.startswith("90 % interval") for t in texts) and any(t.startswith("95 %") for t in texts)
+
+
+def test_the_named_readings_never_print_over_each_other_even_where_two_points_lie_close():
+    # 1/24 m and 1/31.6 m lie 0.12 decades apart, m and 1/1.2 m less still.
+    sweep, replicates, star = tables()
+    close = []
+    for scenario, unit, weight in (("unit-24", "1/24 m", 16.0), ("unit-31.6", "1/31.6 m", 21.1),
+                                   ("unit-1.2", "1/1.2 m", 0.8)):  # fmt: skip
+        close.append(sweep[sweep.scenario == "unit-dm"].assign(scenario=scenario, length_unit=unit,
+                                                                 penalty_weight=weight))  # fmt: skip
+        replicates = pd.concat(
+            [replicates, replicates[replicates.scenario == "unit-dm"].assign(scenario=scenario)]
+        )
+    figure = plots_sweep.plot_sweep(pd.concat([sweep, *close]), replicates, star)
+    FigureCanvasAgg(figure).draw()
+    (top,) = figure.axes[0].child_axes
+    labels = top.get_xticklabels()
+    assert {"1/24 m", "1/31.6 m", "1/1.2 m", "m"} <= {t.get_text() for t in labels}
+    boxes = [t.get_window_extent() for t in labels if t.get_text()]
+    for k, box in enumerate(boxes):
+        for other in boxes[k + 1 :]:
+            assert not box.overlaps(other), "two named readings overlap"

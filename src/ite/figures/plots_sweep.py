@@ -158,6 +158,7 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
     top.xaxis.set_major_formatter(FixedFormatter([point_label(row) for _, row in points.iterrows()]))
     top.xaxis.set_minor_locator(NullLocator())
     top.tick_params(axis="x", labelsize=7, labelrotation=30)
+    _stagger(top.xaxis, np.log10(points["x"].to_numpy(float)))
     # The verdicts' colours, then every panel's region and interval, in one legend below the panels.
     proxies = [
         Line2D([], [], ls="", marker="s", ms=6, color=VERDICT_COLOURS[verdict], label=verdict)
@@ -178,6 +179,23 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
         fontsize=9,
     )
     return fig
+
+
+#: Neighbouring named readings nearer than this (decades of lambda) would print over each other.
+CROWDED_DECADES = 0.3
+#: How far a crowded reading's name is raised above its neighbour's (points).
+STAGGER_PAD = 20.0
+
+
+def _stagger(axis, positions: np.ndarray) -> None:
+    """Raise every other name of a run of crowded ticks (1/24 m beside 1/31.6 m) so that none overlap."""
+    ticks = axis.get_major_ticks(len(positions))
+    raised = False
+    for k, tick in enumerate(ticks):
+        crowded = k > 0 and positions[k] - positions[k - 1] < CROWDED_DECADES
+        raised = crowded and not raised
+        if raised:
+            tick.set_pad(tick.get_pad() + STAGGER_PAD)
 
 
 def _minor_label(value: float, _position: int) -> str:
