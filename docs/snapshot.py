@@ -77,6 +77,7 @@ ROBUSTNESS_TABLES = (
     "sweep.csv",
     "lambda_star.csv",
     "zero_dose.csv",
+    "sources.csv",
 )
 ROBUSTNESS_FIGURES = ("figS5_sweep", "figS4_robustness", "figS3_map_measures")
 CLAIM_NAMES = {

@@ -1,6 +1,7 @@
 # A tiny robustness study for the test suite, layered on config/smoke.yaml:
-# two map replicates, three scenarios (one of no overrides, one with its own
-# maps, one sharing the first's maps), one baseline. Not a result.
+# two map replicates, four scenarios (one of no overrides, one with its own
+# maps, one sharing the first's maps, one whose maps are extracted from a
+# Pareto map per seed), one baseline. Not a result.
 map_seeds: 2
 baselines: [map-best]
 map_elites:
@@ -17,6 +18,8 @@ scenarios:
   rho-0.4:
     adaptation: {length_scale: 0.4}
     seeds: 3
+  base-pareto:
+    maps: {source: pareto}
 # One of its maps is shipped (tests/data/shipped-maps, made by `ite ship-map`):
 # the study restores it instead of building it.
 shipped_maps:

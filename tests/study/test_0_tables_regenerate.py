@@ -46,7 +46,7 @@ import pytest
 from helpers import stand_in_map
 
 from ite.qd import maps
-from ite.study import analysis, design, robustness, sweep
+from ite.study import analysis, design, robustness, sources, sweep
 
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "results"
@@ -137,6 +137,7 @@ def regenerated(tmp_path_factory) -> SimpleNamespace:
             map_seeds=sorted({spec.seed for spec in plan.maps.values()}),
             statistics=config["statistics"],
             points=sweep_points,
+            source_pairs=sources.source_pairs(plan),
         ),
     )
     with pytest.MonkeyPatch.context() as patch:
@@ -155,11 +156,14 @@ def regenerated(tmp_path_factory) -> SimpleNamespace:
     return SimpleNamespace(tables=tables, plan=plan, config=config, base_statistics=base_statistics)
 
 
-def assert_same_table(ours: pd.DataFrame, theirs: pd.DataFrame, name: str) -> None:
-    """Same columns in the same order, same rows in the same order; numbers to ``RTOL``, the rest exactly."""
+def assert_same_table(ours: pd.DataFrame, theirs: pd.DataFrame, name: str, empty: bool = False) -> None:
+    """Same columns in the same order, same rows in the same order; numbers to ``RTOL``, the rest exactly.
+
+    ``empty``: the table is expected to have no rows (a comparison the study has nothing for).
+    """
     assert list(ours.columns) == list(theirs.columns), f"{name}: columns differ"
     assert len(ours) == len(theirs), f"{name}: {len(ours)} rows regenerated, {len(theirs)} committed"
-    assert len(theirs) > 0, f"{name} is empty"
+    assert (len(theirs) == 0) == empty, f"{name} is {'not ' if empty else ''}empty"
     for column in theirs.columns:
         mine, committed_values = ours[column], theirs[column]
         numeric = all(
@@ -185,7 +189,9 @@ def assert_same_table(ours: pd.DataFrame, theirs: pd.DataFrame, name: str) -> No
 
 @pytest.mark.parametrize("name", TABLES)
 def test_the_committed_robustness_table_is_what_the_code_writes(regenerated, name):
-    assert_same_table(regenerated.tables[name], pd.read_csv(RESULTS / name), name)
+    # The snapshot has no scenario of maps extracted from Pareto maps, so nothing to set beside a twin.
+    empty = name == "sources.csv" and not sources.source_pairs(regenerated.plan)
+    assert_same_table(regenerated.tables[name], pd.read_csv(RESULTS / name), name, empty=empty)
 
 
 def test_the_regeneration_reads_every_committed_scenario(regenerated):

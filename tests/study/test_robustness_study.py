@@ -10,7 +10,7 @@ from conftest import ROOT, SMOKE, STUDY_TABLES, run_to_the_end
 from ite.study import analysis, robustness
 
 TINY = ROOT / "tests" / "data" / "robustness-tiny.yaml"
-SCENARIOS = ["base", "unit-cm", "rho-0.4"]
+SCENARIOS = ["base", "unit-cm", "rho-0.4", "base-pareto"]
 
 
 @pytest.fixture(scope="module")
@@ -55,8 +55,13 @@ def test_scenarios_layer_on_the_base_without_defaults(tiny):
 def test_maps_are_built_once_and_shared(tiny):
     maps = pd.read_csv(tiny / "robustness" / "maps.csv")
     assert list(maps.columns) == list(robustness.MAP_COLUMNS)
-    # Original maps, stored in metres, serve every unit: 2 of them and 4 modified ones.
-    assert len(maps) == 6 and len(list((tiny / "maps").iterdir())) == 6
+    # Original maps, stored in metres, serve every unit: 2 of them and 4 modified ones; base-pareto's
+    # 4 maps are extracted from 2 Pareto maps, which maps.csv leaves out (no map of one fitness).
+    assert len(maps) == 10 and len(list((tiny / "maps").iterdir())) == 12
+    extracted = maps[maps.source.fillna("") != ""]
+    assert len(extracted) == 4 and set(extracted.scenarios) == {"base-pareto"}
+    assert all(name.startswith("pareto-seed") for name in extracted.source)
+    maps = maps[maps.source.fillna("") == ""]
     original = maps[maps.variant == "original"]
     assert set(original.scenarios) == {"base;unit-cm;rho-0.4"} and set(original.length_unit) == {"m"}
     modified = maps[maps.variant == "modified"]
@@ -164,7 +169,7 @@ def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
     assert (claims.n_maps == 2).all() and (claims.ci_method == "t-welch").all()
     assert claims.set_index("scenario").loc["rho-0.4", "n_experiments"].tolist() == [6, 6, 6]
     replicates = pd.read_csv(tiny / "robustness" / "replicates.csv")
-    assert list(replicates.columns) == list(robustness.REPLICATE_COLUMNS) and len(replicates) == 3 * 3 * 2
+    assert list(replicates.columns) == list(robustness.REPLICATE_COLUMNS) and len(replicates) == 4 * 3 * 2
     for scenario, part in claims.groupby("scenario"):
         stats = pd.read_csv(tiny / "scenarios" / scenario / "statistics.csv")
         summary = pd.read_csv(tiny / "scenarios" / scenario / "summary.csv")
@@ -244,6 +249,8 @@ def test_the_new_map_columns_are_in_every_map(tiny):
     from ite.qd.maps import MEASURE_COLUMNS, load_map
 
     for directory in (tiny / "maps").iterdir():
+        if directory.name.startswith("pareto-seed"):
+            continue  # a Pareto map has its own format (tests/qd/test_pareto_maps.py)
         frame = load_map(directory)
         assert all(np.isfinite(frame[c]).all() for c in MEASURE_COLUMNS)
 
@@ -260,3 +267,20 @@ def test_maps_by_scenario_reads_each_maps_scenarios_by_variant():
         "paper": {"original": {"o0"}, "modified": {"m0"}},
         "placebo": {"original": {"o0", "o5"}},
     }
+
+
+def test_a_scenario_of_extracted_maps_is_set_beside_its_dedicated_twin_and_is_no_point(tiny):
+    table = pd.read_csv(tiny / "robustness" / "sources.csv")
+    assert set(table["scenario"]) == {"base-pareto"} and set(table["dedicated"]) == {"base"}
+    # Two arms x three measures, each over the two map seeds of each side.
+    assert len(table) == 6 and set(table["n_extracted"]) == {2} and set(table["n_dedicated"]) == {2}
+    assert set(table["verdict"]) <= {"as good", "worse", "better", "undecided"}
+    replicates = pd.read_csv(tiny / "robustness" / "replicates.csv")
+    replicates = replicates.set_index(["scenario", "metric", "map_seed"]).sort_index()
+    row = table[(table["arm"] == "modified") & (table["metric"] == "lateral_variance")].iloc[0]
+    by_hand = np.exp(
+        np.mean(np.log(replicates.loc[("base-pareto", "lateral_variance"), "mean_modified"]))
+        - np.mean(np.log(replicates.loc[("base", "lateral_variance"), "mean_modified"]))
+    )
+    assert row["ratio"] == pytest.approx(by_hand)
+    assert "base-pareto" not in set(pd.read_csv(tiny / "robustness" / "sweep.csv")["scenario"])

@@ -8,6 +8,7 @@ import pytest
 
 from ite.study.analysis import STATISTICS_COLUMNS, SUMMARY_COLUMNS
 from ite.study.robustness import CLAIM_COLUMNS, DAMAGE_COLUMNS, MAP_COLUMNS, REPLICATE_COLUMNS
+from ite.study.sources import SOURCE_COLUMNS
 from ite.study.sweep import LAMBDA_STAR_COLUMNS, SWEEP_COLUMNS, ZERO_DOSE_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -29,6 +30,7 @@ WRITERS: dict[str, tuple[str, ...]] = {
     "sweep.csv": SWEEP_COLUMNS,
     "lambda_star.csv": LAMBDA_STAR_COLUMNS,
     "zero_dose.csv": ZERO_DOSE_COLUMNS,
+    "sources.csv": SOURCE_COLUMNS,
 }
 #: Sections that document only what they add: the rest of their columns are in the section named.
 INHERITS = {SCENARIO_SUMMARY: "summary.csv", "baselines.csv": "summary.csv"}

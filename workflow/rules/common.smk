@@ -11,6 +11,7 @@ from ite.qd import maps as ite_maps
 from ite.figures import rendering as ite_rendering
 from ite.qd import shipped as ite_shipped
 from ite.study import design as ite_study
+from ite.study import sources as ite_sources
 from ite.study import sweep as ite_sweep
 from ite.settings import ConfigError, read_config
 from ite.sim.simulation import BackendUnavailable, check_backend
@@ -60,6 +61,17 @@ except ConfigError as error:
 
 # The scenarios that are points of eq 7's penalty-weight sweep (fitness changed, nothing else).
 SWEEP_POINTS = ite_sweep.points_frame(ite_sweep.penalty_points(PLAN)).to_dict("records")
+# The maps of one fitness each, which the study-wide tables and Figure S3 read: a Pareto map
+# (maps: {source: pareto}) holds every fitness at once and is read through the maps extracted from it.
+FITNESS_MAPS = {
+    name: spec for name, spec in PLAN.maps.items() if spec.variant != "pareto"
+}
+# Those MAP-Elites built for their fitness, which Figure S3 compares (not those extracted).
+DEDICATED_MAPS = {
+    name: spec for name, spec in FITNESS_MAPS.items() if spec.source is None
+}
+# The scenarios whose maps come from Pareto maps, each with its dedicated twin (sources.csv).
+SOURCE_PAIRS = ite_sources.source_pairs(PLAN)
 
 if sorted(config["variants"]) != ["modified", "original"]:
     raise WorkflowError(
@@ -438,6 +450,7 @@ def final_targets():
                 "sweep.csv",
                 "lambda_star.csv",
                 "zero_dose.csv",
+                "sources.csv",
             ],
         )
         figures = ["figS3_map_measures", "figS4_robustness"]

@@ -5,7 +5,7 @@ rule robustness:
     input:
         summaries=expand("{root}/summary.csv", root=[s.root for s in PLAN.studies]),
         statistics=expand("{root}/statistics.csv", root=[s.root for s in PLAN.studies]),
-        maps=[spec.path for spec in PLAN.maps.values()],
+        maps=[spec.path for spec in FITNESS_MAPS.values()],
     output:
         claims=report(
             "results/robustness/claims.csv",
@@ -47,6 +47,11 @@ rule robustness:
             caption="../report/zero_dose.rst",
             category="Robustness",
         ),
+        sources=report(
+            "results/robustness/sources.csv",
+            caption="../report/sources.rst",
+            category="Robustness",
+        ),
     log:
         "results/logs/robustness.log",
     localrule: True
@@ -57,18 +62,19 @@ rule robustness:
         scenarios=[s.name for s in PLAN.studies],
         config_scenarios=SCENARIOS_OF_CONFIG,
         placebos=[s.name for s in PLAN.studies if s.placebo],
-        map_names=list(PLAN.maps),
-        map_studies=[list(spec.studies) for spec in PLAN.maps.values()],
-        map_seeds=sorted({spec.seed for spec in PLAN.maps.values()}),
+        map_names=list(FITNESS_MAPS),
+        map_studies=[list(spec.studies) for spec in FITNESS_MAPS.values()],
+        map_seeds=sorted({spec.seed for spec in FITNESS_MAPS.values()}),
         statistics=config["statistics"],
         points=SWEEP_POINTS,
+        source_pairs=SOURCE_PAIRS,
     script:
         "../scripts/robustness.py"
 
 
 rule figure_map_measures:
     input:
-        maps=[spec.path for spec in PLAN.maps.values()],
+        maps=[spec.path for spec in DEDICATED_MAPS.values()],
     output:
         png=report(
             "results/figures/figS3_map_measures.png",

@@ -148,6 +148,23 @@ def _level(ratio, low, high, p, n: int, df) -> MapLevel:
     return MapLevel(ratio, low, high, p, n, df)
 
 
+def welch_difference(a: np.ndarray, b: np.ndarray, level: float = 0.95) -> tuple[float, float]:
+    """The Welch interval at ``level`` of ``mean a - mean b`` for two independent samples (two sets of
+    maps' log means), with the Welch-Satterthwaite degrees of freedom; NaNs unless both hold two finite
+    values or more. No spread at all gives the difference itself as both ends."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if min(len(a), len(b)) < 2 or not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        return math.nan, math.nan
+    parts = [(a.var(ddof=1) / len(a), len(a) - 1), (b.var(ddof=1) / len(b), len(b) - 1)]
+    variance = sum(v for v, _ in parts)
+    difference = float(a.mean() - b.mean())
+    if variance == 0:
+        return difference, difference
+    df = variance**2 / sum(v**2 / d for v, d in parts)
+    reach = float(scipy_stats.t.ppf(0.5 + level / 2, df)) * math.sqrt(variance)
+    return difference - reach, difference + reach
+
+
 def sign_flip_p(log_ratios: np.ndarray) -> float:
     """Exact two-sided sign-flip p of mean log ratio = 0, over the R per-map log ratios.
 

@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from ite.settings import FitnessSettings
-from ite.study import sweep
+from ite.study import sources, sweep
 from ite.study.analysis import (
     CLAIMS,
     EQUIVALENCE_BAND,
@@ -109,6 +109,8 @@ MAP_COLUMNS: tuple[str, ...] = (
     "best_fitness",
     "best_max_forward",
     "scenarios",
+    # The Pareto map an extracted map comes from; empty for a map MAP-Elites built for its fitness.
+    "source",
 )
 
 
@@ -276,6 +278,7 @@ def maps_table(records: Sequence[MapRecord]) -> pd.DataFrame:
                 "best_fitness": attrs["best_fitness"],
                 "best_max_forward": float(record.frame["max_forward"].max()) if len(record.frame) else np.nan,
                 "scenarios": ";".join(record.scenarios),
+                "source": attrs.get("source") or "",
             }
         )
     table = pd.DataFrame(rows, columns=list(MAP_COLUMNS))
@@ -582,7 +585,15 @@ def verdict_markdown(
 
 
 #: The tables :func:`study_tables` gives, by the robustness rule's output names.
-STUDY_TABLES: tuple[str, ...] = ("claims", "replicates", "damages", "sweep", "lambda_star", "zero_dose")
+STUDY_TABLES: tuple[str, ...] = (
+    "claims",
+    "replicates",
+    "damages",
+    "sweep",
+    "lambda_star",
+    "zero_dose",
+    "sources",
+)
 
 
 def study_tables(
@@ -590,6 +601,7 @@ def study_tables(
     statistics: Mapping[str, pd.DataFrame],
     points: pd.DataFrame,
     options: Mapping[str, object],
+    source_pairs: Mapping[str, str] | None = None,
 ) -> dict[str, pd.DataFrame]:
     """The robustness job's tables from the scenarios' summaries and statistics (:data:`STUDY_TABLES`).
 
@@ -599,8 +611,9 @@ def study_tables(
     interval's pairing: ``t-paired`` where the primary interval is paired,
     else the unpaired, Welch one (``t-unpaired``'s pooled variance has no
     counterpart across two points' modified maps and their shared
-    original ones); and :func:`ite.study.sweep.zero_dose_table` at the
-    primary level.
+    original ones); :func:`ite.study.sweep.zero_dose_table` at the
+    primary level; and :func:`ite.study.sources.source_table` for
+    ``source_pairs`` (:func:`ite.study.sources.source_pairs`).
 
     Parameters
     ----------
@@ -610,6 +623,8 @@ def study_tables(
         The sweep's points (:func:`ite.study.sweep.points_frame`).
     options : mapping
         The config's ``statistics`` section: ``map_interval`` and ``alpha``.
+    source_pairs : mapping, optional
+        Scenario whose maps are extracted from Pareto maps -> its dedicated twin.
     """
     method, alpha = str(options["map_interval"]), float(options["alpha"])
     claims, replicates, damages = claims_table(summaries, statistics, method, alpha)
@@ -622,4 +637,5 @@ def study_tables(
         "sweep": sweep.sweep_table(claims, points),
         "lambda_star": sweep.lambda_star_frame(star),
         "zero_dose": sweep.zero_dose_table(replicates, points, level=1 - alpha),
+        "sources": sources.source_table(replicates, source_pairs or {}, level=1 - alpha),
     }

@@ -35,7 +35,8 @@ import pandas as pd
 from scipy import stats as scipy_stats
 
 from ite.settings import unit_label
-from ite.study.design import Plan
+from ite.study.design import Plan, map_source
+from ite.study.inference import welch_difference
 
 POINT_COLUMNS: tuple[str, ...] = (
     "scenario",
@@ -119,8 +120,11 @@ def penalty_points(plan: Plan) -> list[PenaltyPoint]:
     for study in plan.studies:
         name, settings, config = study.name, study.settings, study.config
         same_rest = replace(settings, fitness=base.fitness) == base
-        # A point may have more maps than another (where the claims are decided); a placebo is none.
-        same_design = all(config.get(k) == base_config.get(k) for k in ("damages", "seeds"))
+        # A point may have more maps than another (where the claims are decided); a placebo is none,
+        # nor a scenario whose maps come from elsewhere (extracted from Pareto maps: sources.csv).
+        same_design = all(config.get(k) == base_config.get(k) for k in ("damages", "seeds")) and (
+            map_source(config) == map_source(base_config)
+        )
         # A user's fitness function has no penalty weight: neither it nor a change beside it is a point.
         own_function = settings.fitness.function is not None or base.fitness.function is not None
         if not (same_rest and same_design) or study.placebo or own_function:
@@ -424,7 +428,7 @@ def zero_dose_table(replicates: pd.DataFrame, points: pd.DataFrame, level: float
                     original = float(np.mean(np.log(a.loc[shared, "mean_original"].to_numpy(float))))
                     z = np.log(a["mean_modified"].to_numpy(float))
                     m = np.log(b["mean_modified"].to_numpy(float))
-                low, high = _welch_interval(z, m, level)
+                low, high = (math.exp(v) for v in welch_difference(z, m, level))
                 effect_zero, effect_point = original - z.mean(), original - m.mean()
                 rows.append(
                     {
@@ -445,20 +449,6 @@ def zero_dose_table(replicates: pd.DataFrame, points: pd.DataFrame, level: float
                     }
                 )
     return pd.DataFrame(rows, columns=list(ZERO_DOSE_COLUMNS))
-
-
-def _welch_interval(a: np.ndarray, b: np.ndarray, level: float) -> tuple[float, float]:
-    """The Welch interval of ``exp(mean a - mean b)`` for two independent samples of logs."""
-    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
-        return math.nan, math.nan
-    parts = [(a.var(ddof=1) / len(a), len(a) - 1), (b.var(ddof=1) / len(b), len(b) - 1)]
-    variance = sum(v for v, _ in parts)
-    difference = a.mean() - b.mean()
-    if variance == 0:
-        return math.exp(difference), math.exp(difference)
-    df = variance**2 / sum(v**2 / d for v, d in parts)
-    reach = float(scipy_stats.t.ppf(0.5 + level / 2, df)) * math.sqrt(variance)
-    return math.exp(difference - reach), math.exp(difference + reach)
 
 
 def lambda_star_frame(result: Mapping) -> pd.DataFrame:

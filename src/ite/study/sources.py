@@ -1,0 +1,134 @@
+"""Maps extracted from Pareto maps against dedicated maps, at the adaptation level.
+
+A scenario with ``maps: {source: pareto}`` whose every other setting is a
+dedicated scenario's (:func:`source_pairs`) adapts extracted maps where its
+twin adapts maps MAP-Elites built for the fitness. For each arm and claim's
+measure, :func:`source_table` gives the map-level ratio extracted /
+dedicated, ``exp(mean log e - mean log d)`` over the two sets of per-map
+means. The two sets are different maps (another search), so the interval is
+Welch on two independent samples, at 95 % (``ci_low``, ``ci_high``) and at
+90 % (``eq_low``, ``eq_high``, the two one-sided tests of equivalence).
+
+The verdict, with the margin :data:`MARGIN` (the study's margin for "about
+the same"):
+
+- ``as good``: the 90 % interval lies inside the margin;
+- ``worse`` / ``better``: the 95 % interval lies wholly beyond the margin on
+  the side where the extracted maps do worse / better (:data:`WORSE_ABOVE`);
+- ``undecided`` otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from ite.study.design import Plan, map_source
+from ite.study.inference import welch_difference
+
+SOURCE_COLUMNS: tuple[str, ...] = (
+    "scenario",
+    "dedicated",
+    "arm",
+    "metric",
+    "n_extracted",
+    "n_dedicated",
+    "ratio",
+    "ci_low",
+    "ci_high",
+    "eq_low",
+    "eq_high",
+    "verdict",
+)
+#: The margin inside which an extracted map adapts as well as a dedicated one (ratio extracted / dedicated).
+MARGIN: tuple[float, float] = (0.8, 1.25)
+#: Per measure, whether a ratio above 1 means the extracted maps do worse (more lateral variance, more
+#: trials) or better (a farther walk).
+WORSE_ABOVE: Mapping[str, bool] = {"lateral_variance": True, "iterations": True, "max_forward": False}
+ARMS: tuple[str, ...] = ("original", "modified")
+
+
+def source_pairs(plan: Plan) -> dict[str, str]:
+    """Each scenario whose maps come from Pareto maps -> its dedicated twin (the first, in plan order).
+
+    A twin has the same settings, map seeds, damages and seeds and is no placebo, so the two differ in
+    where their maps come from alone. A scenario without a twin is left out.
+    """
+    pairs = {}
+    dedicated = [s for s in plan.studies if map_source(s.config) == "dedicated"]
+    for study in plan.studies:
+        if map_source(study.config) != "pareto":
+            continue
+        for twin in dedicated:
+            same = (
+                twin.settings == study.settings
+                and twin.map_seeds == study.map_seeds
+                and twin.placebo == study.placebo
+                and all(twin.config.get(k) == study.config.get(k) for k in ("damages", "seeds"))
+            )
+            if same:
+                pairs[study.name] = twin.name
+                break
+    return pairs
+
+
+def source_verdict(metric: str, ci: tuple[float, float], eq: tuple[float, float]) -> str:
+    """``as good``, ``worse``, ``better`` or ``undecided`` (module docstring), from the two intervals."""
+    low, high = MARGIN
+    if not all(np.isfinite([*ci, *eq])):
+        return "undecided"
+    if low <= eq[0] and eq[1] <= high:
+        return "as good"
+    above, below = ci[0] > high, ci[1] < low
+    if above or below:
+        return "worse" if above == WORSE_ABOVE.get(metric, True) else "better"
+    return "undecided"
+
+
+def source_table(
+    replicates: pd.DataFrame, pairs: Mapping[str, str], level: float = 0.95, eq_level: float = 0.90
+) -> pd.DataFrame:
+    """Extracted / dedicated per pair, arm and measure (:data:`SOURCE_COLUMNS`), with the verdict.
+
+    Parameters
+    ----------
+    replicates : pandas.DataFrame
+        ``replicates.csv``: per scenario, metric and map seed, the mean of each arm.
+    pairs : mapping
+        :func:`source_pairs`.
+    level, eq_level : float
+        The interval's level and that of the equivalence test's interval.
+    """
+    rows = []
+    for scenario, twin in pairs.items():
+        for arm in ARMS:
+            for metric in replicates["metric"].drop_duplicates():
+                of_metric = replicates[replicates["metric"] == metric]
+                column = f"mean_{arm}"
+                means = [of_metric.loc[of_metric["scenario"] == name, column] for name in (scenario, twin)]
+                with np.errstate(divide="ignore"):
+                    e, d = (np.log(m.to_numpy(float)) for m in means)
+                if min(len(e), len(d)) < 2 or not (np.all(np.isfinite(e)) and np.all(np.isfinite(d))):
+                    continue
+                ci = tuple(math.exp(v) for v in welch_difference(e, d, level))
+                eq = tuple(math.exp(v) for v in welch_difference(e, d, eq_level))
+                rows.append(
+                    {
+                        "scenario": scenario,
+                        "dedicated": twin,
+                        "arm": arm,
+                        "metric": metric,
+                        "n_extracted": len(e),
+                        "n_dedicated": len(d),
+                        "ratio": math.exp(e.mean() - d.mean()),
+                        "ci_low": ci[0],
+                        "ci_high": ci[1],
+                        "eq_low": eq[0],
+                        "eq_high": eq[1],
+                        "verdict": source_verdict(str(metric), ci, eq),
+                    }
+                )
+    return pd.DataFrame(rows, columns=list(SOURCE_COLUMNS))
