@@ -29,7 +29,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ite.study.sweep import lambda_text, point_label, point_name
+from ite.study.sweep import lambda_text, point_label, point_name, study_star
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAPSHOT = ROOT / "docs" / "results"
@@ -78,6 +78,7 @@ ROBUSTNESS_TABLES = (
     "lambda_star.csv",
     "zero_dose.csv",
     "sources.csv",
+    "pareto_sweep.csv",
 )
 ROBUSTNESS_FIGURES = ("figS5_sweep", "figS4_robustness", "figS3_map_measures")
 CLAIM_NAMES = {
@@ -245,7 +246,7 @@ def finding(snapshot: Path) -> str:
     from ite.study.sweep import nearest_point
 
     sweep = pd.read_csv(snapshot / "sweep.csv")
-    star = pd.read_csv(snapshot / "lambda_star.csv").iloc[0]
+    star = study_star(pd.read_csv(snapshot / "lambda_star.csv"))
     points = sweep.drop_duplicates("scenario")
     on_curve = sweep[sweep["on_curve"].astype(bool)]
     curve = on_curve.drop_duplicates("scenario")
@@ -376,7 +377,7 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
 
     sweep = pd.read_csv(snapshot / "sweep.csv")
     claims = pd.read_csv(snapshot / "claims.csv")
-    star = pd.read_csv(snapshot / "lambda_star.csv").iloc[0]
+    star = study_star(pd.read_csv(snapshot / "lambda_star.csv"))
     by = claims.set_index(["scenario", "metric"])
     points = sweep.drop_duplicates("scenario")
 

@@ -190,3 +190,34 @@ def test_the_named_readings_never_print_over_each_other_even_where_two_points_li
     for k, box in enumerate(boxes):
         for other in boxes[k + 1 :]:
             assert not box.overlaps(other), "two named readings overlap"
+
+
+def test_the_curve_of_extracted_maps_is_a_line_and_band_over_the_points_with_its_own_lambda_star():
+    sweep, replicates, star = tables()
+    assert not by_gid(plots_sweep.plot_sweep(sweep, replicates, star).axes[0], plots_sweep.PARETO_GID)
+    # The same points from extracted maps, 10 % lower, with their zero dose and lambda* 5.5.
+    pareto = sweep[sweep.on_curve].assign(scenario=lambda f: f.scenario + "-pareto")
+    pareto = pareto.assign(ratio=pareto.ratio * 0.9, ci_low=pareto.ci_low * 0.9, ci_high=pareto.ci_high * 0.9)
+    zero = pareto[pareto.scenario == "paper-pareto"].assign(scenario="none-pareto", penalty_weight=0.0,
+                                                           on_curve=False)  # fmt: skip
+    stars = pd.concat([star.assign(maps="dedicated"), star.assign(maps="pareto", estimate=5.5)])
+    figure = plots_sweep.plot_sweep(sweep, replicates, stars, pareto=pd.concat([zero, pareto]))
+    for ax, (metric, _) in zip(figure.axes[:3], plots_sweep.PANELS, strict=True):
+        drawn = by_gid(ax, plots_sweep.PARETO_GID)
+        lines = [a for a in drawn if hasattr(a, "get_xdata") and a.get_linestyle() != "None"]
+        (line,) = lines
+        expected = pareto[pareto.metric == metric].sort_values("penalty_weight")
+        assert list(line.get_xdata()) == pytest.approx(expected.penalty_weight.tolist())
+        assert list(line.get_ydata()) == pytest.approx(expected.ratio.tolist())
+        (band,) = by_gid(ax, plots_sweep.PARETO_GID, "collections")
+        assert band.get_paths()[0].vertices[:, 1].max() == pytest.approx(expected.ci_high.max())
+        # The zero dose of the extracted maps sits where the dedicated one would, left of the curve.
+        (square,) = [a for a in drawn if hasattr(a, "get_xdata") and a.get_linestyle() == "None"]
+        assert square.get_xdata()[0] == pytest.approx(0.25 / 10**plots_sweep.ZERO_DOSE_OFFSET)
+    (dotted,) = by_gid(figure.axes[0], plots_sweep.PARETO_STAR_GID)
+    assert dotted.get_xdata()[0] == pytest.approx(5.5)
+    assert not by_gid(figure.axes[1], plots_sweep.PARETO_STAR_GID)
+    # The study's own lambda* is still the dedicated row's.
+    assert any(np.allclose(line.get_xdata(), 3.9) for line in by_gid(figure.axes[0], plots_sweep.STAR_GID))
+    legend = [t.get_text() for t in figure.legends[0].get_texts()]
+    assert "maps extracted from Pareto maps, 95 % band" in legend

@@ -138,6 +138,7 @@ def regenerated(tmp_path_factory) -> SimpleNamespace:
             statistics=config["statistics"],
             points=sweep_points,
             source_pairs=sources.source_pairs(plan),
+            pareto_points=sweep.points_frame(sweep.penalty_points(plan, source="pareto")).to_dict("records"),
         ),
     )
     with pytest.MonkeyPatch.context() as patch:
@@ -190,7 +191,9 @@ def assert_same_table(ours: pd.DataFrame, theirs: pd.DataFrame, name: str, empty
 @pytest.mark.parametrize("name", TABLES)
 def test_the_committed_robustness_table_is_what_the_code_writes(regenerated, name):
     # The snapshot has no scenario of maps extracted from Pareto maps, so nothing to set beside a twin.
-    empty = name == "sources.csv" and not sources.source_pairs(regenerated.plan)
+    empty = (name == "sources.csv" and not sources.source_pairs(regenerated.plan)) or (
+        name == "pareto_sweep.csv" and not sweep.penalty_points(regenerated.plan, source="pareto")
+    )
     assert_same_table(regenerated.tables[name], pd.read_csv(RESULTS / name), name, empty=empty)
 
 

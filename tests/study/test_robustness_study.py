@@ -10,7 +10,7 @@ from conftest import ROOT, SMOKE, STUDY_TABLES, run_to_the_end
 from ite.study import analysis, robustness
 
 TINY = ROOT / "tests" / "data" / "robustness-tiny.yaml"
-SCENARIOS = ["base", "unit-cm", "rho-0.4", "base-pareto"]
+SCENARIOS = ["base", "unit-cm", "rho-0.4", "base-pareto", "unit-cm-pareto"]
 
 
 @pytest.fixture(scope="module")
@@ -55,11 +55,13 @@ def test_scenarios_layer_on_the_base_without_defaults(tiny):
 def test_maps_are_built_once_and_shared(tiny):
     maps = pd.read_csv(tiny / "robustness" / "maps.csv")
     assert list(maps.columns) == list(robustness.MAP_COLUMNS)
-    # Original maps, stored in metres, serve every unit: 2 of them and 4 modified ones; base-pareto's
-    # 4 maps are extracted from 2 Pareto maps, which maps.csv leaves out (no map of one fitness).
-    assert len(maps) == 10 and len(list((tiny / "maps").iterdir())) == 12
+    # Original maps, stored in metres, serve every unit: 2 of them and 4 modified ones; the Pareto
+    # scenarios' 6 maps (2 original, 2 in metres, 2 in centimetres) are extracted from 2 Pareto maps,
+    # which maps.csv leaves out (no map of one fitness).
+    assert len(maps) == 12 and len(list((tiny / "maps").iterdir())) == 14
     extracted = maps[maps.source.fillna("") != ""]
-    assert len(extracted) == 4 and set(extracted.scenarios) == {"base-pareto"}
+    assert len(extracted) == 6
+    assert set(extracted[extracted.variant == "original"].scenarios) == {"base-pareto;unit-cm-pareto"}
     assert all(name.startswith("pareto-seed") for name in extracted.source)
     maps = maps[maps.source.fillna("") == ""]
     original = maps[maps.variant == "original"]
@@ -169,7 +171,7 @@ def test_the_claims_table_agrees_with_each_scenarios_statistics(tiny):
     assert (claims.n_maps == 2).all() and (claims.ci_method == "t-welch").all()
     assert claims.set_index("scenario").loc["rho-0.4", "n_experiments"].tolist() == [6, 6, 6]
     replicates = pd.read_csv(tiny / "robustness" / "replicates.csv")
-    assert list(replicates.columns) == list(robustness.REPLICATE_COLUMNS) and len(replicates) == 4 * 3 * 2
+    assert list(replicates.columns) == list(robustness.REPLICATE_COLUMNS) and len(replicates) == 5 * 3 * 2
     for scenario, part in claims.groupby("scenario"):
         stats = pd.read_csv(tiny / "scenarios" / scenario / "statistics.csv")
         summary = pd.read_csv(tiny / "scenarios" / scenario / "summary.csv")
@@ -235,7 +237,8 @@ def test_the_sweep_has_the_points_that_change_only_eq_7(tiny):
     for row in sweep.itertuples():
         assert row.verdict == claims.loc[(row.scenario, row.metric), "verdict"]
     star = pd.read_csv(tiny / "robustness" / "lambda_star.csv")
-    assert len(star) == 1 and star.points[0] == "base;unit-cm" and star.method[0] == "t-welch"
+    # The study's own curve first; a second row is the curve of extracted maps (the test below).
+    assert star.points[0] == "base;unit-cm" and star.method[0] == "t-welch" and star.maps[0] == "dedicated"
 
 
 def test_figures_s3_s4_and_s5(tiny):
@@ -271,16 +274,29 @@ def test_maps_by_scenario_reads_each_maps_scenarios_by_variant():
 
 def test_a_scenario_of_extracted_maps_is_set_beside_its_dedicated_twin_and_is_no_point(tiny):
     table = pd.read_csv(tiny / "robustness" / "sources.csv")
-    assert set(table["scenario"]) == {"base-pareto"} and set(table["dedicated"]) == {"base"}
-    # Two arms x three measures, each over the two map seeds of each side.
-    assert len(table) == 6 and set(table["n_extracted"]) == {2} and set(table["n_dedicated"]) == {2}
+    pairs = table.drop_duplicates("scenario").set_index("scenario")["dedicated"].to_dict()
+    assert pairs == {"base-pareto": "base", "unit-cm-pareto": "unit-cm"}
+    # Per pair, two arms x three measures, each over the two map seeds of each side.
+    assert len(table) == 12 and set(table["n_extracted"]) == {2} and set(table["n_dedicated"]) == {2}
     assert set(table["verdict"]) <= {"as good", "worse", "better", "undecided"}
     replicates = pd.read_csv(tiny / "robustness" / "replicates.csv")
     replicates = replicates.set_index(["scenario", "metric", "map_seed"]).sort_index()
-    row = table[(table["arm"] == "modified") & (table["metric"] == "lateral_variance")].iloc[0]
+    row = table[(table["scenario"] == "base-pareto") & (table["arm"] == "modified")]
+    row = row[row["metric"] == "lateral_variance"].iloc[0]
     by_hand = np.exp(
         np.mean(np.log(replicates.loc[("base-pareto", "lateral_variance"), "mean_modified"]))
         - np.mean(np.log(replicates.loc[("base", "lateral_variance"), "mean_modified"]))
     )
     assert row["ratio"] == pytest.approx(by_hand)
     assert "base-pareto" not in set(pd.read_csv(tiny / "robustness" / "sweep.csv")["scenario"])
+
+
+def test_the_sweep_from_extracted_maps_is_a_second_curve_with_its_own_lambda_star(tiny):
+    pareto = pd.read_csv(tiny / "robustness" / "pareto_sweep.csv")
+    assert pareto.drop_duplicates("scenario").scenario.tolist() == ["base-pareto", "unit-cm-pareto"]
+    claims = pd.read_csv(tiny / "robustness" / "claims.csv").set_index(["scenario", "metric"])
+    for row in pareto.itertuples():
+        assert row.ratio == claims.loc[(row.scenario, row.metric), "ratio"]
+    star = pd.read_csv(tiny / "robustness" / "lambda_star.csv")
+    assert star["maps"].tolist() == ["dedicated", "pareto"]
+    assert star["points"].tolist() == ["base;unit-cm", "base-pareto;unit-cm-pareto"]

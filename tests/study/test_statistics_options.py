@@ -233,7 +233,7 @@ def test_the_robustness_job_passes_alpha_and_the_interval_on(tmp_path, monkeypat
         paths[name] = (tmp_path / f"{name}-summary.csv", tmp_path / f"{name}-statistics.csv")
         summaries[name].to_csv(paths[name][0], index=False)
         statistics[name].to_csv(paths[name][1], index=False)
-    names = ("claims", "replicates", "damages", "maps", "sweep", "lambda_star")
+    names = (*robustness.STUDY_TABLES, "maps")
     job = SimpleNamespace(
         input=SimpleNamespace(
             summaries=[str(p[0]) for p in paths.values()],
@@ -253,6 +253,8 @@ def test_the_robustness_job_passes_alpha_and_the_interval_on(tmp_path, monkeypat
             map_seeds=[0, 1, 2, 3],
             statistics={"alpha": 0.2, "bootstrap": 100, "seed": 0, "map_interval": "t-paired"},
             points=points.to_dict("records"),
+            source_pairs={},
+            pareto_points=[],
         ),
     )
     monkeypatch.setattr(maps, "load_map", stand_in_map_1000)

@@ -110,6 +110,25 @@ def test_the_points_are_the_scenarios_that_change_only_the_fitness():
     assert sweep.penalty_points(design.plan(config_of())) == []
 
 
+def test_the_points_of_extracted_maps_are_a_second_curve_of_their_own():
+    config = config_of()
+    pareto = {"maps": {"source": "pareto"}}
+    config["scenarios"] = {
+        "paper": {},
+        "unit-cm": {"fitness": {"length_unit": "cm"}},
+        "paper-pareto": pareto,
+        "cm-pareto": {"fitness": {"length_unit": "cm"}, **pareto},
+        "none-pareto": {"fitness": {"w_variance": 0}, **pareto},
+        "rho-pareto": {"adaptation": {"length_scale": 0.4}, **pareto},  # more than its fitness
+    }
+    plan = design.plan(config)
+    names = [p.scenario for p in sweep.penalty_points(plan)]
+    assert names == ["paper", "unit-cm"]
+    extracted = sweep.points_frame(sweep.penalty_points(plan, source="pareto"))
+    assert extracted["scenario"].tolist() == ["none-pareto", "paper-pareto", "cm-pareto"]
+    assert extracted["on_curve"].tolist() == [False, True, True]
+
+
 def per_map_rows(scenario, original, modified, metric="lateral_variance"):
     return pd.DataFrame(
         {

@@ -31,9 +31,10 @@ WRITERS: dict[str, tuple[str, ...]] = {
     "lambda_star.csv": LAMBDA_STAR_COLUMNS,
     "zero_dose.csv": ZERO_DOSE_COLUMNS,
     "sources.csv": SOURCE_COLUMNS,
+    "pareto_sweep.csv": SWEEP_COLUMNS,
 }
 #: Sections that document only what they add: the rest of their columns are in the section named.
-INHERITS = {SCENARIO_SUMMARY: "summary.csv", "baselines.csv": "summary.csv"}
+INHERITS = {SCENARIO_SUMMARY: "summary.csv", "baselines.csv": "summary.csv", "pareto_sweep.csv": "sweep.csv"}
 #: Legacy columns that the dictionary must mark as deprecated.
 DEPRECATED = {"claims.csv": ("agrees", "agrees_within")}
 

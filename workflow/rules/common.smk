@@ -61,6 +61,14 @@ except ConfigError as error:
 
 # The scenarios that are points of eq 7's penalty-weight sweep (fitness changed, nothing else).
 SWEEP_POINTS = ite_sweep.points_frame(ite_sweep.penalty_points(PLAN)).to_dict("records")
+# Beside a study of dedicated maps, the same sweep from maps extracted from Pareto maps (pareto_sweep.csv).
+PARETO_POINTS = (
+    ite_sweep.points_frame(ite_sweep.penalty_points(PLAN, source="pareto")).to_dict(
+        "records"
+    )
+    if ite_study.map_source(PLAN.base_config) == "dedicated"
+    else []
+)
 # The maps of one fitness each, which the study-wide tables and Figure S3 read: a Pareto map
 # (maps: {source: pareto}) holds every fitness at once and is read through the maps extracted from it.
 FITNESS_MAPS = {
@@ -451,6 +459,7 @@ def final_targets():
                 "lambda_star.csv",
                 "zero_dose.csv",
                 "sources.csv",
+                "pareto_sweep.csv",
             ],
         )
         figures = ["figS3_map_measures", "figS4_robustness"]

@@ -52,6 +52,11 @@ rule robustness:
             caption="../report/sources.rst",
             category="Robustness",
         ),
+        pareto_sweep=report(
+            "results/robustness/pareto_sweep.csv",
+            caption="../report/pareto_sweep.rst",
+            category="Robustness",
+        ),
     log:
         "results/logs/robustness.log",
     localrule: True
@@ -68,6 +73,7 @@ rule robustness:
         statistics=config["statistics"],
         points=SWEEP_POINTS,
         source_pairs=SOURCE_PAIRS,
+        pareto_points=PARETO_POINTS,
     script:
         "../scripts/robustness.py"
 
@@ -122,6 +128,7 @@ rule figure_sweep:
         sweep="results/robustness/sweep.csv",
         replicates="results/robustness/replicates.csv",
         lambda_star="results/robustness/lambda_star.csv",
+        pareto_sweep="results/robustness/pareto_sweep.csv",
     output:
         png=report(
             "results/figures/figS5_sweep.png",

@@ -80,7 +80,7 @@ def sweep(inputs, params):
     from ite.figures.plots_sweep import plot_sweep
 
     tables = (pd.read_csv(inputs.sweep), pd.read_csv(inputs.replicates), pd.read_csv(inputs.lambda_star))
-    return plot_sweep(*tables)
+    return plot_sweep(*tables, pareto=pd.read_csv(inputs.pareto_sweep))
 
 
 #: Figure name (its PNG's name, less a damage tag) -> the function that draws it.

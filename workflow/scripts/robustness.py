@@ -12,7 +12,9 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     statistics = {s: pd.read_csv(p) for s, p in zip(params.scenarios, inputs.statistics, strict=True)}
     options = params.statistics
     points = pd.DataFrame(list(params.points), columns=list(sweep.POINT_COLUMNS))
-    tables = robustness.study_tables(summaries, statistics, points, options, dict(params.source_pairs))
+    pareto = pd.DataFrame(list(params.pareto_points), columns=list(sweep.POINT_COLUMNS))
+    pairs = dict(params.source_pairs)
+    tables = robustness.study_tables(summaries, statistics, points, options, pairs, pareto)
     claims = tables["claims"]
     records = [
         robustness.MapRecord(name, studies, load_map(path))

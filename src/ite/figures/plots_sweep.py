@@ -9,7 +9,10 @@ points of the curve (``w_d`` kept) joined by straight segments, no fitted
 curve. A point with other weights is drawn apart, not joined. The zero dose
 (``w_v = 0``: eq 7 without its penalty, ``lambda = 0``) has no place on a log
 axis: it is drawn at the curve's left end, half a decade before its first
-point, past a dotted break, and labelled "no penalty".
+point, past a dotted break, and labelled "no penalty". Where the study also
+ran the sweep from maps extracted from Pareto maps (``pareto_sweep.csv``),
+that curve is drawn over it as a line with its map-level 95 % band, its own
+zero dose as an open square, and its ``lambda*`` as a dotted line.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ from matplotlib.ticker import FixedFormatter, FixedLocator, FuncFormatter, NullL
 
 from ite.figures.panels import VERDICT_COLOURS, figure_legend, label_sides
 from ite.study.analysis import CLAIMS, EQUIVALENCE_BAND, FOUR_TIMES_BAND, VERDICTS
-from ite.study.sweep import point_label
+from ite.study.sweep import point_label, study_star
 
 #: The shading of a panel's region of the paper's claim.
 CLAIM_REGION = {"color": "#9bbb59", "alpha": 0.25}
@@ -38,6 +41,9 @@ BAND_GID, DOTS_GID, INTERVAL_GID, CURVE_GID, STAR_GID, BREAK_GID, TOST_GID = (
     "zero-dose-break",
     "tost-interval",
 )
+#: The curve from maps extracted from Pareto maps, and its gids.
+PARETO_COLOUR = "#7b1fa2"
+PARETO_GID, PARETO_STAR_GID = "pareto-curve", "pareto-lambda-star"
 #: The claims whose rule reads the 90 % interval (two one-sided tests against a band).
 TOST_METRICS: tuple[str, ...] = ("lateral_variance", "iterations")
 #: How far left of the first positive lambda the zero dose sits, in decades.
@@ -53,10 +59,12 @@ PANELS: tuple[tuple[str, str], ...] = (
 )
 
 
-def x_positions(weights: pd.Series) -> pd.Series:
-    """Where each point is drawn on the log axis: at its lambda, the zero dose left of the curve."""
+def x_positions(weights: pd.Series, also: pd.Series | None = None) -> pd.Series:
+    """Where each point is drawn on the log axis: at its lambda, the zero dose left of the curve
+    (of both curves, with ``also`` the other curve's weights)."""
     weights = weights.astype(float)
-    positive = weights[weights > 0]
+    every = weights if also is None else pd.concat([weights, also.astype(float)])
+    positive = every[every > 0]
     zero = (positive.min() if len(positive) else 1.0) / 10**ZERO_DOSE_OFFSET
     return weights.where(weights > 0, zero)
 
@@ -72,7 +80,12 @@ def _shade(ax, metric: str) -> None:
         ax.axhspan(1e-3, 1.0, gid=BAND_GID, **CLAIM_REGION, label="the modification walks farther (below 1)")
 
 
-def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame | None = None) -> Figure:
+def plot_sweep(
+    sweep: pd.DataFrame,
+    replicates: pd.DataFrame,
+    star: pd.DataFrame | None = None,
+    pareto: pd.DataFrame | None = None,
+) -> Figure:
     """Figure S5 from ``sweep.csv``, ``replicates.csv`` and ``lambda_star.csv`` (:mod:`ite.study.sweep`).
 
     Parameters
@@ -84,10 +97,15 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
     replicates : pandas.DataFrame
         Per scenario, metric and map seed, ``ratio`` (the per-map ratios).
     star : pandas.DataFrame, optional
-        The one-row ``lambda_star.csv``: its estimate and interval are drawn
-        on the lateral-variance panel.
+        ``lambda_star.csv``: the study's estimate and interval are drawn on
+        the lateral-variance panel, and the Pareto curve's estimate (its
+        ``maps`` ``pareto``) as a dotted line.
+    pareto : pandas.DataFrame, optional
+        ``pareto_sweep.csv``, as ``sweep``: drawn as a line and band.
     """
-    sweep = sweep.assign(x=x_positions(sweep["penalty_weight"]))
+    pareto = sweep.iloc[0:0] if pareto is None else pareto
+    sweep = sweep.assign(x=x_positions(sweep["penalty_weight"], pareto["penalty_weight"]))
+    pareto = pareto.assign(x=x_positions(pareto["penalty_weight"], sweep["penalty_weight"]))
     points = sweep.drop_duplicates("scenario").sort_values("penalty_weight")
     zero_dose = bool((points["penalty_weight"] == 0).any())
     fig = Figure(figsize=(8.5, 10.5), layout="constrained")
@@ -132,6 +150,7 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
                 zorder=5,
             )
             values += [row.ci_low, row.ci_high, *dots["ratio"]]
+        values += _draw_pareto(ax, pareto[pareto["metric"] == metric])
         finite = [v for v in values if np.isfinite(v) and v > 0]
         if finite:
             low, high = min([*finite, 0.8]), max([*finite, 1.25])
@@ -141,7 +160,11 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
         ax.set_title(TITLES[metric], fontsize=9, loc="left")
         label_sides(ax, metric, horizontal=False)
         if metric == "lateral_variance" and star is not None and len(star):
-            _draw_star(ax, star.iloc[0])
+            _draw_star(ax, study_star(star))
+            of_pareto = star[star["maps"] == "pareto"] if "maps" in star.columns else star.iloc[0:0]
+            if len(of_pareto) and math.isfinite(float(of_pareto["estimate"].iloc[0])):
+                estimate = float(of_pareto["estimate"].iloc[0])
+                ax.axvline(estimate, color=PARETO_COLOUR, ls=":", lw=1.2, gid=PARETO_STAR_GID)
         ax.grid(True, which="major", axis="y", alpha=0.3)
     for ax in axes:
         ax.set_xscale("log")
@@ -169,10 +192,16 @@ def plot_sweep(sweep: pd.DataFrame, replicates: pd.DataFrame, star: pd.DataFrame
         Line2D([], [], color="k", lw=1.2, label="95 % interval, map level"),
         Line2D([], [], color="k", lw=4, label="90 % interval, which claims 1 and 2 read"),
     ]
+    if len(pareto):
+        proxies.append(
+            Line2D([], [], color=PARETO_COLOUR, lw=1.2, label="maps extracted from Pareto maps, 95 % band")
+        )
     figure_legend(fig, axes, ncol=3, first=proxies)
     shapes = "circles joined: w_d kept; diamond: other weights"
     if zero_dose:
         shapes += "; square: no penalty (lambda 0), left of the break"
+    if len(pareto):
+        shapes += ";\npurple: the same from maps extracted from Pareto maps; dotted: their lambda*"
     fig.suptitle(
         "Figure S5: the price of straightness. Ratio original / modified along eq 7's penalty weight\n"
         f"(map-level intervals coloured by verdict; {shapes})",
@@ -196,6 +225,23 @@ def _stagger(axis, positions: np.ndarray) -> None:
         raised = crowded and not raised
         if raised:
             tick.set_pad(tick.get_pad() + STAGGER_PAD)
+
+
+def _draw_pareto(ax, rows: pd.DataFrame) -> list[float]:
+    """The curve from extracted maps: its points joined, their 95 % band, its zero dose as an open
+    square; returns the values drawn, for the panel's limits."""
+    if rows.empty:
+        return []
+    rows = rows.sort_values("penalty_weight")
+    curve = rows[rows["on_curve"].astype(bool)]
+    ax.fill_between(
+        curve["x"], curve["ci_low"], curve["ci_high"], color=PARETO_COLOUR, alpha=0.12, lw=0, gid=PARETO_GID
+    )
+    ax.plot(curve["x"], curve["ratio"], color=PARETO_COLOUR, lw=1.2, zorder=3, gid=PARETO_GID)
+    zero = rows[rows["penalty_weight"] == 0]
+    if len(zero):
+        ax.plot(zero["x"], zero["ratio"], ls="", marker="s", mfc="none", mec=PARETO_COLOUR, gid=PARETO_GID)
+    return [*curve["ci_low"], *curve["ci_high"], *zero["ratio"]]
 
 
 def _minor_label(value: float, _position: int) -> str:

@@ -593,6 +593,7 @@ STUDY_TABLES: tuple[str, ...] = (
     "lambda_star",
     "zero_dose",
     "sources",
+    "pareto_sweep",
 )
 
 
@@ -602,6 +603,7 @@ def study_tables(
     points: pd.DataFrame,
     options: Mapping[str, object],
     source_pairs: Mapping[str, str] | None = None,
+    pareto_points: pd.DataFrame | None = None,
 ) -> dict[str, pd.DataFrame]:
     """The robustness job's tables from the scenarios' summaries and statistics (:data:`STUDY_TABLES`).
 
@@ -625,17 +627,27 @@ def study_tables(
         The config's ``statistics`` section: ``map_interval`` and ``alpha``.
     source_pairs : mapping, optional
         Scenario whose maps are extracted from Pareto maps -> its dedicated twin.
+    pareto_points : pandas.DataFrame, optional
+        The second curve's points, whose maps are extracted from Pareto maps
+        (:func:`ite.study.sweep.penalty_points` with ``source="pareto"``):
+        their claims (``pareto_sweep``) and, below the study's own, their
+        ``lambda*`` (a second row of ``lambda_star``).
     """
     method, alpha = str(options["map_interval"]), float(options["alpha"])
     claims, replicates, damages = claims_table(summaries, statistics, method, alpha)
     pairing = "t-paired" if method == "t-paired" else "t-welch"
-    star = sweep.lambda_star(replicates, points, method=pairing)
+    stars = [sweep.lambda_star_frame(sweep.lambda_star(replicates, points, method=pairing))]
+    pareto = points.iloc[0:0] if pareto_points is None else pareto_points
+    if len(pareto):
+        star = sweep.lambda_star(replicates, pareto, method=pairing)
+        stars.append(sweep.lambda_star_frame(star, maps="pareto"))
     return {
         "claims": claims,
         "replicates": replicates,
         "damages": damages,
         "sweep": sweep.sweep_table(claims, points),
-        "lambda_star": sweep.lambda_star_frame(star),
+        "lambda_star": pd.concat(stars, ignore_index=True),
         "zero_dose": sweep.zero_dose_table(replicates, points, level=1 - alpha),
         "sources": sources.source_table(replicates, source_pairs or {}, level=1 - alpha),
+        "pareto_sweep": sweep.sweep_table(claims, pareto),
     }

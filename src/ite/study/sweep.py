@@ -74,6 +74,8 @@ LAMBDA_STAR_COLUMNS: tuple[str, ...] = (
     "method",
     "level",
     "points",
+    # Which curve: the points' maps ``dedicated`` (the study's curve) or extracted from ``pareto`` maps.
+    "maps",
 )
 ZERO_DOSE_COLUMNS: tuple[str, ...] = (
     "zero_dose",
@@ -106,24 +108,31 @@ class PenaltyPoint:
     on_curve: bool
 
 
-def penalty_points(plan: Plan) -> list[PenaltyPoint]:
+def penalty_points(plan: Plan, source: str | None = None) -> list[PenaltyPoint]:
     """The scenarios of ``plan`` that differ from its base in their ``fitness`` settings alone, as points.
 
     A point also keeps the base's damages and seeds; its number of maps may
     differ. The base itself is no point, nor a placebo: a study without
     scenarios has none.
+
+    ``source`` (``maps.source``) picks the curve: by default the base's own,
+    so that every point's maps are made as the base's are; ``pareto`` on a
+    base of dedicated maps gives the second curve, the scenarios that differ
+    from the base in their fitness and in taking their maps from Pareto maps
+    (:func:`ite.study.sources.source_pairs` sets each beside its twin).
     """
     if not plan.scenarios:
         return []
     base, base_config = plan.base, plan.base_config
+    wanted = map_source(base_config) if source is None else source
     points = []
     for study in plan.studies:
         name, settings, config = study.name, study.settings, study.config
         same_rest = replace(settings, fitness=base.fitness) == base
         # A point may have more maps than another (where the claims are decided); a placebo is none,
-        # nor a scenario whose maps come from elsewhere (extracted from Pareto maps: sources.csv).
+        # and the maps of one curve are all made one way (dedicated, or extracted from Pareto maps).
         same_design = all(config.get(k) == base_config.get(k) for k in ("damages", "seeds")) and (
-            map_source(config) == map_source(base_config)
+            map_source(config) == wanted
         )
         # A user's fitness function has no penalty weight: neither it nor a change beside it is a point.
         own_function = settings.fitness.function is not None or base.fitness.function is not None
@@ -451,9 +460,18 @@ def zero_dose_table(replicates: pd.DataFrame, points: pd.DataFrame, level: float
     return pd.DataFrame(rows, columns=list(ZERO_DOSE_COLUMNS))
 
 
-def lambda_star_frame(result: Mapping) -> pd.DataFrame:
-    """:func:`lambda_star`'s result as a one-row table (:data:`LAMBDA_STAR_COLUMNS`)."""
-    return pd.DataFrame([dict(result)], columns=list(LAMBDA_STAR_COLUMNS))
+def lambda_star_frame(result: Mapping, maps: str = "dedicated") -> pd.DataFrame:
+    """:func:`lambda_star`'s result as a one-row table (:data:`LAMBDA_STAR_COLUMNS`), its curve's
+    maps (``dedicated`` or ``pareto``) named."""
+    return pd.DataFrame([{**result, "maps": maps}], columns=list(LAMBDA_STAR_COLUMNS))
+
+
+def study_star(star: pd.DataFrame) -> pd.Series:
+    """The row of ``lambda_star.csv`` of the study's own curve, its dedicated maps (a table written
+    before the ``maps`` column has that row alone)."""
+    if "maps" in star.columns and (star["maps"] == "dedicated").any():
+        return star[star["maps"] == "dedicated"].iloc[0]
+    return star.iloc[0]
 
 
 def nearest_point(points: pd.DataFrame, penalty_weight: float) -> str:
