@@ -453,3 +453,26 @@ def test_the_shipped_command_lists_the_maps_a_filter_leaves(capsys):
     assert {row.split("|")[4].strip() for row in rows} == {"dm", "m (any)"}
     assert main(["shipped", "--folder", str(ROOT / "maps"), "--map-seed", "99"]) == 1
     assert "no map of" in capsys.readouterr().err
+
+
+def test_the_pareto_config_needs_five_pareto_maps_and_names_them_until_they_are_shipped(tmp_path):
+    layered = [str(ROOT / "config" / name) for name in (*SNAPSHOT_CONFIGS, "robustness-pareto.yaml")]
+    scenarios = yaml.safe_load((ROOT / "config" / "robustness-pareto.yaml").read_text())["scenarios"]
+    # The twins of the sweep's nine points and the curve's 21 lambdas, every one from Pareto maps.
+    assert len(scenarios) == 30 and all(s["maps"] == {"source": "pareto"} for s in scenarios.values())
+    lambdas = [name.removeprefix("pareto-lambda-") for name in scenarios if name.startswith("pareto-lambda-")]
+    assert lambdas[0] == "0.100" and lambdas[-1] == "1000" and len(lambdas) == 21
+    shipped_paretos = {
+        e.identity.seed for e in shipped.read_manifest(ROOT / "maps").values() if e.identity.is_pareto
+    }
+    planned = snakemake(tmp_path, "--configfile", *layered, "-n", check=False)
+    lacking = [seed for seed in range(5) if seed not in shipped_paretos]
+    if lacking:
+        # With shipped_maps.build false the run stops before any job, naming each Pareto map it lacks.
+        assert planned.returncode != 0
+        assert f"paper-pareto (map seeds 0-4) lacks {', '.join(f'pareto seed {s}' for s in lacking)}" in (
+            planned.stdout + planned.stderr
+        )
+    else:
+        assert planned.returncode == 0, planned.stdout[-3000:]
+        assert "rule build_map:" not in planned.stdout

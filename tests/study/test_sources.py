@@ -31,13 +31,15 @@ def test_a_pareto_scenario_is_paired_with_the_dedicated_scenario_that_differs_in
             **{
                 "paper-pareto": pareto,
                 "cm-pareto": {"fitness": {"length_unit": "cm"}, **pareto},
-                # No dedicated twin: millimetres are not run from dedicated maps, nor ten map seeds.
+                # No dedicated twin: millimetres are not run from dedicated maps, nor the length scale.
                 "mm-pareto": {"fitness": {"length_unit": "mm"}, **pareto},
+                "rho-pareto": {"adaptation": {"length_scale": 0.4}, **pareto},
+                # Another number of map seeds still has a twin: the seeds both have are compared.
                 "paper-pareto-3": {"map_seeds": 3, **pareto},
             },
         )
     )
-    assert pairs == {"paper-pareto": "paper", "cm-pareto": "cm"}
+    assert pairs == {"paper-pareto": "paper", "cm-pareto": "cm", "paper-pareto-3": "paper"}
 
 
 def rows(scenario, original, modified, metric="lateral_variance"):
@@ -53,17 +55,19 @@ def rows(scenario, original, modified, metric="lateral_variance"):
 
 
 def test_the_ratio_extracted_over_dedicated_and_its_two_welch_intervals_by_hand():
-    a, b = np.array([-0.03, 0.0, 0.03]), np.array([-0.05, 0.0, 0.05, 0.0])
+    # The dedicated twin has a fifth map seed, far off, which the extracted side lacks: left out.
+    a, b = np.array([-0.03, 0.0, 0.03, 0.0]), np.array([-0.05, 0.05, 0.0, 0.0, 5.0])
     replicates = pd.concat(
         [rows("x-pareto", np.exp(0.05 + a), np.exp(math.log(1.5) + a)), rows("x", np.exp(b), np.exp(b))]
     )
     table = sources.source_table(replicates, {"x-pareto": "x"})
     assert list(table.columns) == list(sources.SOURCE_COLUMNS)
     modified = table[table["arm"] == "modified"].iloc[0]
-    assert (modified["n_extracted"], modified["n_dedicated"]) == (3, 4)
+    assert (modified["n_extracted"], modified["n_dedicated"]) == (4, 4)
     assert modified["ratio"] == pytest.approx(1.5)
-    va, vb = np.var(a, ddof=1) / 3, np.var(b, ddof=1) / 4
-    df = (va + vb) ** 2 / (va**2 / 2 + vb**2 / 3)
+    b = b[:4]
+    va, vb = np.var(a, ddof=1) / 4, np.var(b, ddof=1) / 4
+    df = (va + vb) ** 2 / (va**2 / 3 + vb**2 / 3)
     for level, low, high in ((0.95, "ci_low", "ci_high"), (0.90, "eq_low", "eq_high")):
         reach = stats.t.ppf(0.5 + level / 2, df) * math.sqrt(va + vb)
         assert modified[low] == pytest.approx(1.5 * math.exp(-reach))

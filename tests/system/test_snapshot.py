@@ -182,12 +182,15 @@ def test_ratios_keep_three_significant_digits_from_one_to_the_millimetre_reading
     assert snapshot._ratio(68.26, 53.31, 87.41) == "68.3 [53.3, 87.4]"
     assert snapshot._ratio(63.9, 9.97, 110.4) == "63.9 [9.97, 110]"
     assert snapshot._ratio(68.26, 58.2, 80.0) == "68.3 [58.2, 80.0]"
-    # lambda, from the weights point's 0.25 to millimetres' 667: three significant digits each.
-    assert [snapshot.lambda_text(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3)] == [
+    # lambda, from the weights point's 0.25 to millimetres' 667 and the Pareto curve's 1000: three
+    # significant digits each, never an exponent.
+    assert [snapshot.lambda_text(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3, 1000.0, 1523.4)] == [
         "0.250",
         "0.667",
         "21.1",
         "667",
+        "1000",
+        "1520",
     ]
 
 

@@ -5,7 +5,7 @@ dedicated scenario's (:func:`source_pairs`) adapts extracted maps where its
 twin adapts maps MAP-Elites built for the fitness. For each arm and claim's
 measure, :func:`source_table` gives the map-level ratio extracted /
 dedicated, ``exp(mean log e - mean log d)`` over the two sets of per-map
-means. The two sets are different maps (another search), so the interval is
+means, of the map seeds both have. The two sets are different maps (another search), so the interval is
 Welch on two independent samples, at 95 % (``ci_low``, ``ci_high``) and at
 90 % (``eq_low``, ``eq_high``, the two one-sided tests of equivalence).
 
@@ -54,8 +54,9 @@ ARMS: tuple[str, ...] = ("original", "modified")
 def source_pairs(plan: Plan) -> dict[str, str]:
     """Each scenario whose maps come from Pareto maps -> its dedicated twin (the first, in plan order).
 
-    A twin has the same settings, map seeds, damages and seeds and is no placebo, so the two differ in
-    where their maps come from alone. A scenario without a twin is left out.
+    A twin has the same settings, damages and seeds and is no placebo, so the two differ in where their
+    maps come from alone (and maybe in how many map seeds they run: :func:`source_table` compares the
+    seeds both have). A scenario without a twin is left out.
     """
     pairs = {}
     dedicated = [s for s in plan.studies if map_source(s.config) == "dedicated"]
@@ -65,7 +66,7 @@ def source_pairs(plan: Plan) -> dict[str, str]:
         for twin in dedicated:
             same = (
                 twin.settings == study.settings
-                and twin.map_seeds == study.map_seeds
+                and set(twin.map_seeds) & set(study.map_seeds)
                 and twin.placebo == study.placebo
                 and all(twin.config.get(k) == study.config.get(k) for k in ("damages", "seeds"))
             )
@@ -107,8 +108,9 @@ def source_table(
         for arm in ARMS:
             for metric in replicates["metric"].drop_duplicates():
                 of_metric = replicates[replicates["metric"] == metric]
-                column = f"mean_{arm}"
-                means = [of_metric.loc[of_metric["scenario"] == name, column] for name in (scenario, twin)]
+                sides = [of_metric[of_metric["scenario"] == name] for name in (scenario, twin)]
+                common = set(sides[0]["map_seed"]) & set(sides[1]["map_seed"])
+                means = [side.loc[side["map_seed"].isin(common), f"mean_{arm}"] for side in sides]
                 with np.errstate(divide="ignore"):
                     e, d = (np.log(m.to_numpy(float)) for m in means)
                 if min(len(e), len(d)) < 2 or not (np.all(np.isfinite(e)) and np.all(np.isfinite(d))):

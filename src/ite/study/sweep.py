@@ -155,7 +155,10 @@ def penalty_points(plan: Plan, source: str | None = None) -> list[PenaltyPoint]:
 
 
 def lambda_text(value: float) -> str:
-    """``lambda`` as every page writes it: three significant digits (0.667, 21.1, 667)."""
+    """``lambda`` as every page writes it: three significant digits (0.667, 21.1, 667, 1500)."""
+    if abs(value) >= 1000:
+        # The g format would write 1.50e+03; past three digits the rest are rounded to zeros.
+        return f"{float(f'{value:.3g}'):.0f}"
     return f"{value:#.3g}".rstrip(".")
 
 
