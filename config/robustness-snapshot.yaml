@@ -46,6 +46,10 @@ scenarios:
   # (map seeds 0-4; config/robustness.yaml asks for ten).
   unit-24:
     fitness: {length_unit: 24}
+  # The zero dose, as in config/robustness.yaml: eq 7 without its penalty
+  # (0.6 max y, lambda 0), five modified maps of its own.
+  no-penalty:
+    fitness: {w_variance: 0}
   # The placebo, as in config/robustness.yaml: the original maps of map
   # seeds 0-4 against those of seeds 5-9, through the same experiments,
   # statistics and rules.
