@@ -300,3 +300,17 @@ def test_the_sweep_from_extracted_maps_is_a_second_curve_with_its_own_lambda_sta
     star = pd.read_csv(tiny / "robustness" / "lambda_star.csv")
     assert star["maps"].tolist() == ["dedicated", "pareto"]
     assert star["points"].tolist() == ["base;unit-cm", "base-pareto;unit-cm-pareto"]
+
+
+def test_each_extracted_map_is_set_beside_its_dedicated_twin_at_the_map_level_and_drawn(tiny):
+    table = pd.read_csv(tiny / "robustness" / "map_sources.csv")
+    # The original arm's extracted maps once per seed, each modified arm's per twin and seed.
+    expected = [("original", "base-pareto"), ("modified", "base-pareto"), ("modified", "unit-cm-pareto")]
+    assert sorted(zip(table.arm, table.scenario, strict=True)) == sorted(expected * 2)
+    maps = pd.read_csv(tiny / "robustness" / "maps.csv").set_index("map")
+    for row in table.itertuples():
+        assert maps.loc[row.extracted_map, "source"].startswith("pareto-seed")
+        assert row.coverage_dedicated == pytest.approx(maps.loc[row.dedicated_map, "coverage"])
+        assert row.coverage_extracted == pytest.approx(maps.loc[row.extracted_map, "coverage"])
+        assert 0 <= row.shared_cells <= 1
+    assert (tiny / "figures" / "figS6_sources.png").stat().st_size > 0

@@ -80,6 +80,8 @@ DEDICATED_MAPS = {
 }
 # The scenarios whose maps come from Pareto maps, each with its dedicated twin (sources.csv).
 SOURCE_PAIRS = ite_sources.source_pairs(PLAN)
+# Each extracted map beside the dedicated map it stands in for (map_sources.csv, Figure S6).
+MAP_SOURCE_PAIRS = ite_sources.map_pairs(PLAN, SOURCE_PAIRS)
 
 if sorted(config["variants"]) != ["modified", "original"]:
     raise WorkflowError(
@@ -465,6 +467,9 @@ def final_targets():
         figures = ["figS3_map_measures", "figS4_robustness"]
         if SWEEP_POINTS:
             figures.append("figS5_sweep")
+        if MAP_SOURCE_PAIRS:
+            targets.append("results/robustness/map_sources.csv")
+            figures.append("figS6_sources")
         targets += expand(
             "results/figures/{name}.{ext}", name=figures, ext=FIGURE_FORMATS
         )

@@ -144,3 +144,49 @@ rule figure_sweep:
     threads: 1
     script:
         "../scripts/figure.py"
+
+
+# Maps extracted from Pareto maps against the dedicated maps they stand in for (maps: {source:
+# pareto} beside a dedicated twin): the maps themselves, then Figure S6 with the adaptation.
+rule map_sources:
+    input:
+        extracted=[PLAN.maps[p["extracted_map"]].path for p in MAP_SOURCE_PAIRS],
+        dedicated=[PLAN.maps[p["dedicated_map"]].path for p in MAP_SOURCE_PAIRS],
+    output:
+        table=report(
+            "results/robustness/map_sources.csv",
+            caption="../report/map_sources.rst",
+            category="Robustness",
+        ),
+    log:
+        "results/logs/map_sources.log",
+    localrule: True
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    params:
+        labels=MAP_SOURCE_PAIRS,
+        qd_offset=config["map_elites"]["qd_offset"],
+    script:
+        "../scripts/map_sources.py"
+
+
+rule figure_sources:
+    input:
+        sources="results/robustness/sources.csv",
+        map_sources="results/robustness/map_sources.csv",
+    output:
+        png=report(
+            "results/figures/figS6_sources.png",
+            caption="../report/figS6_sources.rst",
+            category="Robustness",
+        ),
+        pdf="results/figures/figS6_sources.pdf",
+    log:
+        "results/logs/figures/figS6_sources.log",
+    localrule: True
+    conda:
+        "../envs/ite.yaml"
+    threads: 1
+    script:
+        "../scripts/figure.py"

@@ -83,6 +83,12 @@ def sweep(inputs, params):
     return plot_sweep(*tables, pareto=pd.read_csv(inputs.pareto_sweep))
 
 
+def sources(inputs, params):
+    from ite.figures.plots_sources import plot_sources
+
+    return plot_sources(pd.read_csv(inputs.sources), pd.read_csv(inputs.map_sources))
+
+
 #: Figure name (its PNG's name, less a damage tag) -> the function that draws it.
 FIGURES = {
     "fig1_robot": robot,
@@ -97,6 +103,7 @@ FIGURES = {
     "figS3_map_measures": map_measures,
     "figS4_robustness": robustness,
     "figS5_sweep": sweep,
+    "figS6_sources": sources,
 }
 
 

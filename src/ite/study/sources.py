@@ -43,6 +43,16 @@ SOURCE_COLUMNS: tuple[str, ...] = (
     "eq_high",
     "verdict",
 )
+#: Columns of :func:`map_pairs`' labels, before :data:`ite.study.map_comparison.COMPARISON_COLUMNS`.
+MAP_PAIR_COLUMNS: tuple[str, ...] = (
+    "scenario",
+    "dedicated",
+    "arm",
+    "map_seed",
+    "penalty_weight",
+    "extracted_map",
+    "dedicated_map",
+)
 #: The margin inside which an extracted map adapts as well as a dedicated one (ratio extracted / dedicated).
 MARGIN: tuple[float, float] = (0.8, 1.25)
 #: Per measure, whether a ratio above 1 means the extracted maps do worse (more lateral variance, more
@@ -74,6 +84,29 @@ def source_pairs(plan: Plan) -> dict[str, str]:
                 pairs[study.name] = twin.name
                 break
     return pairs
+
+
+def map_pairs(plan: Plan, pairs: Mapping[str, str]) -> list[dict]:
+    """Each extracted map beside the dedicated map it stands in for, once (:data:`MAP_PAIR_COLUMNS`).
+
+    For every pair of :func:`source_pairs`, arm and map seed both scenarios have: the extracted map and
+    the twin's. The original arm's maps are the same for every pair of a seed, so they appear once, under
+    the first pair. ``penalty_weight`` is the modified arm's ``lambda`` (NaN for the original arm).
+    """
+    studies = {study.name: study for study in plan.studies}
+    out, seen = [], set()
+    for scenario, twin in pairs.items():
+        extracted, dedicated = studies[scenario], studies[twin]
+        for arm in ARMS:
+            for seed in (s for s in extracted.map_seeds if s in dedicated.map_seeds):
+                names = (extracted.maps[(arm, seed)], dedicated.maps[(arm, seed)])
+                if names in seen:
+                    continue
+                seen.add(names)
+                weight = extracted.settings.fitness.penalty_weight if arm == "modified" else math.nan
+                values = (scenario, twin, arm, seed, weight, *names)
+                out.append(dict(zip(MAP_PAIR_COLUMNS, values, strict=True)))
+    return out
 
 
 def source_verdict(metric: str, ci: tuple[float, float], eq: tuple[float, float]) -> str:

@@ -1,0 +1,165 @@
+"""Figure S6, one map for every weight: maps extracted from Pareto maps against dedicated maps.
+
+One column per reading, in the order of ``lambda`` (the original fitness
+first, then eq 7 from no penalty up). The first panel is the map level
+(``map_sources.csv``): per map seed, the share of the dedicated map's cells
+the extracted map fills, and the extracted map's coverage and QD-score over
+the dedicated one's, as dots, with their means joined. The other three are
+the adaptation level (``sources.csv``): each claim's measure, extracted /
+dedicated, with its 95 % interval (thin) and 90 % interval (thick), coloured
+by verdict, over the margin 0.8-1.25 shaded. A ratio of 1 is a dedicated
+map's result.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.ticker import FuncFormatter
+
+from ite.figures.panels import figure_legend
+from ite.study.sources import MARGIN
+from ite.study.sweep import lambda_text
+
+#: One colour per verdict of ``sources.csv``.
+SOURCE_COLOURS: dict[str, str] = {
+    "as good": "#2e7d32",
+    "undecided": "#9e9e9e",
+    "worse": "#c62828",
+    "better": "#1565c0",
+}
+#: The map-level measures of the first panel: column (or pair of columns) -> label and marker.
+MAP_MEASURES: tuple[tuple[str, str, str], ...] = (
+    ("shared_cells", "share of the dedicated map's cells filled", "o"),
+    ("coverage", "coverage, extracted / dedicated", "s"),
+    ("qd_score", "QD-score, extracted / dedicated", "^"),
+)
+PANELS: tuple[tuple[str, str], ...] = (
+    ("lateral_variance", "lateral variance,\nextracted / dedicated"),
+    ("iterations", "trials,\nextracted / dedicated"),
+    ("max_forward", "max distance forward,\nextracted / dedicated"),
+)
+#: What a ratio above 1 means for the extracted maps, per measure.
+ABOVE: dict[str, str] = {
+    "lateral_variance": "more lateral variance with extracted maps",
+    "iterations": "more trials with extracted maps",
+    "max_forward": "extracted maps walk farther",
+}
+INTERVAL_GID, MAP_GID, MARGIN_GID = "source-interval", "map-level", "margin"
+
+
+def _reading(row) -> str:
+    """A column's name: the original fitness, or eq 7's lambda (no penalty at 0)."""
+    if row.arm == "original":
+        return "original fitness"
+    if row.penalty_weight == 0:
+        return "no penalty"
+    return f"lambda {lambda_text(row.penalty_weight)}"
+
+
+def readings(sources: pd.DataFrame, weights: dict[str, float]) -> list[tuple[str, str, str]]:
+    """The figure's columns, in order: ``(label, scenario, arm)``, the original arm once, first."""
+    columns = []
+    original = sources[sources["arm"] == "original"]
+    if len(original):
+        columns.append(("original fitness", str(original["scenario"].iloc[0]), "original"))
+    modified = sources[sources["arm"] == "modified"].drop_duplicates("scenario")
+    order = sorted(modified["scenario"], key=lambda name: weights.get(name, math.inf))
+    for name in order:
+        row = pd.Series({"arm": "modified", "penalty_weight": weights.get(name, math.nan)})
+        columns.append((_reading(row), name, "modified"))
+    return columns
+
+
+def plot_sources(sources: pd.DataFrame, map_sources: pd.DataFrame) -> Figure:
+    """Figure S6 from ``sources.csv`` and ``map_sources.csv`` (:mod:`ite.study.sources`).
+
+    Parameters
+    ----------
+    sources : pandas.DataFrame
+        Per scenario of extracted maps, arm and measure: ``ratio``, ``ci_low``, ``ci_high``, ``eq_low``,
+        ``eq_high`` and ``verdict``.
+    map_sources : pandas.DataFrame
+        Per extracted map: ``scenario``, ``arm``, ``map_seed``, ``penalty_weight`` and the measures of
+        :func:`ite.study.map_comparison.compare_maps`.
+    """
+    weights = (
+        map_sources[map_sources["arm"] == "modified"].drop_duplicates("scenario")
+        .set_index("scenario")["penalty_weight"].astype(float).to_dict()
+    )  # fmt: skip
+    columns = readings(sources, weights)
+    x = np.arange(len(columns))
+    fig = Figure(figsize=(max(8.5, 0.45 * len(columns) + 2.5), 10.5), layout="constrained")
+    axes = fig.subplots(1 + len(PANELS), 1, sharex=True)
+    _map_panel(axes[0], map_sources, columns)
+    for ax, (metric, label) in zip(axes[1:], PANELS, strict=True):
+        low, high = MARGIN
+        ax.axhspan(low, high, color="#9bbb59", alpha=0.25, gid=MARGIN_GID, label=f"margin ({low:g}-{high:g})")
+        ax.axhline(1.0, color="black", lw=0.8)
+        for k, (_, scenario, arm) in enumerate(columns):
+            rows = sources[(sources["scenario"] == scenario) & (sources["arm"] == arm)]
+            rows = rows[rows["metric"] == metric]
+            if rows.empty:
+                continue
+            row = rows.iloc[0]
+            colour = SOURCE_COLOURS.get(row["verdict"], "black")
+            ax.plot([k, k], [row["ci_low"], row["ci_high"]], color=colour, lw=1.2, gid=INTERVAL_GID)
+            ax.plot([k, k], [row["eq_low"], row["eq_high"]], color=colour, lw=4, gid=INTERVAL_GID)
+            ax.scatter([k], [row["ratio"]], s=30, color=colour, edgecolor="black", zorder=5)
+        ax.set_yscale("log")
+        # Plain numbers on the log axes: 0.8, 1, 1.25, not 8 x 10^-1.
+        ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+        ax.yaxis.set_minor_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+        ax.tick_params(axis="y", which="minor", labelsize=7)
+        ax.set_ylabel(label, fontsize=8)
+        ax.text(0.99, 0.97, f"above 1: {ABOVE[metric]}", transform=ax.transAxes, ha="right", va="top",
+                fontsize=7, color="#37474f")  # fmt: skip
+        ax.grid(True, axis="y", alpha=0.3)
+    bottom = axes[-1]
+    bottom.set_xticks(x, [label for label, _, _ in columns], rotation=35, ha="right", fontsize=8)
+    proxies = [
+        Line2D([], [], ls="", marker="s", ms=6, color=colour, label=verdict)
+        for verdict, colour in SOURCE_COLOURS.items()
+    ]
+    proxies += [
+        Line2D([], [], color="k", lw=1.2, label="95 % interval, map level (Welch)"),
+        Line2D([], [], color="k", lw=4, label="90 % interval, the equivalence test"),
+    ]
+    figure_legend(fig, axes, ncol=3, first=proxies)
+    n_maps = int(sources["n_extracted"].max()) if len(sources) else 0
+    fig.suptitle(
+        "Figure S6: one map for every weight. Maps extracted from Pareto maps against dedicated maps\n"
+        f"(the same map seeds, {n_maps} per reading; 1 is a dedicated map's result)",
+        fontsize=9,
+    )
+    return fig
+
+
+def _map_panel(ax, map_sources: pd.DataFrame, columns: list[tuple[str, str, str]]) -> None:
+    """Per map seed and column, the share of cells and the two ratios; their means joined."""
+    for column, label, marker in MAP_MEASURES:
+        means = []
+        for k, (_, scenario, arm) in enumerate(columns):
+            rows = map_sources[(map_sources["arm"] == arm)]
+            rows = rows if arm == "original" else rows[rows["scenario"] == scenario]
+            if column == "shared_cells":
+                values = rows["shared_cells"].to_numpy(float)
+            else:
+                values = (rows[f"{column}_extracted"] / rows[f"{column}_dedicated"]).to_numpy(float)
+            offsets = np.linspace(-0.15, 0.15, len(values)) if len(values) > 1 else np.zeros(len(values))
+            ax.scatter(k + offsets, values, s=10, marker=marker, color="#607d8b", alpha=0.7, gid=MAP_GID)
+            means.append(float(np.mean(values)) if len(values) else math.nan)
+        style = {"marker": marker, "color": "#37474f", "lw": 1, "ms": 5}
+        # The original fitness is no point of eq 7: its mean stands alone, the readings of eq 7 joined.
+        eq7 = [k for k, (_, _, arm) in enumerate(columns) if arm == "modified"]
+        ax.plot(eq7, [means[k] for k in eq7], label=label, gid=MAP_GID, **style)
+        alone = [k for k, (_, _, arm) in enumerate(columns) if arm == "original"]
+        ax.plot(alone, [means[k] for k in alone], ls="", gid=MAP_GID, **style)
+    ax.axhline(1.0, color="black", lw=0.8)
+    ax.set_ylabel("map level,\nextracted against dedicated", fontsize=8)
+    ax.set_title("The maps themselves: dots per map seed, means joined", fontsize=9, loc="left")
+    ax.grid(True, axis="y", alpha=0.3)

@@ -1,0 +1,68 @@
+"""Figure S6 on constructed data: one column per reading, the map level, the verdicts' colours."""
+
+import numpy as np
+import pandas as pd
+import pytest
+from matplotlib.colors import to_hex
+
+from ite.figures import plots_sources
+
+
+def tables():
+    rows, maps = [], []
+    readings = (("paper-pareto", 2 / 3), ("none-pareto", 0.0), ("cm-pareto", 200 / 3))
+    verdicts = {"lateral_variance": "as good", "iterations": "undecided", "max_forward": "worse"}
+    for scenario, weight in readings:
+        for arm in ("original", "modified"):
+            for metric, verdict in verdicts.items():
+                ratio = 1.1 if arm == "modified" else 1.0
+                rows.append(
+                    {"scenario": scenario, "dedicated": scenario.removesuffix("-pareto"), "arm": arm,
+                     "metric": metric, "n_extracted": 5, "n_dedicated": 5, "ratio": ratio,
+                     "ci_low": ratio / 1.3, "ci_high": ratio * 1.3, "eq_low": ratio / 1.2,
+                     "eq_high": ratio * 1.2, "verdict": verdict}
+                )  # fmt: skip
+        for seed in range(3):
+            maps.append(
+                {"scenario": scenario, "arm": "modified", "map_seed": seed, "penalty_weight": weight,
+                 "coverage_extracted": 0.4, "coverage_dedicated": 0.5, "qd_score_extracted": 90.0,
+                 "qd_score_dedicated": 100.0, "shared_cells": 0.7 + 0.1 * seed}
+            )  # fmt: skip
+    for seed in range(3):
+        maps.append(
+            {"scenario": "paper-pareto", "arm": "original", "map_seed": seed, "penalty_weight": np.nan,
+             "coverage_extracted": 0.5, "coverage_dedicated": 0.5, "qd_score_extracted": 100.0,
+             "qd_score_dedicated": 100.0, "shared_cells": 0.9}
+        )  # fmt: skip
+    return pd.DataFrame(rows), pd.DataFrame(maps)
+
+
+def test_one_column_per_reading_the_original_first_then_by_lambda():
+    figure = plots_sources.plot_sources(*tables())
+    labels = [t.get_text() for t in figure.axes[-1].get_xticklabels()]
+    assert labels == ["original fitness", "no penalty", "lambda 0.667", "lambda 66.7"]
+
+
+def test_the_map_level_panel_joins_each_measures_means_over_the_map_seeds():
+    figure = plots_sources.plot_sources(*tables())
+    lines = [line for line in figure.axes[0].lines if line.get_gid() == plots_sources.MAP_GID]
+    joined = {line.get_label(): line for line in lines if not line.get_label().startswith("_")}
+    # The readings of eq 7 joined (columns 1-3), the original fitness's mean alone (column 0).
+    share = joined["share of the dedicated map's cells filled"]
+    assert list(share.get_xdata()) == [1, 2, 3] and list(share.get_ydata()) == pytest.approx([0.8] * 3)
+    assert list(joined["coverage, extracted / dedicated"].get_ydata()) == pytest.approx([0.8] * 3)
+    assert list(joined["QD-score, extracted / dedicated"].get_ydata()) == pytest.approx([0.9] * 3)
+    alone = [line for line in lines if line.get_label().startswith("_") and list(line.get_xdata()) == [0]]
+    assert sorted(float(line.get_ydata()[0]) for line in alone) == pytest.approx([0.9, 1.0, 1.0])
+
+
+def test_each_interval_is_coloured_by_its_verdict_over_the_shaded_margin():
+    figure = plots_sources.plot_sources(*tables())
+    expected = (("lateral_variance", "as good"), ("iterations", "undecided"), ("max_forward", "worse"))
+    for ax, (metric, verdict) in zip(figure.axes[1:], expected, strict=True):
+        intervals = [line for line in ax.lines if line.get_gid() == plots_sources.INTERVAL_GID]
+        assert len(intervals) == 2 * 4  # the 95 % and the 90 % interval of each column
+        colours = {to_hex(line.get_color()) for line in intervals}
+        assert colours == {plots_sources.SOURCE_COLOURS[verdict]}, metric
+        (margin,) = [p for p in ax.patches if p.get_gid() == plots_sources.MARGIN_GID]
+        assert margin.get_label() == "margin (0.8-1.25)"
