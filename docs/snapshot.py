@@ -81,6 +81,9 @@ ROBUSTNESS_TABLES = (
     "pareto_sweep.csv",
 )
 ROBUSTNESS_FIGURES = ("figS5_sweep", "figS4_robustness", "figS3_map_measures")
+#: What the robustness study writes only where it has scenarios of maps extracted from Pareto maps
+#: beside dedicated twins: copied where the run made them.
+SOURCE_OUTPUTS = ("map_sources.csv", "figS6_sources.png")
 CLAIM_NAMES = {
     "lateral_variance": "lateral variance about 4x lower with the modification",
     "iterations": "iterations not significantly affected",
@@ -909,6 +912,10 @@ def main(
             shutil.copy(summary, scenarios / summary.parent.name / "summary.csv")
         for name in ROBUSTNESS_FIGURES:
             shutil.copy(robustness / "figures" / f"{name}.png", snapshot / f"{name}.png")
+        for name in SOURCE_OUTPUTS:
+            made = robustness / ("figures" if name.endswith(".png") else "robustness") / name
+            if made.exists():
+                shutil.copy(made, snapshot / name)
         (snapshot / "robustness-scale.txt").write_text(rscale + "\n")
     videos = sorted(p for p in (args.results / "videos").glob("*.mp4") if p.stem != "intact_tripod")
     if videos:

@@ -7,8 +7,9 @@ import pandas as pd
 import pytest
 
 from ite.study.analysis import STATISTICS_COLUMNS, SUMMARY_COLUMNS
+from ite.study.map_comparison import COMPARISON_COLUMNS
 from ite.study.robustness import CLAIM_COLUMNS, DAMAGE_COLUMNS, MAP_COLUMNS, REPLICATE_COLUMNS
-from ite.study.sources import SOURCE_COLUMNS
+from ite.study.sources import MAP_PAIR_COLUMNS, SOURCE_COLUMNS
 from ite.study.sweep import LAMBDA_STAR_COLUMNS, SWEEP_COLUMNS, ZERO_DOSE_COLUMNS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -32,6 +33,7 @@ WRITERS: dict[str, tuple[str, ...]] = {
     "zero_dose.csv": ZERO_DOSE_COLUMNS,
     "sources.csv": SOURCE_COLUMNS,
     "pareto_sweep.csv": SWEEP_COLUMNS,
+    "map_sources.csv": (*MAP_PAIR_COLUMNS, *COMPARISON_COLUMNS),
 }
 #: Sections that document only what they add: the rest of their columns are in the section named.
 INHERITS = {SCENARIO_SUMMARY: "summary.csv", "baselines.csv": "summary.csv", "pareto_sweep.csv": "sweep.csv"}
