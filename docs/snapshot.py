@@ -226,6 +226,10 @@ def other_rows(snapshot: Path) -> list[str]:
 
     claims = pd.read_csv(snapshot / "claims.csv")
     points = set(pd.read_csv(snapshot / "sweep.csv")["scenario"])
+    # The scenarios of extracted maps belong with the Pareto check, not with the study's other choices.
+    for name, column in (("pareto_sweep.csv", "scenario"), ("sources.csv", "scenario")):
+        if (snapshot / name).exists():
+            points |= set(pd.read_csv(snapshot / name)[column])
     lines = [
         "| scenario | maps | " + " | ".join(SHORT_NAMES[c["metric"]] for c in CLAIMS) + " |",
         "| --- | --- |" + " --- |" * len(CLAIMS),

@@ -34,13 +34,24 @@ def tables():
              "coverage_extracted": 0.5, "coverage_dedicated": 0.5, "qd_score_extracted": 100.0,
              "qd_score_dedicated": 100.0, "shared_cells": 0.9}
         )  # fmt: skip
-    return pd.DataFrame(rows), pd.DataFrame(maps)
+    points = pd.DataFrame(
+        {"scenario": ["none-pareto", "paper-pareto", "cm-pareto"], "length_unit": ["m", "m", "cm"],
+         "w_distance": 0.6, "w_variance": [0.0, 0.4, 0.4], "penalty_weight": [0.0, 2 / 3, 200 / 3],
+         "on_curve": [False, True, True]}
+    )  # fmt: skip
+    return pd.DataFrame(rows), pd.DataFrame(maps), points
 
 
-def test_one_column_per_reading_the_original_first_then_by_lambda():
-    figure = plots_sources.plot_sources(*tables())
+def test_one_column_per_reading_the_original_first_then_by_lambda_named_as_every_page_names_it():
+    sources, maps, points = tables()
+    figure = plots_sources.plot_sources(sources, maps, points)
     labels = [t.get_text() for t in figure.axes[-1].get_xticklabels()]
-    assert labels == ["original fitness", "no penalty", "lambda 0.667", "lambda 66.7"]
+    assert labels == ["original fitness", "no penalty", "m\n(lambda 0.667)", "cm\n(lambda 66.7)"]
+    # Other weights are named by them, not taken for the curve's point of the same lambda.
+    weights = points.assign(w_distance=[0.6, 0.8, 0.6], w_variance=[0.0, 0.2, 0.4],
+                            penalty_weight=[0, 0.25, 66.7], on_curve=[False, False, True])  # fmt: skip
+    labels = [label for label, _, _ in plots_sources.readings(sources, weights)]
+    assert labels[2] == "weights 0.8 / 0.2\n(lambda 0.250)"
 
 
 def test_the_map_level_panel_joins_each_measures_means_over_the_map_seeds():

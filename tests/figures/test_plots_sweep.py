@@ -171,11 +171,12 @@ def test_figure_s5_has_one_legend_that_names_every_region_and_interval_once():
 
 
 def test_the_named_readings_never_print_over_each_other_even_where_two_points_lie_close():
-    # 1/24 m and 1/31.6 m lie 0.12 decades apart, m and 1/1.2 m less still.
+    # 1/24 m, 1/31.6 m and 1/36 m lie within 0.18 decades, as do m, 1/1.2 m and 1/1.5 m: runs of three.
     sweep, replicates, star = tables()
     close = []
     for scenario, unit, weight in (("unit-24", "1/24 m", 16.0), ("unit-31.6", "1/31.6 m", 21.1),
-                                   ("unit-1.2", "1/1.2 m", 0.8)):  # fmt: skip
+                                   ("unit-1.2", "1/1.2 m", 0.8), ("unit-1.5", "1/1.5 m", 1.0),
+                                   ("unit-36", "1/36 m", 24.0)):  # fmt: skip
         close.append(sweep[sweep.scenario == "unit-dm"].assign(scenario=scenario, length_unit=unit,
                                                                  penalty_weight=weight))  # fmt: skip
         replicates = pd.concat(
@@ -185,7 +186,7 @@ def test_the_named_readings_never_print_over_each_other_even_where_two_points_li
     FigureCanvasAgg(figure).draw()
     (top,) = figure.axes[0].child_axes
     labels = top.get_xticklabels()
-    assert {"1/24 m", "1/31.6 m", "1/1.2 m", "m"} <= {t.get_text() for t in labels}
+    assert {"1/24 m", "1/31.6 m", "1/36 m", "1/1.2 m", "1/1.5 m", "m"} <= {t.get_text() for t in labels}
     boxes = [t.get_window_extent() for t in labels if t.get_text()]
     for k, box in enumerate(boxes):
         for other in boxes[k + 1 :]:

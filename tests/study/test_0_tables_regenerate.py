@@ -120,11 +120,13 @@ def regenerated(tmp_path_factory) -> SimpleNamespace:
     # workflow/scripts/robustness.py itself, given what Snakemake gives it. maps.csv needs the 40 maps,
     # which are not in the repository unpacked: a stand-in map serves maps_table, whose table is not compared.
     outputs = {name.removesuffix(".csv"): str(out / name) for name in (*TABLES, "maps.csv")}
+    # The maps of one fitness each, as common.smk's FITNESS_MAPS: a Pareto map is read through its extracts.
+    fitness_maps = {name: spec for name, spec in plan.maps.items() if spec.variant != "pareto"}
     job = SimpleNamespace(
         input=SimpleNamespace(
             summaries=[str(p) for p in paths],
             statistics=[str(out / s / "statistics.csv") for s in scenarios],
-            maps=[spec.path for spec in plan.maps.values()],
+            maps=[spec.path for spec in fitness_maps.values()],
         ),
         output=SimpleNamespace(**outputs, verdict=str(out / "verdict.md")),
         log=[str(out / "robustness.log")],
@@ -132,13 +134,14 @@ def regenerated(tmp_path_factory) -> SimpleNamespace:
             scenarios=scenarios,
             config_scenarios=list(config["scenarios"]),
             placebos=[s.name for s in plan.studies if s.placebo],
-            map_names=list(plan.maps),
-            map_studies=[list(spec.studies) for spec in plan.maps.values()],
-            map_seeds=sorted({spec.seed for spec in plan.maps.values()}),
+            map_names=list(fitness_maps),
+            map_studies=[list(spec.studies) for spec in fitness_maps.values()],
+            map_seeds=sorted({spec.seed for spec in fitness_maps.values()}),
             statistics=config["statistics"],
             points=sweep_points,
             source_pairs=sources.source_pairs(plan),
             pareto_points=sweep.points_frame(sweep.penalty_points(plan, source="pareto")).to_dict("records"),
+            curve_maps=design.map_source(plan.base_config),
         ),
     )
     with pytest.MonkeyPatch.context() as patch:

@@ -299,6 +299,8 @@ def test_the_sweep_from_extracted_maps_is_a_second_curve_with_its_own_lambda_sta
         assert row.ratio == claims.loc[(row.scenario, row.metric), "ratio"]
     star = pd.read_csv(tiny / "robustness" / "lambda_star.csv")
     assert star["maps"].tolist() == ["dedicated", "pareto"]
+    # Both of a seed's points come from its one Pareto map: paired by map seed, not Welch.
+    assert star["method"].tolist() == ["t-welch", "t-paired"]
     assert star["points"].tolist() == ["base;unit-cm", "base-pareto;unit-cm-pareto"]
 
 

@@ -36,6 +36,9 @@ def test_a_pareto_scenario_is_paired_with_the_dedicated_scenario_that_differs_in
                 "rho-pareto": {"adaptation": {"length_scale": 0.4}, **pareto},
                 # Another number of map seeds still has a twin: the seeds both have are compared.
                 "paper-pareto-3": {"map_seeds": 3, **pareto},
+                # A placebo's second arm is original maps of other seeds: never a twin, nor paired.
+                "placebo": {"placebo": {"map_seed": 2}},
+                "placebo-pareto": {"placebo": {"map_seed": 4}, **pareto},
             },
         )
     )

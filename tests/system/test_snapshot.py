@@ -184,11 +184,12 @@ def test_ratios_keep_three_significant_digits_from_one_to_the_millimetre_reading
     assert snapshot._ratio(68.26, 58.2, 80.0) == "68.3 [58.2, 80.0]"
     # lambda, from the weights point's 0.25 to millimetres' 667 and the Pareto curve's 1000: three
     # significant digits each, never an exponent.
-    assert [snapshot.lambda_text(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3, 1000.0, 1523.4)] == [
+    assert [snapshot.lambda_text(x) for x in (0.25, 2 / 3, 21.07, 2000 / 3, 999.6, 1000.0, 1523.4)] == [
         "0.250",
         "0.667",
         "21.1",
         "667",
+        "1000",
         "1000",
         "1520",
     ]
@@ -576,3 +577,19 @@ def test_the_zero_dose_says_its_share_and_the_penalty_s_own_effect_from_its_tabl
     frame.to_csv(tmp_path / "zero_dose.csv", index=False)
     words = snapshot.zero_dose_words(tmp_path)
     assert "lowers the lateral variance further, the interval wholly above 1" in words
+
+
+def test_the_scenarios_of_extracted_maps_are_left_out_of_the_other_choices_table(tmp_path):
+    snapshot = snapshot_module()
+    for name in ("claims.csv", "sweep.csv", "maps.csv"):
+        shutil.copy(RESULTS / name, tmp_path / name)
+    claims = pd.read_csv(RESULTS / "claims.csv")
+    twin = claims[claims["scenario"] == "rho-0.4"].assign(scenario="rho-0.4-pareto")
+    pd.concat([claims, twin]).to_csv(tmp_path / "claims.csv", index=False)
+    assert any(line.startswith("| rho-0.4-pareto |") for line in snapshot.other_rows(tmp_path))
+    pd.DataFrame({"scenario": ["rho-0.4-pareto"], "dedicated": ["rho-0.4"]}).to_csv(
+        tmp_path / "sources.csv", index=False
+    )
+    rows = snapshot.other_rows(tmp_path)
+    assert not any(line.startswith("| rho-0.4-pareto |") for line in rows)
+    assert any(line.startswith("| rho-0.4 |") for line in rows)

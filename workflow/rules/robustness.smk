@@ -74,6 +74,7 @@ rule robustness:
         points=SWEEP_POINTS,
         source_pairs=SOURCE_PAIRS,
         pareto_points=PARETO_POINTS,
+        curve_maps=ite_study.map_source(PLAN.base_config),
     script:
         "../scripts/robustness.py"
 
@@ -166,7 +167,6 @@ rule map_sources:
     threads: 1
     params:
         labels=MAP_SOURCE_PAIRS,
-        qd_offset=config["map_elites"]["qd_offset"],
     script:
         "../scripts/map_sources.py"
 
@@ -175,6 +175,7 @@ rule figure_sources:
     input:
         sources="results/robustness/sources.csv",
         map_sources="results/robustness/map_sources.csv",
+        pareto_sweep="results/robustness/pareto_sweep.csv",
     output:
         png=report(
             "results/figures/figS6_sources.png",

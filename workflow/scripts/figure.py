@@ -86,7 +86,8 @@ def sweep(inputs, params):
 def sources(inputs, params):
     from ite.figures.plots_sources import plot_sources
 
-    return plot_sources(pd.read_csv(inputs.sources), pd.read_csv(inputs.map_sources))
+    tables = (pd.read_csv(inputs.sources), pd.read_csv(inputs.map_sources), pd.read_csv(inputs.pareto_sweep))
+    return plot_sources(*tables)
 
 
 #: Figure name (its PNG's name, less a damage tag) -> the function that draws it.

@@ -14,7 +14,7 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     points = pd.DataFrame(list(params.points), columns=list(sweep.POINT_COLUMNS))
     pareto = pd.DataFrame(list(params.pareto_points), columns=list(sweep.POINT_COLUMNS))
     pairs = dict(params.source_pairs)
-    tables = robustness.study_tables(summaries, statistics, points, options, pairs, pareto)
+    tables = robustness.study_tables(summaries, statistics, points, options, pairs, pareto, params.curve_maps)
     claims = tables["claims"]
     records = [
         robustness.MapRecord(name, studies, load_map(path))

@@ -23,7 +23,7 @@ from matplotlib.ticker import FuncFormatter
 
 from ite.figures.panels import figure_legend
 from ite.study.sources import MARGIN
-from ite.study.sweep import lambda_text
+from ite.study.sweep import lambda_text, point_label
 
 #: One colour per verdict of ``sources.csv``.
 SOURCE_COLOURS: dict[str, str] = {
@@ -52,31 +52,37 @@ ABOVE: dict[str, str] = {
 INTERVAL_GID, MAP_GID, MARGIN_GID = "source-interval", "map-level", "margin"
 
 
-def _reading(row) -> str:
-    """A column's name: the original fitness, or eq 7's lambda (no penalty at 0)."""
-    if row.arm == "original":
-        return "original fitness"
-    if row.penalty_weight == 0:
-        return "no penalty"
-    return f"lambda {lambda_text(row.penalty_weight)}"
-
-
-def readings(sources: pd.DataFrame, weights: dict[str, float]) -> list[tuple[str, str, str]]:
-    """The figure's columns, in order: ``(label, scenario, arm)``, the original arm once, first."""
+def readings(sources: pd.DataFrame, points: pd.DataFrame | None = None) -> list[tuple[str, str, str]]:
+    """The figure's columns, in order: ``(label, scenario, arm)``, the original arm once, first, then
+    each reading of eq 7 by ``lambda``, named as every page names a point (its unit, weights or no
+    penalty, and its lambda) where ``points`` (``pareto_sweep.csv``) has it, else by its scenario."""
     columns = []
     original = sources[sources["arm"] == "original"]
     if len(original):
         columns.append(("original fitness", str(original["scenario"].iloc[0]), "original"))
-    modified = sources[sources["arm"] == "modified"].drop_duplicates("scenario")
-    order = sorted(modified["scenario"], key=lambda name: weights.get(name, math.inf))
-    for name in order:
-        row = pd.Series({"arm": "modified", "penalty_weight": weights.get(name, math.nan)})
-        columns.append((_reading(row), name, "modified"))
+    known = (
+        {}
+        if points is None
+        else {row["scenario"]: row for _, row in points.drop_duplicates("scenario").iterrows()}
+    )
+    modified = list(dict.fromkeys(sources.loc[sources["arm"] == "modified", "scenario"]))
+    for name in sorted(modified, key=lambda n: float(known[n]["penalty_weight"]) if n in known else math.inf):
+        if name not in known:
+            columns.append((name, name, "modified"))
+            continue
+        point = known[name]
+        label = point_label(point)
+        if float(point["penalty_weight"]) > 0:
+            label += f"\n(lambda {lambda_text(float(point['penalty_weight']))})"
+        columns.append((label, name, "modified"))
     return columns
 
 
-def plot_sources(sources: pd.DataFrame, map_sources: pd.DataFrame) -> Figure:
-    """Figure S6 from ``sources.csv`` and ``map_sources.csv`` (:mod:`ite.study.sources`).
+def plot_sources(
+    sources: pd.DataFrame, map_sources: pd.DataFrame, points: pd.DataFrame | None = None
+) -> Figure:
+    """Figure S6 from ``sources.csv``, ``map_sources.csv`` and ``pareto_sweep.csv``
+    (:mod:`ite.study.sources`).
 
     Parameters
     ----------
@@ -86,12 +92,11 @@ def plot_sources(sources: pd.DataFrame, map_sources: pd.DataFrame) -> Figure:
     map_sources : pandas.DataFrame
         Per extracted map: ``scenario``, ``arm``, ``map_seed``, ``penalty_weight`` and the measures of
         :func:`ite.study.map_comparison.compare_maps`.
+    points : pandas.DataFrame, optional
+        ``pareto_sweep.csv``: each reading's unit, weights and ``lambda``, which order and name the
+        columns.
     """
-    weights = (
-        map_sources[map_sources["arm"] == "modified"].drop_duplicates("scenario")
-        .set_index("scenario")["penalty_weight"].astype(float).to_dict()
-    )  # fmt: skip
-    columns = readings(sources, weights)
+    columns = readings(sources, points)
     x = np.arange(len(columns))
     fig = Figure(figsize=(max(8.5, 0.45 * len(columns) + 2.5), 10.5), layout="constrained")
     axes = fig.subplots(1 + len(PANELS), 1, sharex=True)

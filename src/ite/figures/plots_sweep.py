@@ -213,23 +213,24 @@ def plot_sweep(
 #: Neighbouring named readings nearer than this (decades of lambda) would print over each other.
 CROWDED_DECADES = 0.3
 #: How far a crowded reading's name is raised above its neighbour's (points).
-STAGGER_PAD = 20.0
+STAGGER_PAD = 24.0
 
 
 def _stagger(axis, positions: np.ndarray) -> None:
-    """Raise every other name of a run of crowded ticks (1/24 m beside 1/31.6 m) so that none overlap."""
+    """Raise a crowded tick's name (1/31.6 m beside 1/24 m) to the lowest level that no name within
+    :data:`CROWDED_DECADES` before it holds, so that none overlap however many crowd together."""
     ticks = axis.get_major_ticks(len(positions))
-    raised = False
+    levels: list[int] = []
     for k, tick in enumerate(ticks):
-        crowded = k > 0 and positions[k] - positions[k - 1] < CROWDED_DECADES
-        raised = crowded and not raised
-        if raised:
-            tick.set_pad(tick.get_pad() + STAGGER_PAD)
+        taken = {levels[j] for j in range(k) if positions[k] - positions[j] < CROWDED_DECADES}
+        level = min(set(range(len(taken) + 1)) - taken)
+        levels.append(level)
+        tick.set_pad(tick.get_pad() + level * STAGGER_PAD)
 
 
 def _draw_pareto(ax, rows: pd.DataFrame) -> list[float]:
-    """The curve from extracted maps: its points joined, their 95 % band, its zero dose as an open
-    square; returns the values drawn, for the panel's limits."""
+    """The curve from extracted maps: its points joined, their 95 % band, its points off the curve open;
+    returns the values drawn, for the panel's limits."""
     if rows.empty:
         return []
     rows = rows.sort_values("penalty_weight")
@@ -238,10 +239,17 @@ def _draw_pareto(ax, rows: pd.DataFrame) -> list[float]:
         curve["x"], curve["ci_low"], curve["ci_high"], color=PARETO_COLOUR, alpha=0.12, lw=0, gid=PARETO_GID
     )
     ax.plot(curve["x"], curve["ratio"], color=PARETO_COLOUR, lw=1.2, zorder=3, gid=PARETO_GID)
-    zero = rows[rows["penalty_weight"] == 0]
-    if len(zero):
-        ax.plot(zero["x"], zero["ratio"], ls="", marker="s", mfc="none", mec=PARETO_COLOUR, gid=PARETO_GID)
-    return [*curve["ci_low"], *curve["ci_high"], *zero["ratio"]]
+    # Off the curve, as the dedicated points are: the zero dose a square, other weights a diamond (open).
+    apart = rows[~rows["on_curve"].astype(bool)]
+    for shape, part in (
+        ("s", apart[apart["penalty_weight"] == 0]),
+        ("D", apart[apart["penalty_weight"] > 0]),
+    ):
+        if len(part):
+            ax.plot(
+                part["x"], part["ratio"], ls="", marker=shape, mfc="none", mec=PARETO_COLOUR, gid=PARETO_GID
+            )
+    return [*curve["ci_low"], *curve["ci_high"], *apart["ratio"]]
 
 
 def _minor_label(value: float, _position: int) -> str:

@@ -604,6 +604,7 @@ def study_tables(
     options: Mapping[str, object],
     source_pairs: Mapping[str, str] | None = None,
     pareto_points: pd.DataFrame | None = None,
+    curve_maps: str = "dedicated",
 ) -> dict[str, pd.DataFrame]:
     """The robustness job's tables from the scenarios' summaries and statistics (:data:`STUDY_TABLES`).
 
@@ -631,15 +632,20 @@ def study_tables(
         The second curve's points, whose maps are extracted from Pareto maps
         (:func:`ite.study.sweep.penalty_points` with ``source="pareto"``):
         their claims (``pareto_sweep``) and, below the study's own, their
-        ``lambda*`` (a second row of ``lambda_star``).
+        ``lambda*`` (a second row of ``lambda_star``), paired by map seed.
+    curve_maps : str
+        The ``maps.source`` of the study's own curve, as its row of ``lambda_star`` names it.
     """
     method, alpha = str(options["map_interval"]), float(options["alpha"])
     claims, replicates, damages = claims_table(summaries, statistics, method, alpha)
     pairing = "t-paired" if method == "t-paired" else "t-welch"
-    stars = [sweep.lambda_star_frame(sweep.lambda_star(replicates, points, method=pairing))]
+    own = sweep.lambda_star(replicates, points, method=pairing)
+    stars = [sweep.lambda_star_frame(own, maps=curve_maps)]
     pareto = points.iloc[0:0] if pareto_points is None else pareto_points
     if len(pareto):
-        star = sweep.lambda_star(replicates, pareto, method=pairing)
+        # Every lambda of a seed is extracted from that seed's one Pareto map, so two points' modified
+        # maps of a seed are not independent: paired by map seed, whatever the primary interval.
+        star = sweep.lambda_star(replicates, pareto, method="t-paired")
         stars.append(sweep.lambda_star_frame(star, maps="pareto"))
     return {
         "claims": claims,

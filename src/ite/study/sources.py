@@ -5,9 +5,13 @@ dedicated scenario's (:func:`source_pairs`) adapts extracted maps where its
 twin adapts maps MAP-Elites built for the fitness. For each arm and claim's
 measure, :func:`source_table` gives the map-level ratio extracted /
 dedicated, ``exp(mean log e - mean log d)`` over the two sets of per-map
-means, of the map seeds both have. The two sets are different maps (another search), so the interval is
-Welch on two independent samples, at 95 % (``ci_low``, ``ci_high``) and at
-90 % (``eq_low``, ``eq_high``, the two one-sided tests of equivalence).
+means, of the map seeds both have. The two sets are different maps of
+different searches, taken as independent samples: the interval is Welch,
+at ``level`` (``ci_low``, ``ci_high``; 95 % by default) and at 90 %
+(``eq_low``, ``eq_high``, the two one-sided tests of equivalence). That is
+an assumption: a seed's Pareto map and dedicated map share their first
+1,001 controllers (the tripod and the random ones) and nothing after, so
+some correlation between them is possible; a paired interval would use it.
 
 The verdict, with the margin :data:`MARGIN` (the study's margin for "about
 the same"):
@@ -52,6 +56,7 @@ MAP_PAIR_COLUMNS: tuple[str, ...] = (
     "penalty_weight",
     "extracted_map",
     "dedicated_map",
+    "qd_offset",
 )
 #: The margin inside which an extracted map adapts as well as a dedicated one (ratio extracted / dedicated).
 MARGIN: tuple[float, float] = (0.8, 1.25)
@@ -69,15 +74,15 @@ def source_pairs(plan: Plan) -> dict[str, str]:
     seeds both have). A scenario without a twin is left out.
     """
     pairs = {}
-    dedicated = [s for s in plan.studies if map_source(s.config) == "dedicated"]
+    # A placebo's second arm is original maps of other seeds: no map of its own to stand in for.
+    dedicated = [s for s in plan.studies if map_source(s.config) == "dedicated" and not s.placebo]
     for study in plan.studies:
-        if map_source(study.config) != "pareto":
+        if map_source(study.config) != "pareto" or study.placebo:
             continue
         for twin in dedicated:
             same = (
                 twin.settings == study.settings
                 and set(twin.map_seeds) & set(study.map_seeds)
-                and twin.placebo == study.placebo
                 and all(twin.config.get(k) == study.config.get(k) for k in ("damages", "seeds"))
             )
             if same:
@@ -91,7 +96,8 @@ def map_pairs(plan: Plan, pairs: Mapping[str, str]) -> list[dict]:
 
     For every pair of :func:`source_pairs`, arm and map seed both scenarios have: the extracted map and
     the twin's. The original arm's maps are the same for every pair of a seed, so they appear once, under
-    the first pair. ``penalty_weight`` is the modified arm's ``lambda`` (NaN for the original arm).
+    the first pair. ``penalty_weight`` is the modified arm's ``lambda`` (NaN for the original arm);
+    ``qd_offset`` the scenario's ``map_elites.qd_offset``, which both maps' QD-scores take.
     """
     studies = {study.name: study for study in plan.studies}
     out, seen = [], set()
@@ -104,7 +110,8 @@ def map_pairs(plan: Plan, pairs: Mapping[str, str]) -> list[dict]:
                     continue
                 seen.add(names)
                 weight = extracted.settings.fitness.penalty_weight if arm == "modified" else math.nan
-                values = (scenario, twin, arm, seed, weight, *names)
+                offset = extracted.settings.map_elites.qd_offset
+                values = (scenario, twin, arm, seed, weight, *names, offset)
                 out.append(dict(zip(MAP_PAIR_COLUMNS, values, strict=True)))
     return out
 

@@ -156,9 +156,10 @@ def penalty_points(plan: Plan, source: str | None = None) -> list[PenaltyPoint]:
 
 def lambda_text(value: float) -> str:
     """``lambda`` as every page writes it: three significant digits (0.667, 21.1, 667, 1500)."""
-    if abs(value) >= 1000:
-        # The g format would write 1.50e+03; past three digits the rest are rounded to zeros.
-        return f"{float(f'{value:.3g}'):.0f}"
+    rounded = float(f"{value:.3g}")
+    if abs(rounded) >= 1000:
+        # The g format would write 1.50e+03 (and 1.00e+03 for 999.6); past three digits, zeros.
+        return f"{rounded:.0f}"
     return f"{value:#.3g}".rstrip(".")
 
 
@@ -401,7 +402,9 @@ def zero_dose_table(replicates: pd.DataFrame, points: pd.DataFrame, level: float
     same over the zero dose's and over the point's modified maps:
 
     - ``ratio_zero = exp(o - z)`` and ``ratio_point = exp(o - m_p)``, the
-      ratios original / modified over the same original maps;
+      ratios original / modified over the same original maps (each side's
+      modified maps all taken, so where the two have other map seeds
+      ``ratio_point`` may differ from the point's ratio in ``sweep.csv``);
     - ``share = (o - z) / (o - m_p)``: the part of the point's log ratio that
       the switch from ``y_T`` to ``max y`` gives without any penalty (1: all
       of it, 0: none);
