@@ -329,7 +329,7 @@ def zero_dose_rows(snapshot: Path) -> list[str]:
         return []
     points = pd.read_csv(snapshot / "sweep.csv").drop_duplicates("scenario").set_index("scenario")
     lines = [
-        "| point of eq 7 | original maps | lateral-variance ratio original / modified: no penalty | "
+        "| curve point | original maps | lateral-variance ratio original / modified: no penalty | "
         "at the point | share without the penalty | the penalty's own effect, no penalty / point "
         "[95 % CI, Welch] |",
         "| --- | --- | --- | --- | --- | --- |",
@@ -359,14 +359,17 @@ def zero_dose_words(snapshot: Path) -> str:
         penalty = "with the penalty the lateral variance is higher, the interval wholly below 1"
     else:
         penalty = "the penalty's own effect is not shown: its interval holds 1"
+    share = f"{100 * first['share']:.0f} % of the point's log ratio"
+    if first["share"] >= 1:
+        gives = f"lowers the lateral variance as much or more ({share})"
+    else:
+        gives = f"already gives {share}"
     return (
-        f"At the curve's lowest point, {name}, eq 7 without its penalty already gives "
-        f"{100 * first['share']:.0f} % of the log lateral-variance ratio ({_number(first['ratio_zero'])} "
-        f"of {_number(first['ratio_point'])}, over the {int(first['n_original'])} original maps both "
-        "adapt): that part comes from taking the maximum forward position instead of the position at 5 s. "
-        "No penalty / "
-        f"{point_label(points.loc[first['point']])}: "
-        f"{_ratio(first['penalty_ratio'], low, high)}, {penalty}."
+        f"At the curve's lowest point, {name}, eq 7 without its penalty {gives}: the ratio original / "
+        f"modified is {_number(first['ratio_zero'])} without the penalty and {_number(first['ratio_point'])} "
+        f"with it, over the {int(first['n_original'])} original maps both adapt. What it has comes from "
+        "taking the maximum forward position instead of the position at 5 s. No penalty / "
+        f"{point_label(points.loc[first['point']])}: {_ratio(first['penalty_ratio'], low, high)}, {penalty}."
     )
 
 
@@ -595,7 +598,7 @@ def shared_words(snapshot: Path) -> str:
             name = point_name(sweep[sweep["scenario"] == point].iloc[0])
             words.append(
                 f"{', '.join(again)} adapt{'s' if len(again) == 1 else ''} the maps of {name} "
-                "again, under other settings: re-adaptations of the same maps, not replications."
+                "again under other settings: re-adaptations of the same maps, not replications."
             )
     return " ".join(words) + (" " if words else "")
 

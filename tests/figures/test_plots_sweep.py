@@ -116,7 +116,7 @@ def test_the_zero_dose_sits_left_of_the_curve_past_a_break_labelled_no_penalty()
         assert min(curve.get_xdata()) == pytest.approx(0.667)  # not joined to the curve
     intervals = by_gid(figure.axes[0], plots_sweep.INTERVAL_GID)
     assert any(np.allclose(line.get_xdata(), ticks[0]) for line in intervals)
-    assert "square: no penalty" in figure._suptitle.get_text()
+    assert "square: no penalty" in " ".join(figure._suptitle.get_text().split())  # however it wraps
     # Without a zero dose there is no break.
     assert not by_gid(plots_sweep.plot_sweep(*tables()).axes[0], plots_sweep.BREAK_GID)
 
@@ -222,3 +222,17 @@ def test_the_curve_of_extracted_maps_is_a_line_and_band_over_the_points_with_its
     assert any(np.allclose(line.get_xdata(), 3.9) for line in by_gid(figure.axes[0], plots_sweep.STAR_GID))
     legend = [t.get_text() for t in figure.legends[0].get_texts()]
     assert "maps extracted from Pareto maps, 95 % band" in legend
+
+
+def test_the_title_stays_inside_the_figure_however_many_shapes_its_key_names():
+    sweep, replicates, star = tables()
+    zero = sweep[sweep.scenario == "weights-0.8-0.2"].assign(
+        scenario="no-penalty", w_distance=0.6, w_variance=0.0, penalty_weight=0.0
+    )
+    pareto = sweep[sweep.on_curve].assign(scenario=lambda f: f.scenario + "-pareto")
+    figure = plots_sweep.plot_sweep(pd.concat([sweep, zero]), replicates, star, pareto=pareto)
+    canvas = FigureCanvasAgg(figure)
+    canvas.draw()
+    box = figure._suptitle.get_window_extent(canvas.get_renderer())
+    assert box.x0 >= 0 and box.x1 <= figure.bbox.width
+    assert "purple" in figure._suptitle.get_text() and "no penalty" in figure._suptitle.get_text()

@@ -304,11 +304,12 @@ def test_the_workflow_restores_instead_of_building_only_when_asked(tmp_path):
     assert on.returncode == 0, on.stderr[-3000:]
     name = only_entry(FOLDER).name
     assert f"results/maps/{name}/map.csv" in on.stdout and on.stdout.count("rule restore_map:") == 1
-    assert on.stdout.count("rule build_map:") == 5
+    # Six maps of one fitness (one of them restored) and the Pareto scenarios' two Pareto maps.
+    assert on.stdout.count("rule build_map:") == 5 + 2
     off = tmp_path / "off.yaml"
     off.write_text("shipped_maps: {restore: false}\n")
     built = snakemake(tmp_path, "--configfile", str(SMOKE), str(TINY), str(off), "-n", check=False)
-    assert built.stdout.count("rule build_map:") == 6 and "restore_map" not in built.stdout
+    assert built.stdout.count("rule build_map:") == 6 + 2 and "restore_map" not in built.stdout
 
 
 @pytest.mark.parametrize(

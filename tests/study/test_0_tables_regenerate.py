@@ -204,7 +204,7 @@ def test_the_regeneration_reads_every_committed_scenario(regenerated):
     """The plan's scenarios are the committed folders, and claims.csv has them in the plan's order."""
     names = [s.name for s in regenerated.plan.studies]
     folders = sorted(p.parent.name for p in (RESULTS / "scenarios").glob("*/summary.csv"))
-    assert sorted(names) == folders and len(names) == 14
+    assert sorted(names) == folders and len(names) == 15
     claims = regenerated.tables["claims.csv"]
     assert list(dict.fromkeys(claims["scenario"])) == names
 

@@ -168,7 +168,8 @@ def test_the_headline_table_has_each_points_three_verdicts_in_its_own_cells():
     for row, point in zip(headline[1:], sweep.itertuples(), strict=True):
         # One name per point: its unit and lambda, never the config's scenario name.
         assert row[0] == snapshot.point_name(point._asdict()) and point.scenario not in row[0]
-        assert f"(lambda {snapshot.lambda_text(point.penalty_weight)})" in row[0]
+        weight = snapshot.lambda_text(point.penalty_weight) if point.penalty_weight else "0"
+        assert f"(lambda {weight})" in row[0]
         for cell, metric in zip(row[2:], ("lateral_variance", "iterations", "max_forward"), strict=True):
             claim = claims.loc[(point.scenario, metric)]
             assert cell.startswith(f"**{claim['verdict']}**, "), (point.scenario, metric)
@@ -565,7 +566,11 @@ def test_the_zero_dose_says_its_share_and_the_penalty_s_own_effect_from_its_tabl
     words = snapshot.zero_dose_words(tmp_path)
     assert words in section and "[zero_dose.csv](results/zero_dose.csv)" in "\n".join(section)
     assert "m (lambda 0.667), the default reading" in words
-    assert "already gives 60 % of the log lateral-variance ratio (1.30 of 1.55, over the 5 original" in words
+    expected = (
+        "without its penalty already gives 60 % of the point's log ratio: the ratio original / modified is "
+        "1.30 without the penalty and 1.55 with it, over the 5 original maps"
+    )
+    assert expected in words
     assert "1.19 [0.80, 1.70], the penalty's own effect is not shown: its interval holds 1" in words
     # One row per curve point, lateral variance only.
     table = table_with("\n".join(section), "share without the penalty")
@@ -577,6 +582,12 @@ def test_the_zero_dose_says_its_share_and_the_penalty_s_own_effect_from_its_tabl
     frame.to_csv(tmp_path / "zero_dose.csv", index=False)
     words = snapshot.zero_dose_words(tmp_path)
     assert "lowers the lateral variance further, the interval wholly above 1" in words
+    # A share of 1 or more: the zero dose does as much as the point, said so.
+    frame.loc[0, "share"] = 1.04
+    frame.to_csv(tmp_path / "zero_dose.csv", index=False)
+    assert "lowers the lateral variance as much or more (104 % of the point's log ratio)" in (
+        snapshot.zero_dose_words(tmp_path)
+    )
 
 
 def test_the_scenarios_of_extracted_maps_are_left_out_of_the_other_choices_table(tmp_path):

@@ -18,6 +18,7 @@ zero dose as an open square, and its ``lambda*`` as a dotted line.
 from __future__ import annotations
 
 import math
+import textwrap
 
 import numpy as np
 import pandas as pd
@@ -46,6 +47,8 @@ PARETO_COLOUR = "#7b1fa2"
 PARETO_GID, PARETO_STAR_GID = "pareto-curve", "pareto-lambda-star"
 #: The claims whose rule reads the 90 % interval (two one-sided tests against a band).
 TOST_METRICS: tuple[str, ...] = ("lateral_variance", "iterations")
+#: The widest line of the title, in characters at its size, that the figure's 8.5 inches hold.
+TITLE_WIDTH = 100
 #: How far left of the first positive lambda the zero dose sits, in decades.
 ZERO_DOSE_OFFSET = 0.5
 
@@ -201,10 +204,11 @@ def plot_sweep(
     if zero_dose:
         shapes += "; square: no penalty (lambda 0), left of the break"
     if len(pareto):
-        shapes += ";\npurple: the same from maps extracted from Pareto maps; dotted: their lambda*"
+        shapes += "; purple: the same from maps extracted from Pareto maps; dotted: their lambda*"
+    # Wrapped to the figure's width: each shape added to the key makes the line longer.
+    key = textwrap.fill(f"(map-level intervals coloured by verdict; {shapes})", TITLE_WIDTH)
     fig.suptitle(
-        "Figure S5: the price of straightness. Ratio original / modified along eq 7's penalty weight\n"
-        f"(map-level intervals coloured by verdict; {shapes})",
+        f"Figure S5: the price of straightness. Ratio original / modified along eq 7's penalty weight\n{key}",
         fontsize=9,
     )
     return fig
