@@ -380,6 +380,31 @@ def _percent_farther(ratio: float) -> str:
     return f"the modification's answers walk {100 * (1 / ratio - 1):.0f} % farther"
 
 
+def zero_dose_clause(snapshot: Path, point: str) -> str:
+    """What eq 7 without its penalty does at ``point``'s lateral variance, in a sentence led by a space
+    (empty without ``zero_dose.csv`` or a row for the point)."""
+    path = snapshot / "zero_dose.csv"
+    if not path.exists():
+        return ""
+    table = pd.read_csv(path)
+    rows = table[(table["point"] == point) & (table["metric"] == "lateral_variance")]
+    if rows.empty:
+        return ""
+    row = rows.iloc[0]
+    own = _ratio(row["penalty_ratio"], row["penalty_low"], row["penalty_high"])
+    if row["penalty_low"] <= 1 <= row["penalty_high"]:
+        return (
+            f" Eq 7 without its penalty lowers it as much ({_number(row['ratio_zero'])}); the penalty's own "
+            f"effect, no penalty / this reading, is {own}, none shown: here the straighter walk comes from "
+            "scoring the farthest point reached instead of the position at 5 s."
+        )
+    side = "lowers it further" if row["penalty_low"] > 1 else "raises it"
+    return (
+        f" Eq 7 without its penalty lowers it {_number(row['ratio_zero'])}; the penalty itself {side}: "
+        f"no penalty / this reading {own}."
+    )
+
+
 def first_screen(snapshot: Path, links: str = "docs/results") -> str:
     """The README's first screen: the finding in three sentences, then one grid of the sweep's verdicts."""
     from ite.study.analysis import CLAIMS, REPRODUCED
@@ -406,7 +431,7 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
             f"**In metres, this study's default reading of eq 7** (lambda {weight}; {count} maps of 300,000 "
             "evaluations per fitness), the modification lowers the lateral variance by a ratio of "
             f"{reading('paper', 'lateral_variance')}; trials {reading('paper', 'iterations')}; distance "
-            f"{reading('paper', 'max_forward')}."
+            f"{reading('paper', 'max_forward')}.{zero_dose_clause(snapshot, 'paper')}"
         )
     if pd.notna(star["estimate"]):
         nearest = nearest_point(points, float(star["estimate"]))

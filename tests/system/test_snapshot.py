@@ -604,3 +604,20 @@ def test_the_scenarios_of_extracted_maps_are_left_out_of_the_other_choices_table
     rows = snapshot.other_rows(tmp_path)
     assert not any(line.startswith("| rho-0.4-pareto |") for line in rows)
     assert any(line.startswith("| rho-0.4 |") for line in rows)
+
+
+def test_the_first_screen_says_what_the_zero_dose_does_at_the_metre_reading(tmp_path):
+    snapshot = snapshot_module()
+    row = pd.read_csv(RESULTS / "zero_dose.csv").query("point == 'paper' and metric == 'lateral_variance'")
+    own = snapshot._ratio(*row[["penalty_ratio", "penalty_low", "penalty_high"]].iloc[0])
+    first = next(line for line in README.splitlines() if line.startswith("**In metres"))
+    assert f"the penalty's own effect, no penalty / this reading, is {own}, none shown" in first
+    # Without the zero dose's table, nothing is said of it.
+    for name in ("claims.csv", "sweep.csv", "lambda_star.csv", "maps.csv", "robustness-verdict.md"):
+        shutil.copy(RESULTS / name, tmp_path / name)
+    assert "without its penalty" not in snapshot.first_screen(tmp_path)
+    # An effect of the penalty shown is said so.
+    table = pd.read_csv(RESULTS / "zero_dose.csv")
+    table.loc[:, ["penalty_low", "penalty_high"]] = [1.1, 1.9]
+    table.to_csv(tmp_path / "zero_dose.csv", index=False)
+    assert "the penalty itself lowers it further" in snapshot.first_screen(tmp_path)
