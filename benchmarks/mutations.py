@@ -718,6 +718,36 @@ MUTATIONS: tuple[Mutation, ...] = (
             "qd/test_extraction.py::test_an_extracted_maps_identity_names_its_pareto_map_and_is_never_the_dedicated_one",
         ),
     ),
+    Mutation(
+        "the zero dose's share inverted",
+        "src/ite/study/sweep.py",
+        '"share": effect_zero / effect_point if effect_point else math.nan,',
+        '"share": effect_point / effect_zero if effect_zero else math.nan,',
+        ("study/test_sweep.py",),
+    ),
+    Mutation(
+        "extracted maps judged better where they do worse",
+        "src/ite/study/sources.py",
+        'return "worse" if above == WORSE_ABOVE.get(metric, True) else "better"',
+        'return "better" if above == WORSE_ABOVE.get(metric, True) else "worse"',
+        ("study/test_sources.py",),
+    ),
+    Mutation(
+        "a placebo taken for a dedicated twin",
+        "src/ite/study/sources.py",
+        'dedicated = [s for s in plan.studies if map_source(s.config) == "dedicated" and not s.placebo]',
+        'dedicated = [s for s in plan.studies if map_source(s.config) == "dedicated"]',
+        ("study/test_sources.py",),
+    ),
+    Mutation(
+        "the Pareto curve's lambda* not paired",
+        "src/ite/study/robustness.py",
+        'star = sweep.lambda_star(replicates, pareto, method="t-paired")',
+        "star = sweep.lambda_star(replicates, pareto, method=pairing)",
+        (
+            "study/test_robustness_study.py::test_the_sweep_from_extracted_maps_is_a_second_curve_with_its_own_lambda_star",
+        ),
+    ),
 )
 
 

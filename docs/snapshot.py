@@ -214,7 +214,7 @@ def sweep_rows(snapshot: Path, mark_exploratory: bool = False) -> list[str]:
 def placebos(snapshot: Path) -> list[str]:
     """The scenarios that compare the original fitness with itself: those that adapt no modified map
     (``maps.csv`` lists each map's scenarios)."""
-    from ite.study.robustness import maps_by_scenario
+    from ite.study.map_sharing import maps_by_scenario
 
     users = maps_by_scenario(pd.read_csv(snapshot / "maps.csv"))
     return [scenario for scenario, variants in users.items() if set(variants) == {"original"}]
@@ -608,7 +608,7 @@ def readme_caption(name: str, snapshot: Path) -> str:
 
 def shared_words(snapshot: Path) -> str:
     """Which of Table 2's scenarios adapt a sweep point's maps again, in a sentence each ('' if none)."""
-    from ite.study.robustness import maps_by_scenario
+    from ite.study.map_sharing import maps_by_scenario
 
     maps = pd.read_csv(snapshot / "maps.csv")
     sweep = pd.read_csv(snapshot / "sweep.csv")

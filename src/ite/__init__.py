@@ -70,7 +70,9 @@ PHASES: dict[str, tuple[str, ...]] = {
         "design",
         "inference",
         "map_comparison",
+        "map_sharing",
         "robustness",
+        "sources",
         "sweep",
         "verdict",
     ),
@@ -79,6 +81,7 @@ PHASES: dict[str, tuple[str, ...]] = {
         "panels",
         "plots",
         "plots_robustness",
+        "plots_sources",
         "plots_supplementary",
         "plots_sweep",
         "rendering",
@@ -160,7 +163,8 @@ _PUBLIC: dict[str, str] = {name: module for module, names in _SURFACE.items() fo
 __all__ = sorted(_PUBLIC)
 
 #: Former top-level module -> where it lives now. ``design``, ``elites``, ``result``,
-#: ``sweep``, ``captions``, ``plots_sweep``, ``extraction``, ``pareto`` and ``pareto_maps`` are new; the
+#: ``sweep``, ``captions``, ``plots_sweep``, ``extraction``, ``pareto``, ``pareto_maps``, ``map_comparison``,
+#: ``map_sharing``, ``sources`` and ``plots_sources`` are new; the
 #: former ``ite.study`` is the study phase, which offers its names.
 FORMER_MODULES: dict[str, str] = {
     f"ite.{module}": f"ite.{phase}.{module}"
@@ -178,6 +182,9 @@ FORMER_MODULES: dict[str, str] = {
         "pareto",
         "pareto_maps",
         "map_comparison",
+        "map_sharing",
+        "sources",
+        "plots_sources",
     )
 }
 

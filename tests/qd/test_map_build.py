@@ -200,4 +200,5 @@ def test_a_format_1_map_of_the_old_version_upgrades_in_place_of_a_rebuild(tmp_pa
     planned = snakemake(tmp_path, "--configfile", str(SMOKE), str(tiny), "-n", check=False)
     assert planned.returncode == 0, planned.stdout[-3000:]
     assert f"output: results/maps/{name}/map.csv" not in planned.stdout  # upgraded, not rebuilt
-    assert planned.stdout.count("rule build_map:") == 4  # the study's other maps (one is shipped)
+    # The study's other maps (one is shipped) and the Pareto scenarios' two Pareto maps.
+    assert planned.stdout.count("rule build_map:") == 4 + 2

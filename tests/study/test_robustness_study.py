@@ -7,7 +7,7 @@ import pandas as pd
 import pytest
 from conftest import ROOT, SMOKE, STUDY_TABLES, run_to_the_end
 
-from ite.study import analysis, robustness
+from ite.study import analysis, map_sharing, robustness
 
 TINY = ROOT / "tests" / "data" / "robustness-tiny.yaml"
 SCENARIOS = ["base", "unit-cm", "rho-0.4", "base-pareto", "unit-cm-pareto"]
@@ -266,7 +266,7 @@ def test_maps_by_scenario_reads_each_maps_scenarios_by_variant():
             "scenarios": ["paper;placebo", "placebo", "paper"],
         }
     )
-    assert robustness.maps_by_scenario(maps) == {
+    assert map_sharing.maps_by_scenario(maps) == {
         "paper": {"original": {"o0"}, "modified": {"m0"}},
         "placebo": {"original": {"o0", "o5"}},
     }

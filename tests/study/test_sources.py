@@ -43,6 +43,9 @@ def test_a_pareto_scenario_is_paired_with_the_dedicated_scenario_that_differs_in
         )
     )
     assert pairs == {"paper-pareto": "paper", "cm-pareto": "cm", "paper-pareto-3": "paper"}
+    # A placebo has the base's settings, yet is no twin even when it is the only dedicated scenario.
+    alone = study(placebo={"placebo": {"map_seed": 2}}, **{"paper-pareto": pareto})
+    assert sources.source_pairs(alone) == {}
 
 
 def rows(scenario, original, modified, metric="lateral_variance"):

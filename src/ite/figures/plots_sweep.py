@@ -238,11 +238,10 @@ def _draw_pareto(ax, rows: pd.DataFrame) -> list[float]:
     if rows.empty:
         return []
     rows = rows.sort_values("penalty_weight")
-    curve = rows[rows["on_curve"].astype(bool)]
-    ax.fill_between(
-        curve["x"], curve["ci_low"], curve["ci_high"], color=PARETO_COLOUR, alpha=0.12, lw=0, gid=PARETO_GID
-    )
-    ax.plot(curve["x"], curve["ratio"], color=PARETO_COLOUR, lw=1.2, zorder=3, gid=PARETO_GID)
+    joined = rows[rows["on_curve"].astype(bool)]
+    band = {"color": PARETO_COLOUR, "alpha": 0.12, "lw": 0}
+    ax.fill_between(joined["x"], joined["ci_low"], joined["ci_high"], gid=PARETO_GID, **band)
+    ax.plot(joined["x"], joined["ratio"], color=PARETO_COLOUR, lw=1.2, zorder=3, gid=PARETO_GID)
     # Off the curve, as the dedicated points are: the zero dose a square, other weights a diamond (open).
     apart = rows[~rows["on_curve"].astype(bool)]
     for shape, part in (
@@ -253,7 +252,7 @@ def _draw_pareto(ax, rows: pd.DataFrame) -> list[float]:
             ax.plot(
                 part["x"], part["ratio"], ls="", marker=shape, mfc="none", mec=PARETO_COLOUR, gid=PARETO_GID
             )
-    return [*curve["ci_low"], *curve["ci_high"], *apart["ratio"]]
+    return [*joined["ci_low"], *joined["ci_high"], *apart["ratio"]]
 
 
 def _minor_label(value: float, _position: int) -> str:

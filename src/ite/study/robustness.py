@@ -41,6 +41,7 @@ from ite.study.analysis import (
 )
 from ite.study.claims import assess, carried_note
 from ite.study.inference import holm, sign_flip_floor
+from ite.study.map_sharing import shared_maps
 
 CLAIM_COLUMNS: tuple[str, ...] = (
     "scenario",
@@ -292,55 +293,6 @@ def maps_table(records: Sequence[MapRecord]) -> pd.DataFrame:
     table["_weight"] = weight
     order = ["variant", "_weight", "w_distance", "map_seed", "map"]
     return table.sort_values(order).drop(columns="_weight").reset_index(drop=True)
-
-
-def _seeds(seeds: Sequence[int]) -> str:
-    """Map seeds in words: '0-4' for a run, else a list."""
-    seeds = sorted(int(s) for s in seeds)
-    if len(seeds) > 2 and seeds == list(range(seeds[0], seeds[-1] + 1)):
-        return f"{seeds[0]}-{seeds[-1]}"
-    return ", ".join(map(str, seeds))
-
-
-def maps_by_scenario(maps: pd.DataFrame) -> dict[str, dict[str, set[str]]]:
-    """Scenario -> variant -> the names of the maps it adapts, from ``maps.csv`` (its ``scenarios``
-    column lists each map's scenarios, ``;``-separated), in the order the scenarios first appear."""
-    out: dict[str, dict[str, set[str]]] = {}
-    for row in maps.itertuples():
-        for scenario in str(row.scenarios).split(";"):
-            out.setdefault(scenario, {}).setdefault(row.variant, set()).add(row.map)
-    return out
-
-
-def shared_maps(maps: pd.DataFrame, display: Mapping[str, str] | None = None) -> list[str]:
-    """Which scenarios adapt the same maps (from ``maps.csv``), one sentence per group of them.
-
-    ``display`` gives a scenario's name on the page where it is not its config name (a point of the sweep).
-
-    Scenarios that share every map of a variant are not independent replications of each other:
-    the same maps adapted again under other settings.
-    """
-    lines = []
-    for variant in ("original", "modified"):
-        rows = maps[maps["variant"] == variant]
-        by_scenario = {scenario: of[variant] for scenario, of in maps_by_scenario(rows).items()}
-        groups: dict[frozenset[str], list[str]] = {}
-        for scenario, names in by_scenario.items():
-            groups.setdefault(frozenset(names), []).append(scenario)
-        for names, scenarios in groups.items():
-            if len(scenarios) < 2:
-                continue
-            seeds = _seeds(rows[rows["map"].isin(names)]["map_seed"])
-            if len(scenarios) == len(by_scenario):
-                who = f"every scenario ({len(scenarios)})"
-            else:
-                # Semicolons: a point's name may hold a comma ("m (lambda 0.667), the default reading").
-                who = "; ".join((display or {}).get(scenario, scenario) for scenario in scenarios)
-            lines.append(
-                f"- The same {len(names)} {variant} maps (map seeds {seeds}) serve {who}: across "
-                "these scenarios they are the same maps adapted again, not independent replications."
-            )
-    return lines
 
 
 def _interval(row: pd.Series, low: str = "ci_low", high: str = "ci_high", ratio: str = "ratio") -> str:

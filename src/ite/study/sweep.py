@@ -428,10 +428,11 @@ def zero_dose_table(replicates: pd.DataFrame, points: pd.DataFrame, level: float
         empty where the study has no zero dose or no curve point.
     """
     rows = []
-    curve = points[points["on_curve"].astype(bool)].sort_values("penalty_weight")
-    zeros = points[(points["penalty_weight"] == 0) & points["w_distance"].isin(set(curve["w_distance"]))]
+    curve_points = points[points["on_curve"].astype(bool)].sort_values("penalty_weight")
+    curve_weights = set(curve_points["w_distance"])
+    zeros = points[(points["penalty_weight"] == 0) & points["w_distance"].isin(curve_weights)]
     for zero in zeros["scenario"]:
-        for point in curve.itertuples():
+        for point in curve_points.itertuples():
             for metric in replicates["metric"].drop_duplicates():
                 of_metric = replicates[replicates["metric"] == metric]
                 a = of_metric[of_metric["scenario"] == zero].set_index("map_seed")
