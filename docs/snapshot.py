@@ -698,9 +698,105 @@ def report_results_block(snapshot: Path = SNAPSHOT) -> str:
         "Figure S3. What each fitness does to the map itself: the elites' lateral variance (density per "
         "decade) and maximum forward distance, original against modified maps, one column per unit, "
         "ordered by units per metre.",
+        *pareto_section(snapshot, links),
         END,
     ]
     return "\n".join(lines)
+
+
+#: The verdicts of ``sources.csv``, in the order the report counts them.
+SOURCE_VERDICTS = ("as good", "worse", "better", "undecided")
+
+
+def _pareto_star_words(snapshot: Path) -> str:
+    """The Pareto curve's lambda* beside the study's, in a sentence led by a space ('' without it)."""
+    star = pd.read_csv(snapshot / "lambda_star.csv")
+    if "maps" not in star.columns or not (star["maps"] == "pareto").any():
+        return ""
+    pareto, own = star[star["maps"] == "pareto"].iloc[0], study_star(star)
+
+    def words(row) -> str:
+        if pd.isna(row["estimate"]):
+            return "no crossing of 4 within its points"
+        return f"{lambda_text(row['estimate'])} [{lambda_text(row['ci_low'])}, {lambda_text(row['ci_high'])}]"
+
+    return (
+        f" Along the curve of extracted maps the lateral-variance ratio reaches 4 at lambda {words(pareto)} "
+        f"(paired by map seed), against {words(own)} along the dedicated points."
+    )
+
+
+def pareto_section(snapshot: Path, links: str) -> list[str]:
+    """The report's check of maps extracted from Pareto maps (``sources.csv``), each line led by a blank
+    one: a sentence, Table 3 and Figure S6; nothing where the snapshot has no such scenario."""
+    path = snapshot / "sources.csv"
+    if not path.exists():
+        return []
+    sources = pd.read_csv(path)
+    if sources.empty:
+        return []
+    from ite.study.sources import MARGIN
+
+    points = snapshot / "pareto_sweep.csv"
+    named = {}
+    if points.exists():
+        for _, row in pd.read_csv(points).drop_duplicates("scenario").iterrows():
+            named[row["scenario"]] = (float(row["penalty_weight"]), point_name(row))
+    order = sorted(
+        sources.loc[sources["arm"] == "modified", "scenario"].drop_duplicates(),
+        key=lambda name: named.get(name, (float("inf"), name))[0],
+    )
+    cells = sources.set_index(["scenario", "arm", "metric"])
+    header = "| maps of | " + " | ".join(MEASURE_WORDS.values()) + " |"
+    rows = [header, "| --- |" + " --- |" * len(MEASURE_WORDS)]
+
+    def cell(key) -> str:
+        if key not in cells.index:
+            return "n/a"
+        row = cells.loc[key]
+        return f"{row['verdict']}, {_ratio(row['ratio'], row['ci_low'], row['ci_high'])}"
+
+    def line(label: str, scenario: str, arm: str) -> str:
+        return f"| {label} | " + " | ".join(cell((scenario, arm, metric)) for metric in MEASURE_WORDS) + " |"
+
+    first = sources[sources["arm"] == "original"]
+    if len(first):
+        rows.append(line("the original fitness", first["scenario"].iloc[0], "original"))
+    for scenario in order:
+        rows.append(line(named.get(scenario, (0.0, scenario))[1], scenario, "modified"))
+    # The original arm's extracted maps are the same for every twin: counted once, as the table shows them.
+    judged = pd.concat(
+        [first[first["scenario"] == first["scenario"].iloc[0]] if len(first) else first,
+         sources[sources["arm"] == "modified"]]
+    )  # fmt: skip
+    counts = judged["verdict"].value_counts()
+    tally = ", ".join(f"{int(counts.get(v, 0))} {v}" for v in SOURCE_VERDICTS)
+    n_maps = int(sources["n_extracted"].max())
+    low, high = MARGIN
+    lines = [
+        "",
+        "### One map for every weight",
+        "",
+        f"Each reading's maps extracted from the Pareto maps of the same {n_maps} map seeds, against the "
+        f"maps MAP-Elites built for it, after adaptation: of {len(judged)} ratios extracted / dedicated, "
+        f"{tally} (as good: the 90 % interval inside {low:g}-{high:g}; worse or better: the 95 % interval "
+        f"wholly beyond it).{_pareto_star_words(snapshot)}",
+        "",
+        "Table 3. Extracted / dedicated, per reading and claim's measure: the verdict and the map-level "
+        f"ratio with its 95 % Welch interval ([sources.csv]({links}/sources.csv), "
+        f"[map_sources.csv]({links}/map_sources.csv)).",
+        "",
+        *rows,
+    ]
+    if (snapshot / "figS6_sources.png").exists():
+        lines += [
+            "",
+            f"![Figure S6]({links}/figS6_sources.png)",
+            "",
+            "Figure S6, one map for every weight: the maps themselves (top), then each claim's measure "
+            "extracted / dedicated with its 95 % and 90 % intervals, coloured by verdict.",
+        ]
+    return lines
 
 
 def report_supplement_block(snapshot: Path = SNAPSHOT) -> str:

@@ -621,3 +621,47 @@ def test_the_first_screen_says_what_the_zero_dose_does_at_the_metre_reading(tmp_
     table.loc[:, ["penalty_low", "penalty_high"]] = [1.1, 1.9]
     table.to_csv(tmp_path / "zero_dose.csv", index=False)
     assert "the penalty itself lowers it further" in snapshot.first_screen(tmp_path)
+
+
+def test_the_pareto_check_is_a_section_of_the_report_only_where_the_snapshot_has_one(tmp_path):
+    snapshot = snapshot_module()
+    for name in ("sources.csv", "pareto_sweep.csv", "lambda_star.csv"):
+        shutil.copy(RESULTS / name, tmp_path / name)
+    assert snapshot.pareto_section(tmp_path, "results") == []  # the committed snapshot has none
+    from ite.study.sources import SOURCE_COLUMNS
+
+    rows = []
+    for scenario, verdicts in (("paper-pareto", ("as good", "undecided", "worse")),
+                               ("cm-pareto", ("as good", "as good", "better"))):  # fmt: skip
+        for arm in ("original", "modified"):
+            for metric, verdict in zip(
+                ("lateral_variance", "iterations", "max_forward"), verdicts, strict=True
+            ):
+                verdict = "as good" if arm == "original" else verdict
+                rows.append([scenario, scenario.removesuffix("-pareto"), arm, metric, 5, 5, 1.1, 0.9, 1.3,
+                             0.95, 1.2, verdict])  # fmt: skip
+    pd.DataFrame(rows, columns=list(SOURCE_COLUMNS)).to_csv(tmp_path / "sources.csv", index=False)
+    sweep = pd.read_csv(RESULTS / "sweep.csv")
+    twins = sweep[sweep["scenario"].isin(["paper", "unit-cm"])].copy()
+    twins["scenario"] = twins["scenario"].map({"paper": "paper-pareto", "unit-cm": "cm-pareto"})
+    twins.to_csv(tmp_path / "pareto_sweep.csv", index=False)
+    star = pd.read_csv(RESULTS / "lambda_star.csv")
+    pd.concat([star, star.assign(maps="pareto", estimate=12.5, ci_low=9.0, ci_high=20.0)]).to_csv(
+        tmp_path / "lambda_star.csv", index=False
+    )
+    section = "\n".join(snapshot.pareto_section(tmp_path, "results"))
+    # The original arm once (3 ratios), each twin's modified arm (3 each): 9 ratios.
+    assert "of 9 ratios extracted / dedicated, 6 as good, 1 worse, 1 better, 1 undecided" in section
+    assert "reaches 4 at lambda 12.5 [9.00, 20.0] (paired by map seed), against 14.6 [10.2, 26.0]" in section
+    table = table_with(section, "maps of")
+    assert [row[0] for row in table[1:]] == [
+        "the original fitness",
+        "m (lambda 0.667), the default reading",
+        "cm (lambda 66.7)",
+    ]
+    assert table[2][1:] == [
+        "as good, 1.10 [0.90, 1.30]",
+        "undecided, 1.10 [0.90, 1.30]",
+        "worse, 1.10 [0.90, 1.30]",
+    ]
+    assert "Figure S6" not in section  # no figure in this snapshot, no link to one
