@@ -394,14 +394,14 @@ def zero_dose_clause(snapshot: Path, point: str) -> str:
     own = _ratio(row["penalty_ratio"], row["penalty_low"], row["penalty_high"])
     if row["penalty_low"] <= 1 <= row["penalty_high"]:
         return (
-            f" Eq 7 without its penalty lowers it as much ({_number(row['ratio_zero'])}); the penalty's own "
-            f"effect, no penalty / this reading, is {own}, none shown: here the straighter walk comes from "
-            "scoring the farthest point reached instead of the position at 5 s."
+            f" Eq 7 without its penalty gives about the same ratio ({_number(row['ratio_zero'])}); the "
+            f"penalty's own effect, no penalty / this reading, is {own}, none shown: here the straighter "
+            "walk comes from scoring the farthest point reached instead of the position at 5 s."
         )
     side = "lowers it further" if row["penalty_low"] > 1 else "raises it"
     return (
-        f" Eq 7 without its penalty lowers it {_number(row['ratio_zero'])}; the penalty itself {side}: "
-        f"no penalty / this reading {own}."
+        f" Eq 7 without its penalty gives a ratio of {_number(row['ratio_zero'])}; the penalty itself "
+        f"{side}: no penalty / this reading {own}."
     )
 
 
