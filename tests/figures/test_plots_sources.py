@@ -26,13 +26,19 @@ def tables():
             maps.append(
                 {"scenario": scenario, "arm": "modified", "map_seed": seed, "penalty_weight": weight,
                  "coverage_extracted": 0.4, "coverage_dedicated": 0.5, "qd_score_extracted": 90.0,
-                 "qd_score_dedicated": 100.0, "shared_cells": 0.7 + 0.1 * seed}
+                 "qd_score_dedicated": 100.0, "shared_cells": 0.7 + 0.1 * seed,
+                 "forward_distance_median_extracted": 0.3, "forward_distance_median_dedicated": 0.4,
+                 "max_forward_median_extracted": 0.4, "max_forward_median_dedicated": 0.4,
+                 "lateral_variance_median_extracted": 4e-3, "lateral_variance_median_dedicated": 2e-3}
             )  # fmt: skip
     for seed in range(3):
         maps.append(
             {"scenario": "paper-pareto", "arm": "original", "map_seed": seed, "penalty_weight": np.nan,
              "coverage_extracted": 0.5, "coverage_dedicated": 0.5, "qd_score_extracted": 100.0,
-             "qd_score_dedicated": 100.0, "shared_cells": 0.9}
+             "qd_score_dedicated": 100.0, "shared_cells": 0.9,
+             "forward_distance_median_extracted": 0.4, "forward_distance_median_dedicated": 0.4,
+             "max_forward_median_extracted": 0.4, "max_forward_median_dedicated": 0.4,
+             "lateral_variance_median_extracted": 2e-3, "lateral_variance_median_dedicated": 2e-3}
         )  # fmt: skip
     points = pd.DataFrame(
         {"scenario": ["none-pareto", "paper-pareto", "cm-pareto"], "length_unit": ["m", "m", "cm"],
@@ -70,10 +76,24 @@ def test_the_map_level_panel_joins_each_measures_means_over_the_map_seeds():
 def test_each_interval_is_coloured_by_its_verdict_over_the_shaded_margin():
     figure = plots_sources.plot_sources(*tables())
     expected = (("lateral_variance", "as good"), ("iterations", "undecided"), ("max_forward", "worse"))
-    for ax, (metric, verdict) in zip(figure.axes[1:], expected, strict=True):
+    for ax, (metric, verdict) in zip(figure.axes[2:], expected, strict=True):
         intervals = [line for line in ax.lines if line.get_gid() == plots_sources.INTERVAL_GID]
         assert len(intervals) == 2 * 4  # the 95 % and the 90 % interval of each column
         colours = {to_hex(line.get_color()) for line in intervals}
         assert colours == {plots_sources.SOURCE_COLOURS[verdict]}, metric
         (margin,) = [p for p in ax.patches if p.get_gid() == plots_sources.MARGIN_GID]
         assert margin.get_label() == "margin (0.8-1.25)"
+
+
+def test_the_second_panel_is_what_the_elites_do_each_median_extracted_over_dedicated():
+    figure = plots_sources.plot_sources(*tables())
+    lines = [line for line in figure.axes[1].lines if line.get_gid() == plots_sources.MAP_GID]
+    joined = {line.get_label(): line for line in lines if not line.get_label().startswith("_")}
+    # The eq 7 columns: y at 5 s 0.3 / 0.4, max forward 1, lateral variance twice the dedicated maps'.
+    y_end = joined["elites' median y at 5 s, extracted / dedicated"]
+    assert list(y_end.get_ydata()) == pytest.approx([0.75] * 3)
+    furthest = joined["elites' median max forward, extracted / dedicated"]
+    assert list(furthest.get_ydata()) == pytest.approx([1.0] * 3)
+    lateral = joined["elites' median lateral variance, extracted / dedicated"]
+    assert list(lateral.get_ydata()) == pytest.approx([2.0] * 3)
+    assert figure.axes[1].get_yscale() == "log"

@@ -23,6 +23,19 @@ def test_the_measures_of_one_pair_by_hand():
     # Cells 2 and 3 of the dedicated map's four; differences +0.5 and -0.5.
     assert got["shared_cells"] == 0.5
     assert (got["difference_q1"], got["difference_median"], got["difference_q3"]) == (-0.25, 0.0, 0.25)
+    # Without the three measures, their medians are unknown; with them, each map's own median.
+    assert pd.isna(got["lateral_variance_median_extracted"])
+    measured = compare_maps(
+        extracted.assign(
+            forward_distance=[0.1, 0.2, 0.6], max_forward=[0.2, 0.3, 0.7], lateral_variance=[1e-3, 4e-3, 2e-3]
+        ),
+        dedicated.assign(forward_distance=0.4, max_forward=0.5, lateral_variance=[1e-3, 2e-3, 3e-3, 5e-3]),
+        -1.0,
+    )
+    assert measured["forward_distance_median_extracted"] == pytest.approx(0.2)
+    assert measured["max_forward_median_dedicated"] == pytest.approx(0.5)
+    assert measured["lateral_variance_median_extracted"] == pytest.approx(2e-3)
+    assert measured["lateral_variance_median_dedicated"] == pytest.approx(2.5e-3)
 
 
 def test_the_check_pairs_each_shipped_dedicated_map_with_its_seeds_pareto_map(tmp_path):

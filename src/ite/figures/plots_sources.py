@@ -4,7 +4,9 @@ One column per reading, in the order of ``lambda`` (the original fitness
 first, then eq 7 from no penalty up). The first panel is the map level
 (``map_sources.csv``): per map seed, the share of the dedicated map's cells
 the extracted map fills, and the extracted map's coverage and QD-score over
-the dedicated one's, as dots, with their means joined. The other three are
+the dedicated one's, as dots, with their means joined. The second is what
+the elites do: the median over each map's elites of ``y_T``, ``max_t y_t``
+and the lateral variance, extracted over dedicated. The other three are
 the adaptation level (``sources.csv``): each claim's measure, extracted /
 dedicated, with its 95 % interval (thin) and 90 % interval (thick), coloured
 by verdict, over the margin 0.8-1.25 shaded. A ratio of 1 is a dedicated
@@ -37,6 +39,12 @@ MAP_MEASURES: tuple[tuple[str, str, str], ...] = (
     ("shared_cells", "share of the dedicated map's cells filled", "o"),
     ("coverage", "coverage, extracted / dedicated", "s"),
     ("qd_score", "QD-score, extracted / dedicated", "^"),
+)
+#: The second panel: the median over each map's elites of the three measures, extracted / dedicated.
+ELITE_MEASURES: tuple[tuple[str, str, str], ...] = (
+    ("forward_distance_median", "elites' median y at 5 s, extracted / dedicated", "v"),
+    ("max_forward_median", "elites' median max forward, extracted / dedicated", "D"),
+    ("lateral_variance_median", "elites' median lateral variance, extracted / dedicated", "P"),
 )
 PANELS: tuple[tuple[str, str], ...] = (
     ("lateral_variance", "lateral variance,\nextracted / dedicated"),
@@ -98,10 +106,17 @@ def plot_sources(
     """
     columns = readings(sources, points)
     x = np.arange(len(columns))
-    fig = Figure(figsize=(max(8.5, 0.45 * len(columns) + 2.5), 10.5), layout="constrained")
-    axes = fig.subplots(1 + len(PANELS), 1, sharex=True)
-    _map_panel(axes[0], map_sources, columns)
-    for ax, (metric, label) in zip(axes[1:], PANELS, strict=True):
+    fig = Figure(figsize=(max(8.5, 0.45 * len(columns) + 2.5), 12.5), layout="constrained")
+    axes = fig.subplots(2 + len(PANELS), 1, sharex=True)
+    _map_panel(
+        axes[0], map_sources, columns, MAP_MEASURES, "The maps themselves: dots per map seed, means joined"
+    )
+    _map_panel(
+        axes[1], map_sources, columns, ELITE_MEASURES, "What their elites do: medians over each map's elites"
+    )
+    axes[1].set_yscale("log")
+    axes[1].set_ylabel("elites,\nextracted / dedicated", fontsize=8)
+    for ax, (metric, label) in zip(axes[2:], PANELS, strict=True):
         low, high = MARGIN
         ax.axhspan(low, high, color="#9bbb59", alpha=0.25, gid=MARGIN_GID, label=f"margin ({low:g}-{high:g})")
         ax.axhline(1.0, color="black", lw=0.8)
@@ -116,14 +131,15 @@ def plot_sources(
             ax.plot([k, k], [row["eq_low"], row["eq_high"]], color=colour, lw=4, gid=INTERVAL_GID)
             ax.scatter([k], [row["ratio"]], s=30, color=colour, edgecolor="black", zorder=5)
         ax.set_yscale("log")
-        # Plain numbers on the log axes: 0.8, 1, 1.25, not 8 x 10^-1.
-        ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
-        ax.yaxis.set_minor_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
-        ax.tick_params(axis="y", which="minor", labelsize=7)
         ax.set_ylabel(label, fontsize=8)
         ax.text(0.99, 0.97, f"above 1: {ABOVE[metric]}", transform=ax.transAxes, ha="right", va="top",
                 fontsize=7, color="#37474f")  # fmt: skip
         ax.grid(True, axis="y", alpha=0.3)
+    for ax in axes[1:]:
+        # After each set_yscale, which resets them. Plain numbers on the log axes: 0.8, 1, 2, not 8 x 10^-1.
+        ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+        ax.yaxis.set_minor_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+        ax.tick_params(axis="y", which="minor", labelsize=7)
     bottom = axes[-1]
     bottom.set_xticks(x, [label for label, _, _ in columns], rotation=35, ha="right", fontsize=8)
     proxies = [
@@ -144,9 +160,12 @@ def plot_sources(
     return fig
 
 
-def _map_panel(ax, map_sources: pd.DataFrame, columns: list[tuple[str, str, str]]) -> None:
-    """Per map seed and column, the share of cells and the two ratios; their means joined."""
-    for column, label, marker in MAP_MEASURES:
+def _map_panel(
+    ax, map_sources: pd.DataFrame, columns: list[tuple[str, str, str]], measures, title: str
+) -> None:
+    """Per map seed and column, each of ``measures`` (the share of cells, or a ratio extracted /
+    dedicated); their means joined."""
+    for column, label, marker in measures:
         means = []
         for k, (_, scenario, arm) in enumerate(columns):
             rows = map_sources[(map_sources["arm"] == arm)]
@@ -166,5 +185,5 @@ def _map_panel(ax, map_sources: pd.DataFrame, columns: list[tuple[str, str, str]
         ax.plot(alone, [means[k] for k in alone], ls="", gid=MAP_GID, **style)
     ax.axhline(1.0, color="black", lw=0.8)
     ax.set_ylabel("map level,\nextracted against dedicated", fontsize=8)
-    ax.set_title("The maps themselves: dots per map seed, means joined", fontsize=9, loc="left")
+    ax.set_title(title, fontsize=9, loc="left")
     ax.grid(True, axis="y", alpha=0.3)

@@ -11,7 +11,11 @@ the same fitness and unit:
   extracted map fills too;
 * in the shared cells, the fitness difference extracted - dedicated: its
   median and quartiles (``difference_q1``, ``difference_median``,
-  ``difference_q3``), in the fitness's unit.
+  ``difference_q3``), in the fitness's unit;
+* the median over each map's elites of ``y_T``, ``max_t y_t`` and the
+  lateral variance (``{measure}_median_extracted`` and ``_dedicated``; NaN
+  for a map without those columns): whether the two searches keep elites
+  that walk as far and as straight.
 
 :func:`comparison_table` does it for every pair it is given, one row each.
 The adaptation-level comparison (ratios of the three claims' measures) is
@@ -27,7 +31,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from ite.qd.maps import N_CELLS
+from ite.qd.maps import MEASURE_COLUMNS, N_CELLS
 
 #: Columns of :func:`comparison_table`, after the labels it is given.
 COMPARISON_COLUMNS: tuple[str, ...] = (
@@ -39,6 +43,8 @@ COMPARISON_COLUMNS: tuple[str, ...] = (
     "difference_q1",
     "difference_median",
     "difference_q3",
+    # The elites' medians of the three measures (metres, m^2), each map's own: what each search kept.
+    *(f"{measure}_median_{side}" for measure in MEASURE_COLUMNS for side in ("extracted", "dedicated")),
 )
 
 
@@ -66,6 +72,11 @@ def compare_maps(extracted: pd.DataFrame, dedicated: pd.DataFrame, qd_offset: fl
         "difference_q1": float(quartiles[0]),
         "difference_median": float(quartiles[1]),
         "difference_q3": float(quartiles[2]),
+        **{
+            f"{measure}_median_{side}": float(frame[measure].median()) if measure in frame else np.nan
+            for measure in MEASURE_COLUMNS
+            for side, frame in (("extracted", extracted), ("dedicated", dedicated))
+        },
     }
 
 
