@@ -235,3 +235,17 @@ def killed_and_resumed(tmp_path, fitness: str, evaluations: int, seed: int) -> t
     assert f"at {resumed_at} evaluations" in done.stderr
     assert not checkpoint.parent.exists()
     return out, done, resumed_at
+
+
+def per_map_rows(scenario, original, modified, metric="lateral_variance") -> pd.DataFrame:
+    """``replicates.csv`` rows of one scenario: per map seed (0, 1, ...) each arm's mean and their ratio."""
+    return pd.DataFrame(
+        {
+            "scenario": scenario,
+            "metric": metric,
+            "map_seed": range(len(original)),
+            "mean_original": original,
+            "mean_modified": modified,
+            "ratio": np.asarray(original) / np.asarray(modified),
+        }
+    )

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from helpers import per_map_rows
 from scipy import stats
 
 from ite.study import sources
@@ -48,23 +49,14 @@ def test_a_pareto_scenario_is_paired_with_the_dedicated_scenario_that_differs_in
     assert sources.source_pairs(alone) == {}
 
 
-def rows(scenario, original, modified, metric="lateral_variance"):
-    return pd.DataFrame(
-        {
-            "scenario": scenario,
-            "metric": metric,
-            "map_seed": range(len(original)),
-            "mean_original": original,
-            "mean_modified": modified,
-        }
-    )
-
-
 def test_the_ratio_extracted_over_dedicated_and_its_two_welch_intervals_by_hand():
     # The dedicated twin has a fifth map seed, far off, which the extracted side lacks: left out.
     a, b = np.array([-0.03, 0.0, 0.03, 0.0]), np.array([-0.05, 0.05, 0.0, 0.0, 5.0])
     replicates = pd.concat(
-        [rows("x-pareto", np.exp(0.05 + a), np.exp(math.log(1.5) + a)), rows("x", np.exp(b), np.exp(b))]
+        [
+            per_map_rows("x-pareto", np.exp(0.05 + a), np.exp(math.log(1.5) + a)),
+            per_map_rows("x", np.exp(b), np.exp(b)),
+        ]
     )
     table = sources.source_table(replicates, {"x-pareto": "x"})
     assert list(table.columns) == list(sources.SOURCE_COLUMNS)
@@ -102,7 +94,8 @@ def test_each_verdict_by_the_margin_and_the_side_that_is_worse(metric, ci, eq, v
 
 
 def test_without_pairs_or_with_one_map_a_side_there_is_no_row():
-    replicates = pd.concat([rows("x-pareto", [1.0], [1.0]), rows("x", [1.0, 2.0], [1.0, 2.0])])
+    one_map = per_map_rows("x-pareto", [1.0], [1.0])
+    replicates = pd.concat([one_map, per_map_rows("x", [1.0, 2.0], [1.0, 2.0])])
     assert sources.source_table(replicates, {"x-pareto": "x"}).empty
     empty = sources.source_table(replicates, {})
     assert empty.empty and list(empty.columns) == list(sources.SOURCE_COLUMNS)

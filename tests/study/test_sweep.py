@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from helpers import per_map_rows
 from scipy import stats
 
 from ite.adapt.experiments import run_experiment
@@ -127,19 +128,6 @@ def test_the_points_of_extracted_maps_are_a_second_curve_of_their_own():
     extracted = sweep.points_frame(sweep.penalty_points(plan, source="pareto"))
     assert extracted["scenario"].tolist() == ["none-pareto", "paper-pareto", "cm-pareto"]
     assert extracted["on_curve"].tolist() == [False, True, True]
-
-
-def per_map_rows(scenario, original, modified, metric="lateral_variance"):
-    return pd.DataFrame(
-        {
-            "scenario": scenario,
-            "metric": metric,
-            "map_seed": range(len(original)),
-            "mean_original": original,
-            "mean_modified": modified,
-            "ratio": np.asarray(original) / np.asarray(modified),
-        }
-    )
 
 
 def two_points(deviations=(-0.1, 0.0, 0.1)):
