@@ -317,14 +317,19 @@ def finding(snapshot: Path) -> str:
     )
 
 
+def _zero_dose_lateral(snapshot: Path) -> pd.DataFrame:
+    """``zero_dose.csv``'s lateral-variance rows, by the point's lambda (none without the file)."""
+    path = snapshot / "zero_dose.csv"
+    if not path.exists():
+        return pd.DataFrame(columns=["point", "metric", "penalty_weight"])
+    table = pd.read_csv(path)
+    return table[table["metric"] == "lateral_variance"].sort_values("penalty_weight", kind="stable")
+
+
 def zero_dose_rows(snapshot: Path) -> list[str]:
     """The zero dose against each point of the curve, lateral variance: how much of each point's
     effect comes without the penalty, and what the penalty adds (``zero_dose.csv``); none without it."""
-    path = snapshot / "zero_dose.csv"
-    if not path.exists():
-        return []
-    table = pd.read_csv(path)
-    table = table[table["metric"] == "lateral_variance"]
+    table = _zero_dose_lateral(snapshot)
     if table.empty:
         return []
     points = pd.read_csv(snapshot / "sweep.csv").drop_duplicates("scenario").set_index("scenario")
@@ -345,11 +350,10 @@ def zero_dose_rows(snapshot: Path) -> list[str]:
 
 def zero_dose_words(snapshot: Path) -> str:
     """The zero dose at the curve's lowest point, in one sentence (empty without a zero dose)."""
-    rows = zero_dose_rows(snapshot)
-    if not rows:
+    table = _zero_dose_lateral(snapshot)
+    if table.empty:
         return ""
-    table = pd.read_csv(snapshot / "zero_dose.csv")
-    first = table[table["metric"] == "lateral_variance"].sort_values("penalty_weight").iloc[0]
+    first = table.iloc[0]
     points = pd.read_csv(snapshot / "sweep.csv").drop_duplicates("scenario").set_index("scenario")
     name = point_name(points.loc[first["point"]])
     low, high = first["penalty_low"], first["penalty_high"]
@@ -383,11 +387,8 @@ def _percent_farther(ratio: float) -> str:
 def zero_dose_clause(snapshot: Path, point: str) -> str:
     """What eq 7 without its penalty does at ``point``'s lateral variance, in a sentence led by a space
     (empty without ``zero_dose.csv`` or a row for the point)."""
-    path = snapshot / "zero_dose.csv"
-    if not path.exists():
-        return ""
-    table = pd.read_csv(path)
-    rows = table[(table["point"] == point) & (table["metric"] == "lateral_variance")]
+    table = _zero_dose_lateral(snapshot)
+    rows = table[table["point"] == point]
     if rows.empty:
         return ""
     row = rows.iloc[0]
