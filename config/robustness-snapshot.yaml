@@ -4,14 +4,20 @@
 #   snakemake --cores all --configfile config/robustness-shared-maps.yaml \
 #       config/robustness-units.yaml config/robustness-snapshot.yaml
 # It gives every scenario from the shipped maps alone (no map is built).
-# Raised as more maps are shipped; config/robustness-units.yaml names the
-# goal, 5 per reading.
+# Raised as more maps are shipped; config/robustness.yaml names the goal: 5
+# per reading, and 10 at the metre reading and at s = 24.
 map_seeds: 5
 # Build nothing: a scenario asking for a map that maps/ does not ship stops the
 # run before any job, naming it.
 shipped_maps:
   build: false
 scenarios:
+  # The paper's settings at ten maps per fitness (map seeds 0-9), as in
+  # config/robustness.yaml: one of the two points where the claims are
+  # decided. The scenarios that share its maps (rho-0.4, cully-gp, gap-x2,
+  # damage-kinds) keep the five of seeds 0-4.
+  paper:
+    map_seeds: 10
   # Eq 7 in millimetres, as in config/robustness.yaml: five modified maps of
   # its own, the original maps shared.
   unit-mm:
@@ -42,10 +48,11 @@ scenarios:
   weights-0.8-0.2:
     fitness: {w_distance: 0.8, w_variance: 0.2}
   # The measured four-fold point, 24 units per metre (lambda 16.0), as in
-  # config/robustness.yaml, at the five maps of each fitness shipped so far
-  # (map seeds 0-4; config/robustness.yaml asks for ten).
+  # config/robustness.yaml, at the maps of each fitness shipped so far (map
+  # seeds 0-6; config/robustness.yaml asks for ten).
   unit-24:
     fitness: {length_unit: 24}
+    map_seeds: 7
   # The zero dose, as in config/robustness.yaml: eq 7 without its penalty
   # (0.6 max y, lambda 0), five modified maps of its own.
   no-penalty:

@@ -364,10 +364,14 @@ def zero_dose_words(snapshot: Path) -> str:
     else:
         penalty = "the penalty's own effect is not shown: its interval holds 1"
     share = f"{100 * first['share']:.0f} % of the point's log ratio"
-    if first["share"] >= 1:
-        gives = f"lowers the lateral variance as much or more ({share})"
-    else:
+    # The share is a point estimate: above 100 % it says "more" only where the penalty's own interval
+    # lies wholly below 1, and "about the same" where that interval holds 1.
+    if first["share"] < 1 or low > 1:
         gives = f"already gives {share}"
+    elif high < 1:
+        gives = f"lowers the lateral variance more ({share})"
+    else:
+        gives = f"gives about the same lateral-variance ratio ({share})"
     return (
         f"At the curve's lowest point, {name}, eq 7 without its penalty {gives}: the ratio original / "
         f"modified is {_number(first['ratio_zero'])} without the penalty and {_number(first['ratio_point'])} "

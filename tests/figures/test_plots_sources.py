@@ -20,7 +20,7 @@ def tables():
                     {"scenario": scenario, "dedicated": scenario.removesuffix("-pareto"), "arm": arm,
                      "metric": metric, "n_extracted": 5, "n_dedicated": 5, "ratio": ratio,
                      "ci_low": ratio / 1.3, "ci_high": ratio * 1.3, "eq_low": ratio / 1.2,
-                     "eq_high": ratio * 1.2, "verdict": verdict}
+                     "eq_high": ratio * 1.2, "verdict": verdict, "level": 0.95}
                 )  # fmt: skip
         for seed in range(3):
             maps.append(
@@ -97,3 +97,19 @@ def test_the_second_panel_is_what_the_elites_do_each_median_extracted_over_dedic
     lateral = joined["elites' median lateral variance, extracted / dedicated"]
     assert list(lateral.get_ydata()) == pytest.approx([2.0] * 3)
     assert figure.axes[1].get_yscale() == "log"
+
+
+def test_the_thin_intervals_legend_names_the_level_the_table_was_written_at():
+    sources, maps, points = tables()
+
+    def legend_texts(figure):
+        return [text.get_text() for legend in figure.legends for text in legend.get_texts()]
+
+    default = legend_texts(plots_sources.plot_sources(sources, maps, points))
+    assert "95 % interval, map level (Welch)" in default
+    # A study run with alpha 0.1 writes level 0.9: the legend follows it.
+    texts = legend_texts(plots_sources.plot_sources(sources.assign(level=0.9), maps, points))
+    assert "90 % interval, map level (Welch)" in texts and "95 % interval, map level (Welch)" not in texts
+    mixed = sources.assign(level=np.where(sources.index % 2, 0.9, 0.95))
+    with pytest.raises(ValueError, match="mixes interval levels"):
+        plots_sources.plot_sources(mixed, maps, points)

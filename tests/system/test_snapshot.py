@@ -582,12 +582,17 @@ def test_the_zero_dose_says_its_share_and_the_penalty_s_own_effect_from_its_tabl
     frame.to_csv(tmp_path / "zero_dose.csv", index=False)
     words = snapshot.zero_dose_words(tmp_path)
     assert "lowers the lateral variance further, the interval wholly above 1" in words
-    # A share of 1 or more: the zero dose does as much as the point, said so.
-    frame.loc[0, "share"] = 1.04
+    assert "already gives" in words
+    # The penalty's own interval holding 1: about the same, whatever the share's point estimate.
+    frame.loc[0, ["penalty_low", "penalty_high", "share"]] = [0.7, 1.4, 1.04]
     frame.to_csv(tmp_path / "zero_dose.csv", index=False)
-    assert "lowers the lateral variance as much or more (104 % of the point's log ratio)" in (
-        snapshot.zero_dose_words(tmp_path)
-    )
+    words = snapshot.zero_dose_words(tmp_path)
+    assert "gives about the same lateral-variance ratio (104 % of the point's log ratio)" in words
+    assert "not shown: its interval holds 1" in words
+    # Wholly below 1: without the penalty the variance is lower still.
+    frame.loc[0, ["penalty_low", "penalty_high"]] = [0.5, 0.9]
+    frame.to_csv(tmp_path / "zero_dose.csv", index=False)
+    assert "lowers the lateral variance more (104 %" in snapshot.zero_dose_words(tmp_path)
 
 
 def test_the_scenarios_of_extracted_maps_are_left_out_of_the_other_choices_table(tmp_path):
@@ -639,7 +644,7 @@ def test_the_pareto_check_is_a_section_of_the_report_only_where_the_snapshot_has
             ):
                 verdict = "as good" if arm == "original" else verdict
                 rows.append([scenario, scenario.removesuffix("-pareto"), arm, metric, 5, 5, 1.1, 0.9, 1.3,
-                             0.95, 1.2, verdict])  # fmt: skip
+                             0.95, 1.2, verdict, 0.95])  # fmt: skip
     pd.DataFrame(rows, columns=list(SOURCE_COLUMNS)).to_csv(tmp_path / "sources.csv", index=False)
     sweep = pd.read_csv(RESULTS / "sweep.csv")
     twins = sweep[sweep["scenario"].isin(["paper", "unit-cm"])].copy()

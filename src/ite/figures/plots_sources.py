@@ -8,7 +8,8 @@ the dedicated one's, as dots, with their means joined. The second is what
 the elites do: the median over each map's elites of ``y_T``, ``max_t y_t``
 and the lateral variance, extracted over dedicated. The other three are
 the adaptation level (``sources.csv``): each claim's measure, extracted /
-dedicated, with its 95 % interval (thin) and 90 % interval (thick), coloured
+dedicated, with its interval at the study's level (thin; ``level``, 95 % by
+default) and 90 % interval (thick), coloured
 by verdict, over the margin 0.8-1.25 shaded. A ratio of 1 is a dedicated
 map's result.
 """
@@ -58,6 +59,14 @@ ABOVE: dict[str, str] = {
     "max_forward": "extracted maps walk farther",
 }
 INTERVAL_GID, MAP_GID, MARGIN_GID = "source-interval", "map-level", "margin"
+
+
+def interval_level(sources: pd.DataFrame) -> str:
+    """The thin intervals' level as a percentage, from ``sources.csv``'s ``level`` (95 % without rows)."""
+    levels = sources["level"].drop_duplicates() if "level" in sources else pd.Series([0.95])
+    if len(levels) > 1:
+        raise ValueError(f"sources.csv mixes interval levels {sorted(levels)}; one figure draws one level")
+    return f"{100 * float(levels.iloc[0]) if len(levels) else 95:g} %"
 
 
 def readings(sources: pd.DataFrame, points: pd.DataFrame | None = None) -> list[tuple[str, str, str]]:
@@ -147,7 +156,7 @@ def plot_sources(
         for verdict, colour in SOURCE_COLOURS.items()
     ]
     proxies += [
-        Line2D([], [], color="k", lw=1.2, label="95 % interval, map level (Welch)"),
+        Line2D([], [], color="k", lw=1.2, label=f"{interval_level(sources)} interval, map level (Welch)"),
         Line2D([], [], color="k", lw=4, label="90 % interval, the equivalence test"),
     ]
     figure_legend(fig, axes, ncol=3, first=proxies)

@@ -17,7 +17,8 @@ The verdict, with the margin :data:`MARGIN` (the study's margin for "about
 the same"):
 
 - ``as good``: the 90 % interval lies inside the margin;
-- ``worse`` / ``better``: the 95 % interval lies wholly beyond the margin on
+- ``worse`` / ``better``: the interval at ``level`` (the study's 1 - alpha,
+  written in the column ``level``) lies wholly beyond the margin on
   the side where the extracted maps do worse / better (:data:`WORSE_ABOVE`);
 - ``undecided`` otherwise.
 """
@@ -46,6 +47,7 @@ SOURCE_COLUMNS: tuple[str, ...] = (
     "eq_low",
     "eq_high",
     "verdict",
+    "level",
 )
 #: Columns of :func:`map_pairs`' labels, before :data:`ite.study.map_comparison.COMPARISON_COLUMNS`.
 MAP_PAIR_COLUMNS: tuple[str, ...] = (
@@ -171,6 +173,7 @@ def source_table(
                         "eq_low": eq[0],
                         "eq_high": eq[1],
                         "verdict": source_verdict(str(metric), ci, eq),
+                        "level": level,
                     }
                 )
     return pd.DataFrame(rows, columns=list(SOURCE_COLUMNS))
