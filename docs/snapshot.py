@@ -117,8 +117,10 @@ REGENERATE = (
     "```",
     "",
     "Both runs restore the maps the project ships (`maps/`) and build none. The tables and the "
-    "per-experiment summaries come out the same bytes; the figures' PNGs and the GIF may differ in "
-    "their last bits with the matplotlib and ffmpeg releases.",
+    "per-experiment summaries come out the same bytes on the kind of CPU that made them; on another, "
+    "their numbers may differ in the last bits, every trial count and verdict the same "
+    "([replication-notes.md](../replication-notes.md#so-is-the-cpu-in-the-last-bits)). The figures' "
+    "PNGs and the GIF may differ in their last bits with the matplotlib and ffmpeg releases.",
 )
 #: The snapshot's data dictionary (every column of every table), which a regeneration keeps.
 DICTIONARY = "README.md"
@@ -126,9 +128,15 @@ GIF_WIDTH = 480
 GIF_FPS = 10
 
 
+def _either(values) -> str:
+    """Distinct numbers in words, smallest first: ``5``, ``5 or 10``, ``5, 7 or 10``."""
+    words = [str(value) for value in sorted(set(values))]
+    return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} or {words[-1]}"
+
+
 def _map_counts(table: pd.DataFrame) -> str:
-    """The numbers of maps per fitness a table's rows rest on, in words: ``5`` or ``5 or 10``."""
-    return " or ".join(map(str, sorted(set(table["n_maps"]))))
+    """The numbers of maps per fitness a table's rows rest on, in words (:func:`_either`)."""
+    return _either(table["n_maps"])
 
 
 def _number(value: float) -> str:
@@ -397,16 +405,21 @@ def zero_dose_clause(snapshot: Path, point: str) -> str:
         return ""
     row = rows.iloc[0]
     own = _ratio(row["penalty_ratio"], row["penalty_low"], row["penalty_high"])
+    # Both ratios over the original maps the two share: the zero dose may have fewer maps than the reading.
+    over = (
+        f"{_number(row['ratio_zero'])} against this reading's {_number(row['ratio_point'])}, over the "
+        f"{int(row['n_original'])} original maps the two share"
+    )
     if row["penalty_low"] <= 1 <= row["penalty_high"]:
         return (
-            f" Eq 7 without its penalty gives about the same ratio ({_number(row['ratio_zero'])}); the "
-            f"penalty's own effect, no penalty / this reading, is {own}, none shown: here the straighter "
-            "walk comes from scoring the farthest point reached instead of the position at 5 s."
+            f" Eq 7 without its penalty gives about the same ratio ({over}); the penalty's own effect, no "
+            f"penalty / this reading, is {own}, none shown: here the straighter walk comes from scoring "
+            "the farthest point reached instead of the position at 5 s."
         )
     side = "lowers it further" if row["penalty_low"] > 1 else "raises it"
     return (
-        f" Eq 7 without its penalty gives a ratio of {_number(row['ratio_zero'])}; the penalty itself "
-        f"{side}: no penalty / this reading {own}."
+        f" Eq 7 without its penalty gives a ratio of {over}; the penalty itself {side}: no penalty / "
+        f"this reading {own}."
     )
 
 
@@ -973,14 +986,12 @@ def robustness_scale(robustness: Path) -> str:
     claims = pd.read_csv(robustness / "robustness" / "claims.csv")
     maps = pd.read_csv(robustness / "robustness" / "maps.csv")
     per = claims.drop_duplicates("scenario")
-    reach = sorted(set(per["n_maps"]))
-    experiments = sorted(set(per["n_experiments"]))
     originals = (maps["variant"] == "original").sum()
     return (
-        f"{len(per)} scenarios, {' or '.join(map(str, reach))} maps per fitness in each "
+        f"{len(per)} scenarios, {_either(per['n_maps'])} maps per fitness in each "
         f"({_seeds(maps['map_seed'])}); {len(maps)} distinct maps of "
         f"{', '.join(f'{e:,}' for e in sorted(set(maps['evaluations'])))} evaluations ({originals} original, "
-        f"stored in metres and shared by every scenario); {' or '.join(map(str, experiments))} paired "
+        f"stored in metres and shared by every scenario); {_either(per['n_experiments'])} paired "
         "experiments per scenario, M-BOA only."
     )
 

@@ -657,7 +657,7 @@ def test_the_pareto_check_is_a_section_of_the_report_only_where_the_snapshot_has
     section = "\n".join(snapshot.pareto_section(tmp_path, "results"))
     # The original arm once (3 ratios), each twin's modified arm (3 each): 9 ratios.
     assert "of 9 ratios extracted / dedicated, 6 as good, 1 worse, 1 better, 1 undecided" in section
-    assert "reaches 4 at lambda 12.5 [9.00, 20.0] (paired by map seed), against 14.6 [10.2, 26.0]" in section
+    assert "reaches 4 at lambda 12.5 [9.00, 20.0] (paired by map seed), against 16.8 [11.2, 26.0]" in section
     table = table_with(section, "maps of")
     assert [row[0] for row in table[1:]] == [
         "the original fitness",
@@ -670,3 +670,30 @@ def test_the_pareto_check_is_a_section_of_the_report_only_where_the_snapshot_has
         "worse, 1.10 [0.90, 1.30]",
     ]
     assert "Figure S6" not in section  # no figure in this snapshot, no link to one
+
+
+def test_the_zero_dose_clause_gives_both_ratios_over_the_original_maps_they_share(tmp_path):
+    from ite.study.sweep import ZERO_DOSE_COLUMNS as columns
+
+    snapshot = snapshot_module()
+    assert snapshot.zero_dose_clause(tmp_path, "paper") == ""  # no zero_dose.csv: no clause
+    rows = [
+        ["none", "paper", 2 / 3, "lateral_variance", 5, 10, 5, 1.58, 1.42, 1.3, 0.9, 0.62, 1.31, 0.95],
+        ["none", "unit-24", 16.0, "lateral_variance", 5, 7, 5, 1.58, 4.05, 0.33, 2.57, 1.79, 3.69, 0.95],
+    ]
+    pd.DataFrame(rows, columns=list(columns)).to_csv(tmp_path / "zero_dose.csv", index=False)
+    clause = snapshot.zero_dose_clause(tmp_path, "paper")
+    shared = "over the 5 original maps the two share"
+    assert f"about the same ratio (1.58 against this reading's 1.42, {shared})" in clause
+    assert "0.90 [0.62, 1.31], none shown" in clause
+    clause = snapshot.zero_dose_clause(tmp_path, "unit-24")
+    assert f"gives a ratio of 1.58 against this reading's 4.05, {shared}" in clause
+    assert "the penalty itself lowers it further: no penalty / this reading 2.57 [1.79, 3.69]" in clause
+    assert snapshot.zero_dose_clause(tmp_path, "unit-cm") == ""  # no row for the reading
+
+
+def test_numbers_in_words_are_listed_smallest_first_the_last_after_or():
+    snapshot = snapshot_module()
+    assert snapshot._either([5]) == "5"
+    assert snapshot._either([10, 5, 5]) == "5 or 10"
+    assert snapshot._either([10, 7, 5]) == "5, 7 or 10"
