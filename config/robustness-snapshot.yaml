@@ -48,8 +48,9 @@ scenarios:
   weights-0.8-0.2:
     fitness: {w_distance: 0.8, w_variance: 0.2}
   # The measured four-fold point, 24 units per metre (lambda 16.0), as in
-  # config/robustness.yaml, at the maps of each fitness shipped so far (map
-  # seeds 0-6; config/robustness.yaml asks for ten).
+  # config/robustness.yaml, at the seven maps of each fitness shipped when
+  # the snapshot was made (map seeds 0-6; config/robustness.yaml asks for
+  # ten).
   unit-24:
     fitness: {length_unit: 24}
     map_seeds: 7

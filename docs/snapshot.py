@@ -413,8 +413,8 @@ def zero_dose_clause(snapshot: Path, point: str) -> str:
     if row["penalty_low"] <= 1 <= row["penalty_high"]:
         return (
             f" Eq 7 without its penalty gives about the same ratio ({over}); the penalty's own effect, no "
-            f"penalty / this reading, is {own}, none shown: here the straighter walk comes from scoring "
-            "the farthest point reached instead of the position at 5 s."
+            f"penalty / this reading, is {own}, none shown: here the penalty adds nothing shown to what "
+            "scoring the farthest point reached, instead of the position at 5 s, already does."
         )
     side = "lowers it further" if row["penalty_low"] > 1 else "raises it"
     return (
