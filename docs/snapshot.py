@@ -444,10 +444,18 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
     sentences = []
     if "paper" in set(points["scenario"]):
         weight = lambda_text(points.loc[points["scenario"] == "paper", "penalty_weight"].iloc[0])
-        count = int(by.loc[("paper", "lateral_variance"), "n_maps"])
+        lateral = by.loc[("paper", "lateral_variance")]
+        count = int(lateral["n_maps"])
+        # "Lowers" only where the effect against 1 is shown; a ratio above 1 alone may be noise.
+        if not bool(lateral["effect_shown"]):
+            change = "the lateral-variance ratio original / modified is, with no effect shown,"
+        elif lateral["ratio"] > 1:
+            change = "the modification lowers the lateral variance by a ratio of"
+        else:
+            change = "the modification raises the lateral variance, a ratio original / modified of"
         sentences.append(
             f"**In metres, this study's default reading of eq 7** (lambda {weight}; {count} maps of 300,000 "
-            "evaluations per fitness), the modification lowers the lateral variance by a ratio of "
+            f"evaluations per fitness), {change} "
             f"{reading('paper', 'lateral_variance')}; trials {reading('paper', 'iterations')}; distance "
             f"{reading('paper', 'max_forward')}.{zero_dose_clause(snapshot, 'paper')}"
         )

@@ -697,3 +697,20 @@ def test_numbers_in_words_are_listed_smallest_first_the_last_after_or():
     assert snapshot._either([5]) == "5"
     assert snapshot._either([10, 5, 5]) == "5 or 10"
     assert snapshot._either([10, 7, 5]) == "5, 7 or 10"
+
+
+def test_the_first_screen_says_lowers_only_where_the_metre_readings_effect_is_shown(tmp_path):
+    snapshot = snapshot_module()
+    for name in ("claims.csv", "sweep.csv", "lambda_star.csv", "maps.csv", "robustness-verdict.md"):
+        shutil.copy(RESULTS / name, tmp_path / name)
+    claims = pd.read_csv(RESULTS / "claims.csv")
+    lateral = (claims["scenario"] == "paper") & (claims["metric"] == "lateral_variance")
+
+    def first_sentence(effect_shown: bool, ratio: float) -> str:
+        claims.loc[lateral, ["effect_shown", "ratio"]] = [effect_shown, ratio]
+        claims.to_csv(tmp_path / "claims.csv", index=False)
+        return next(line for line in snapshot.first_screen(tmp_path).splitlines() if "In metres" in line)
+
+    assert "is, with no effect shown, 1.20 [" in first_sentence(False, 1.2)
+    assert "the modification lowers the lateral variance by a ratio of 1.50 [" in first_sentence(True, 1.5)
+    assert "the modification raises the lateral variance" in first_sentence(True, 0.6)
