@@ -644,14 +644,65 @@ def shared_words(snapshot: Path) -> str:
     others = [name for name in dict.fromkeys(claims["scenario"]) if name not in points]
     words = []
     for point in points:
-        again = [name for name in others if owners.get(name) and owners.get(name) == owners.get(point)]
-        if again:
-            name = point_name(sweep[sweep["scenario"] == point].iloc[0])
+        mine = owners.get(point) or set()
+        name = point_name(sweep[sweep["scenario"] == point].iloc[0])
+        # Equal sets first, then sets that are some of the point's maps (five map seeds of its ten).
+        for equal in (True, False):
+            again = [
+                other
+                for other in others
+                if owners.get(other) and (owners[other] == mine if equal else owners[other] < mine)
+            ]
+            if not again:
+                continue
+            verb = "adapts" if len(again) == 1 else "adapt"
+            if equal:
+                which = f"the maps of {name}"
+            else:
+                sizes = sorted({len(owners[other]) for other in again})
+                which = f"{' or '.join(map(str, sizes))} of the {len(mine)} maps of {name}"
             words.append(
-                f"{', '.join(again)} adapt{'s' if len(again) == 1 else ''} the maps of {name} "
-                "again under other settings: re-adaptations of the same maps, not replications."
+                f"{', '.join(again)} {verb} again, under other settings, {which}: re-adaptations of the "
+                "same maps, not replications."
             )
     return " ".join(words) + (" " if words else "")
+
+
+def held_out_words(snapshot: Path) -> str:
+    """Whether the curve without the measured point nearest four-fold foresaw that point, in a
+    paragraph ('' where lambda* has no estimate or its nearest point is an end of the curve)."""
+    from ite.study.sweep import held_out_point, nearest_point
+
+    sweep = pd.read_csv(snapshot / "sweep.csv")
+    star = study_star(pd.read_csv(snapshot / "lambda_star.csv"))
+    if pd.isna(star["estimate"]):
+        return ""
+    points = sweep.drop_duplicates("scenario")
+    nearest = nearest_point(points, float(star["estimate"]))
+    replicates = pd.read_csv(snapshot / "replicates.csv")
+    held = held_out_point(replicates, points, nearest, method=star["method"], level=float(star["level"]))
+    if held is None:
+        return ""
+    names = {p["scenario"]: point_name(p) for _, p in points.iterrows()}
+    before, after = held["between"].split(";")
+    inside = "inside" if held["measured_inside"] else "outside"
+    holds = "holds" if held["lambda_inside"] else "does not hold"
+    if pd.isna(held["star_without"]):
+        without = "without it the curve does not cross 4"
+    else:
+        without = (
+            f"without it, lambda* is {lambda_text(held['star_without'])} "
+            f"[{lambda_text(held['star_without_low'])}, {lambda_text(held['star_without_high'])}], "
+            f"an interval that {holds} its lambda {lambda_text(held['penalty_weight'])}"
+        )
+    return (
+        f"The curve's check on a point it did not see: with {names[nearest]} left out, its neighbours "
+        f"{names[before]} and {names[after]} interpolate a lateral-variance ratio of "
+        f"{_ratio(held['interpolated'], held['interpolated_low'], held['interpolated_high'])} at its lambda, "
+        f"and it measures {_ratio(held['measured'], held['measured_low'], held['measured_high'])}, {inside} "
+        f"that interval; {without} ({METHOD_WORDS.get(held['method'], held['method'])}, "
+        f"{100 * held['level']:.0f} % intervals)."
+    )
 
 
 def zero_dose_section(snapshot: Path, links: str) -> list[str]:
@@ -702,6 +753,7 @@ def report_results_block(snapshot: Path = SNAPSHOT) -> str:
         "a dotted break where the snapshot has it: eq 7 without its penalty (`lambda` 0); dashed line and "
         "band: the `lambda` of four-fold with its 95 % interval.",
         "",
+        *([words, ""] if (words := held_out_words(snapshot)) else []),
         *zero_dose_section(snapshot, links),
         "### The study's other choices",
         "",

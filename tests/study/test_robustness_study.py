@@ -316,3 +316,50 @@ def test_each_extracted_map_is_set_beside_its_dedicated_twin_at_the_map_level_an
         assert row.coverage_extracted == pytest.approx(maps.loc[row.extracted_map, "coverage"])
         assert 0 <= row.shared_cells <= 1
     assert (tiny / "figures" / "figS6_sources.png").stat().st_size > 0
+
+
+def _sharing_table() -> pd.DataFrame:
+    """paper and placebo adapt original seeds 0-9, rho and cully 0-4 of them and of paper's modified 0-9."""
+    rows = []
+    for seed in range(10):
+        scenarios = ["paper", "placebo"] + (["rho", "cully"] if seed < 5 else [])
+        rows.append(
+            {"map": f"o{seed}", "variant": "original", "map_seed": seed, "scenarios": ";".join(scenarios)}
+        )
+        modified = ["paper"] + (["rho", "cully"] if seed < 5 else [])
+        rows.append(
+            {"map": f"m{seed}", "variant": "modified", "map_seed": seed, "scenarios": ";".join(modified)}
+        )
+    rows.append({"map": "u0", "variant": "modified", "map_seed": 0, "scenarios": "unit-24"})
+    return pd.DataFrame(rows)
+
+
+def test_shared_maps_names_equal_sets_and_sets_that_are_some_of_anothers():
+    lines = map_sharing.shared_maps(_sharing_table(), {"paper": "m (lambda 0.667)"})
+    assert lines == [
+        "- The same 10 original maps (map seeds 0-9) serve m (lambda 0.667); placebo: across these "
+        "scenarios they are the same maps adapted again, not independent replications.",
+        "- The same 5 original maps (map seeds 0-4) serve rho; cully: across these scenarios they are "
+        "the same maps adapted again, not independent replications.",
+        "- The 5 original maps of rho; cully (map seeds 0-4) are 5 of the 10 that m (lambda 0.667); placebo "
+        "adapt (map seeds 0-9): those 5 are the same maps adapted again, not independent replications.",
+        "- The same 5 modified maps (map seeds 0-4) serve rho; cully: across these scenarios they are "
+        "the same maps adapted again, not independent replications.",
+        "- The 5 modified maps of rho; cully (map seeds 0-4) are 5 of the 10 that m (lambda 0.667) adapts "
+        "(map seeds 0-9): those 5 are the same maps adapted again, not independent replications.",
+    ]
+
+
+def test_shared_maps_ties_a_set_only_to_the_smallest_sets_that_hold_it():
+    table = _sharing_table()
+    # A middle set: unit-24 adapts original seeds 0-6, between rho's 0-4 and paper's 0-9.
+    extra = [
+        {"map": f"o{seed}", "variant": "original", "map_seed": seed, "scenarios": "unit-24"}
+        for seed in range(7)
+    ]
+    table = pd.concat([table, pd.DataFrame(extra)], ignore_index=True)
+    lines = [line for line in map_sharing.shared_maps(table) if " of the " in line and "original" in line]
+    assert [line.split(" are ")[1].split(" (map seeds")[0] for line in lines] == [
+        "5 of the 7 that unit-24 adapts",
+        "7 of the 10 that paper; placebo adapt",
+    ]

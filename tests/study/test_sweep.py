@@ -345,3 +345,42 @@ def test_the_same_lambda_in_other_units_and_weights_gives_the_same_map_and_the_s
             [100 * t.measurement.performance for t in b.trials],
             rtol=1e-9,
         )
+
+
+def three_points(middle_ratio):
+    # lambda 1, 10 and 100; per-map log ratios log 2 + d, log middle + d and log 8 + d.
+    replicates, points = two_points()
+    d = np.array([-0.1, 0.0, 0.1])
+    middle = per_map_rows("c", np.exp(math.log(middle_ratio) + d), np.ones(len(d)))
+    points = pd.DataFrame(
+        {"scenario": ["a", "c", "b"], "penalty_weight": [1.0, 10.0, 100.0], "on_curve": [True, True, True]}
+    )
+    return pd.concat([replicates, middle]), points
+
+
+@pytest.mark.parametrize(("middle_ratio", "inside"), [(3.5, True), (3.0, False)])
+def test_a_held_out_point_against_its_neighbours_interpolation_by_hand(middle_ratio, inside):
+    # Halfway in log lambda the neighbours interpolate log 4, standard error sd(d) / sqrt(3) = 0.0577
+    # with 2 degrees of freedom: the interval reaches t * se = 0.248 either side. log(4 / 3.5) = 0.134
+    # lies inside it, log(4 / 3) = 0.288 does not.
+    replicates, points = three_points(middle_ratio)
+    held = sweep.held_out_point(replicates, points, "c", method="t-paired")
+    reach = stats.t.ppf(0.975, 2) * 0.1 / math.sqrt(3)
+    assert held["between"] == "a;b" and held["penalty_weight"] == pytest.approx(10.0)
+    assert held["interpolated"] == pytest.approx(4.0)
+    assert (held["interpolated_low"], held["interpolated_high"]) == (
+        pytest.approx(4 * math.exp(-reach)),
+        pytest.approx(4 * math.exp(reach)),
+    )
+    assert held["measured"] == pytest.approx(middle_ratio)
+    assert held["measured_low"] == pytest.approx(middle_ratio * math.exp(-reach))
+    assert held["measured_inside"] is inside
+    # Without c, lambda* is 10 (test_lambda_star_and_its_paired_interval_by_hand), c's own lambda.
+    assert held["star_without"] == pytest.approx(10.0) and held["lambda_inside"]
+
+
+def test_an_end_of_the_curve_or_a_point_off_it_cannot_be_held_out():
+    replicates, points = three_points(4.0)
+    assert sweep.held_out_point(replicates, points, "a") is None
+    assert sweep.held_out_point(replicates, points, "b") is None
+    assert sweep.held_out_point(replicates, points, "elsewhere") is None

@@ -714,3 +714,56 @@ def test_the_first_screen_says_lowers_only_where_the_metre_readings_effect_is_sh
     assert "is, with no effect shown, 1.20 [" in first_sentence(False, 1.2)
     assert "the modification lowers the lateral variance by a ratio of 1.50 [" in first_sentence(True, 1.5)
     assert "the modification raises the lateral variance" in first_sentence(True, 0.6)
+
+
+def test_table_2s_caption_names_every_scenario_that_adapts_a_points_modified_maps_again():
+    from ite.study.map_sharing import maps_by_scenario
+    from ite.study.sweep import point_name
+
+    snapshot = snapshot_module()
+    words = snapshot.shared_words(RESULTS)
+    sweep = pd.read_csv(RESULTS / "sweep.csv").drop_duplicates("scenario").set_index("scenario")
+    owners = {
+        name: of.get("modified") for name, of in maps_by_scenario(pd.read_csv(RESULTS / "maps.csv")).items()
+    }
+    others = set(pd.read_csv(RESULTS / "claims.csv")["scenario"]) - set(sweep.index)
+    found = 0
+    for point in sweep.index:
+        for other in others:
+            if owners.get(other) and owners.get(point) and owners[other] <= owners[point]:
+                found += 1
+                name = point_name({**sweep.loc[point], "scenario": point})
+                which = (
+                    "the maps of"
+                    if owners[other] == owners[point]
+                    else f"of the {len(owners[point])} maps of"
+                )
+                sentence = next(s for s in words.split("not replications.") if other in s)
+                assert f"{which} {name}" in sentence, (other, point)
+    # rho-0.4 and its kin adapt five of the metre reading's maps; unit-cm-raw-gp the centimetre point's.
+    assert found >= 2 and words.count("re-adaptations of the same maps") >= 2
+
+
+def test_the_report_checks_the_curve_on_the_point_nearest_four_fold_left_out():
+    from ite.study.sweep import held_out_point, nearest_point, study_star
+
+    snapshot = snapshot_module()
+    points = pd.read_csv(RESULTS / "sweep.csv").drop_duplicates("scenario")
+    star = study_star(pd.read_csv(RESULTS / "lambda_star.csv"))
+    nearest = nearest_point(points, float(star["estimate"]))
+    held = held_out_point(pd.read_csv(RESULTS / "replicates.csv"), points, nearest, method=star["method"])
+    words = snapshot.held_out_words(RESULTS)
+    measured = snapshot._ratio(held["measured"], held["measured_low"], held["measured_high"])
+    interpolated = snapshot._ratio(held["interpolated"], held["interpolated_low"], held["interpolated_high"])
+    assert f"it measures {measured}, {'inside' if held['measured_inside'] else 'outside'}" in words
+    assert f"interpolate a lateral-variance ratio of {interpolated}" in words
+    # The measured ratio is the sweep's own, the same test at the point itself.
+    own = (
+        pd.read_csv(RESULTS / "sweep.csv")
+        .set_index(["scenario", "metric"])
+        .loc[(nearest, "lateral_variance")]
+    )
+    assert held["measured"] == pytest.approx(own["ratio"]) and held["measured_low"] == pytest.approx(
+        own["ci_low"]
+    )
+    assert words in block(REPORT, snapshot.START, snapshot.END)

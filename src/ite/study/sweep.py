@@ -18,6 +18,7 @@ penalty, which is not the original fitness's ``y_T``).
 
 :func:`sweep_table` gathers each point's three claims;
 :func:`zero_dose_table` sets the zero dose against the curve's points;
+:func:`held_out_point` checks the interpolation against a point it did not see;
 :func:`lambda_star` estimates the ``lambda`` at which the lateral-variance
 ratio original / modified equals 4, with a confidence interval from the
 map-level data, by inverting a t-test along the curve interpolated linearly
@@ -390,6 +391,80 @@ def lambda_star(
             above_range=bool(max(accepted) >= logs[-1]),
         )
     return result
+
+
+def held_out_point(
+    replicates: pd.DataFrame,
+    points: pd.DataFrame,
+    scenario: str,
+    target: float = 4.0,
+    level: float = 0.95,
+    method: str = "t-welch",
+    metric: str = "lateral_variance",
+) -> dict | None:
+    """A curve point against the curve drawn without it: did the interpolation foresee what it measured?
+
+    With the point left out, its two neighbours on the curve give, at its
+    ``lambda``, the interpolated log ratio ``(1 - w) r_a + w r_b``,
+    ``w = (log lambda - log lambda_a) / (log lambda_b - log lambda_a)``, with
+    the interval of :func:`lambda_star`'s test (same ``method`` and
+    ``level``). The point's own ratio and interval come from the same test at
+    ``w = 0``. :func:`lambda_star` of the curve without the point says where
+    four-fold was expected before the point was measured.
+
+    Returns
+    -------
+    dict or None
+        ``scenario``, ``penalty_weight``, ``between`` (the neighbours,
+        ``;``-separated), ``interpolated`` with ``interpolated_low`` /
+        ``interpolated_high``, ``measured`` with ``measured_low`` /
+        ``measured_high``, ``measured_inside`` (the measured ratio inside the
+        interpolation's interval), ``star_without`` with ``star_without_low``
+        / ``star_without_high`` and ``lambda_inside`` (the point's ``lambda``
+        inside that interval), ``method`` and ``level``. None where the point
+        is not on the curve or has no neighbour on one side.
+    """
+    curve = _curve_points(replicates, points, metric)
+    index = next((k for k, point in enumerate(curve) if point.scenario == scenario), None)
+    if index is None or index == 0 or index == len(curve) - 1:
+        return None
+    before, point, after = curve[index - 1], curve[index], curve[index + 1]
+    w = np.array([(point.log_lambda - before.log_lambda) / (after.log_lambda - before.log_lambda)])
+
+    def interval(a: _Point, b: _Point, at: np.ndarray) -> tuple[float, float, float]:
+        estimate, error, df = (float(v[0]) for v in _segment(a, b, at, method))
+        reach = float(scipy_stats.t.ppf(0.5 + level / 2, df)) * error
+        return math.exp(estimate), math.exp(estimate - reach), math.exp(estimate + reach)
+
+    interpolated, low, high = interval(before, after, w)
+    measured, measured_low, measured_high = interval(point, point, np.zeros(1))
+    without = lambda_star(
+        replicates,
+        points[points["scenario"] != scenario],
+        target=target,
+        level=level,
+        method=method,
+        metric=metric,
+    )
+    weight = math.exp(point.log_lambda)
+    return {
+        "scenario": scenario,
+        "penalty_weight": weight,
+        "between": f"{before.scenario};{after.scenario}",
+        "interpolated": interpolated,
+        "interpolated_low": low,
+        "interpolated_high": high,
+        "measured": measured,
+        "measured_low": measured_low,
+        "measured_high": measured_high,
+        "measured_inside": bool(low <= measured <= high),
+        "star_without": without["estimate"],
+        "star_without_low": without["ci_low"],
+        "star_without_high": without["ci_high"],
+        "lambda_inside": bool(without["ci_low"] <= weight <= without["ci_high"]),
+        "method": method,
+        "level": level,
+    }
 
 
 def zero_dose_table(replicates: pd.DataFrame, points: pd.DataFrame, level: float = 0.95) -> pd.DataFrame:
