@@ -42,15 +42,22 @@ def test_the_check_finds_the_contradiction_it_is_for():
     assert contradictions("lower with the modification: x; an effect shown against 1") == []
 
 
-@pytest.mark.parametrize(
-    "page",
-    [
-        "README.md",
-        "docs/report.md",
-        "docs/results/verdict.md",
-        "docs/results/robustness-verdict.md",
-    ],
+#: Every page a reader meets: the README, the hand-written docs and every generated page of the snapshot.
+PAGES = sorted(
+    str(path.relative_to(ROOT))
+    for path in [
+        ROOT / "README.md",
+        *(ROOT / "docs").glob("*.md"),
+        *(ROOT / "docs" / "results").rglob("*.md"),
+    ]
 )
+
+
+def test_the_pages_checked_hold_the_generated_verdict_pages():
+    assert {"docs/results/verdict.md", "docs/results/robustness-verdict.md", "docs/report.md"} <= set(PAGES)
+
+
+@pytest.mark.parametrize("page", PAGES)
 def test_no_committed_page_reads_an_interval_as_an_effect_the_test_does_not_show(page):
     assert contradictions((ROOT / page).read_text()) == []
 
