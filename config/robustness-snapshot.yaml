@@ -4,8 +4,8 @@
 #   snakemake --cores all --configfile config/robustness-shared-maps.yaml \
 #       config/robustness-units.yaml config/robustness-snapshot.yaml
 # It gives every scenario from the shipped maps alone (no map is built).
-# Raised as more maps are shipped; config/robustness.yaml names the goal: 5
-# per reading, and 10 at the metre reading and at s = 24.
+# It holds the goal config/robustness.yaml names: 5 maps per reading, and 10
+# at the metre reading and at s = 24.
 map_seeds: 5
 # Build nothing: a scenario asking for a map that maps/ does not ship stops the
 # run before any job, naming it.
@@ -48,12 +48,11 @@ scenarios:
   weights-0.8-0.2:
     fitness: {w_distance: 0.8, w_variance: 0.2}
   # The measured four-fold point, 24 units per metre (lambda 16.0), as in
-  # config/robustness.yaml, at the seven maps of each fitness shipped when
-  # the snapshot was made (map seeds 0-6; config/robustness.yaml asks for
-  # ten).
+  # config/robustness.yaml: ten maps of each fitness (map seeds 0-9), where
+  # the claims are decided.
   unit-24:
     fitness: {length_unit: 24}
-    map_seeds: 7
+    map_seeds: 10
   # The zero dose, as in config/robustness.yaml: eq 7 without its penalty
   # (0.6 max y, lambda 0), five modified maps of its own.
   no-penalty:
