@@ -81,7 +81,7 @@ import importlib.util
 import math
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from types import ModuleType
 
@@ -227,36 +227,53 @@ def lambda_star_coverage(
 ) -> tuple[float, float, int]:
     """Coverage of :func:`ite.study.sweep.lambda_star`'s interval, its truth, and the studies it crossed in.
 
-    Per-map log means of the lateral variance are drawn normal with each
-    point's measured mean and spread, the original maps shared by every
-    point (one draw per map seed); the truth is the measured curve's
-    crossing of 4.
+    The study's design is kept: each point has its own map seeds (five at
+    most points, ten at some). One original map is drawn per map seed,
+    normal with the mean and spread of every measured original map's log
+    mean, and shared by every point that has that seed; each point's
+    modified maps are drawn normal with that point's measured mean and
+    spread. The truth is the crossing of 4 by the model's own curve
+    (the original mean less each point's modified mean), not the measured
+    curve's: where points read different original seeds, the measured
+    curve mixes their means.
     """
     rows = replicates[replicates["metric"] == "lateral_variance"]
-    truth = lambda_star(replicates, points, method=method)["estimate"]
-    curve = points[points["on_curve"].astype(bool)]["scenario"]
-    first = rows[rows["scenario"] == curve.iloc[0]]
-    log_original = np.log(first["mean_original"].to_numpy(float))
-    seeds = first["map_seed"].to_numpy(int)
-    covered, crossed = 0, 0
-    for _ in range(studies):
-        drawn_original = rng.normal(log_original.mean(), log_original.std(ddof=1), len(seeds))
+    curve = list(points[points["on_curve"].astype(bool)]["scenario"])
+    rows = rows[rows["scenario"].isin(curve)]
+    by_seed = rows.drop_duplicates("map_seed").set_index("map_seed")
+    log_original = np.log(by_seed["mean_original"].to_numpy(float))
+    seeds = by_seed.index.to_numpy(int)
+    modified = {}
+    for scenario in curve:
+        part = rows[rows["scenario"] == scenario]
+        logs = np.log(part["mean_modified"].to_numpy(float))
+        modified[scenario] = (part["map_seed"].to_numpy(int), logs.mean(), logs.std(ddof=1))
+
+    def table(original: Mapping[int, float], draw: bool) -> pd.DataFrame:
         parts = []
-        for scenario in curve:
-            log_modified = np.log(rows[rows["scenario"] == scenario]["mean_modified"].to_numpy(float))
-            drawn = rng.normal(log_modified.mean(), log_modified.std(ddof=1), len(seeds))
+        for scenario, (own_seeds, mean, sd) in modified.items():
+            log_modified = rng.normal(mean, sd, len(own_seeds)) if draw else np.full(len(own_seeds), mean)
             parts.append(
                 pd.DataFrame(
                     {
                         "scenario": scenario,
                         "metric": "lateral_variance",
-                        "map_seed": seeds,
-                        "mean_original": np.exp(drawn_original),
-                        "mean_modified": np.exp(drawn),
+                        "map_seed": own_seeds,
+                        "mean_original": np.exp([original[s] for s in own_seeds]),
+                        "mean_modified": np.exp(log_modified),
                     }
                 )
             )
-        result = lambda_star(pd.concat(parts), points, method=method)
+        return pd.concat(parts)
+
+    truth = lambda_star(table(dict.fromkeys(seeds, log_original.mean()), draw=False), points, method=method)
+    truth = truth["estimate"]
+    covered, crossed = 0, 0
+    for _ in range(studies):
+        drawn = dict(
+            zip(seeds, rng.normal(log_original.mean(), log_original.std(ddof=1), len(seeds)), strict=True)
+        )
+        result = lambda_star(table(drawn, draw=True), points, method=method)
         if np.isfinite(result["ci_low"]):
             crossed += 1
             covered += int(result["ci_low"] <= truth <= result["ci_high"])

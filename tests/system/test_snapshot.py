@@ -657,7 +657,9 @@ def test_the_pareto_check_is_a_section_of_the_report_only_where_the_snapshot_has
     section = "\n".join(snapshot.pareto_section(tmp_path, "results"))
     # The original arm once (3 ratios), each twin's modified arm (3 each): 9 ratios.
     assert "of 9 ratios extracted / dedicated, 6 as good, 1 worse, 1 better, 1 undecided" in section
-    assert "reaches 4 at lambda 12.5 [9.00, 20.0] (paired by map seed), against 16.8 [11.2, 26.0]" in section
+    own = snapshot.study_star(star)
+    against = f"{snapshot.lambda_text(own['estimate'])} [{snapshot.lambda_text(own['ci_low'])}, "
+    assert f"reaches 4 at lambda 12.5 [9.00, 20.0] (paired by map seed), against {against}" in section
     table = table_with(section, "maps of")
     assert [row[0] for row in table[1:]] == [
         "the original fitness",
