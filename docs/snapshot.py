@@ -25,6 +25,7 @@ import platform
 import re
 import shutil
 import subprocess
+from collections.abc import Mapping
 from pathlib import Path
 
 import pandas as pd
@@ -255,6 +256,38 @@ def other_rows(snapshot: Path) -> list[str]:
     return lines
 
 
+def claims_held_words(verdicts: Mapping[str, str]) -> str:
+    """Which of the three claims hold at a point, which fail and which stay undecided, in words.
+
+    ``verdicts``: metric -> verdict, for the metrics of :data:`MEASURE_WORDS`.
+    """
+    from ite.study.analysis import REPRODUCED
+
+    held = [name for metric, name in MEASURE_WORDS.items() if verdicts[metric] == REPRODUCED]
+    missing = [name for name in MEASURE_WORDS.values() if name not in held]
+    if len(held) == len(MEASURE_WORDS):
+        together = "all three claims hold there"
+    elif not held:
+        together = "none of the three claims holds there"
+    elif len(held) == 1:
+        together = f"only the {held[0]} claim holds there"
+    else:
+        together = f"the {held[0]} and {held[1]} claims hold there, not the {missing[0]} one"
+    # Which of the others fail and which stay undecided: "not held" alone hides that difference.
+    fates = []
+    for fate, kinds in (("fail", ("not reproduced", "opposite")), ("undecided", ("inconclusive",))):
+        names = [name for metric, name in MEASURE_WORDS.items() if verdicts[metric] in kinds]
+        if names:
+            listed = names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
+            plural = len(names) > 1
+            if fate == "fail":
+                verb = "fail" if plural else "fails"
+            else:
+                verb = "are undecided" if plural else "is undecided"
+            fates.append(f"the {listed} claim{'s' if plural else ''} {verb}")
+    return together + (f" ({'; '.join(fates)})" if fates else "")
+
+
 def finding(snapshot: Path) -> str:
     """Where four-fold lies along eq 7's penalty weight, and what the other claims do there, in words."""
     from ite.study.analysis import REPRODUCED
@@ -293,16 +326,7 @@ def finding(snapshot: Path) -> str:
     for metric, name in MEASURE_WORDS.items():
         row = rows.loc[metric]
         parts.append(f"{name} {_ratio(row['ratio'], row['ci_low'], row['ci_high'])} ({row['verdict']})")
-    held = [name for metric, name in MEASURE_WORDS.items() if rows.loc[metric, "verdict"] == REPRODUCED]
-    missing = [name for name in MEASURE_WORDS.values() if name not in held]
-    if len(held) == len(MEASURE_WORDS):
-        together = "all three claims hold there"
-    elif not held:
-        together = "none of the three claims holds there"
-    elif len(held) == 1:
-        together = f"only the {held[0]} claim holds there"
-    else:
-        together = f"the {held[0]} and {held[1]} claims hold there, not the {missing[0]} one"
+    together = claims_held_words(rows["verdict"].to_dict())
     readings = ", ".join(
         f"{_ratio(p['ratio'], p['ci_low'], p['ci_high'])} ({point_label(p)})"
         for _, p in on_curve[on_curve["metric"] == "lateral_variance"].iterrows()
@@ -436,9 +460,15 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
 
     def reading(scenario: str, metric: str) -> str:
         row = by.loc[(scenario, metric)]
-        return (
-            f"{_ratio(row['ratio'], row['ci_low'], row['ci_high'])}, {VERDICT_WORDS[metric][row['verdict']]}"
-        )
+        words = VERDICT_WORDS[metric][row["verdict"]]
+        if metric == "iterations" and bool(row["effect_shown"]):
+            # Ratios original / modified below 1: the modified map needs more trials.
+            words = (
+                "more trials with the modification"
+                if row["ratio"] < 1
+                else "fewer trials with the modification"
+            )
+        return f"{_ratio(row['ratio'], row['ci_low'], row['ci_high'])}, {words}"
 
     maps = _map_counts(claims)
     sentences = []
@@ -474,9 +504,10 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
             f"{lambda_text(star['ci_high'])}]{factor}, interpolated between "
             f"{labels.get(star['bracket_low'], star['bracket_low'])} and "
             f"{labels.get(star['bracket_high'], star['bracket_high'])}; at the measured point nearest it, "
-            f"{point_name(point)}, the lateral variance is {reading(nearest, 'lateral_variance')}, and "
-            f"{_percent_farther(float(distance['ratio']))} "
-            f"({_ratio(distance['ratio'], distance['ci_low'], distance['ci_high'])})."
+            f"{point_name(point)}, the lateral variance is {reading(nearest, 'lateral_variance')}; trials "
+            f"{reading(nearest, 'iterations')}; and {_percent_farther(float(distance['ratio']))} "
+            f"({_ratio(distance['ratio'], distance['ci_low'], distance['ci_high'])}): "
+            f"{claims_held_words(by.loc[nearest]['verdict'].to_dict())}."
         )
     # A placebo compares the original fitness with itself: no claim of the paper's is about it.
     claims = claims[~claims["scenario"].isin(placebos(snapshot))]

@@ -120,11 +120,15 @@ def test_the_finding_keeps_a_numeric_units_label_apart_from_its_numbers(tmp_path
 @pytest.mark.parametrize(
     ("held", "words"),
     [
-        ((), "none of the three claims holds there"),
-        (("iterations",), "only the trials claim holds there"),
+        ((), "none of the three claims holds there (the lateral variance, trials and distance claims fail)"),
+        (
+            ("iterations",),
+            "only the trials claim holds there (the lateral variance and distance claims fail)",
+        ),
         (
             ("lateral_variance", "max_forward"),
-            "the lateral variance and distance claims hold there, not the trials one",
+            "the lateral variance and distance claims hold there, not the trials one "
+            "(the trials claim fails)",
         ),
         (("lateral_variance", "iterations", "max_forward"), "all three claims hold there"),
     ],
@@ -769,3 +773,37 @@ def test_the_report_checks_the_curve_on_the_point_nearest_four_fold_left_out():
         own["ci_low"]
     )
     assert words in block(REPORT, snapshot.START, snapshot.END)
+
+
+def test_the_claims_that_do_not_hold_are_told_apart_as_failed_or_undecided():
+    snapshot = snapshot_module()
+    words = snapshot.claims_held_words(
+        {"lateral_variance": "inconclusive", "iterations": "not reproduced", "max_forward": "opposite"}
+    )
+    assert words == (
+        "none of the three claims holds there (the trials and distance claims fail; "
+        "the lateral variance claim is undecided)"
+    )
+    both_open = snapshot.claims_held_words(
+        {"lateral_variance": "reproduced", "iterations": "inconclusive", "max_forward": "inconclusive"}
+    )
+    assert (
+        both_open
+        == "only the lateral variance claim holds there (the trials and distance claims are undecided)"
+    )
+
+
+def test_the_first_screen_gives_the_nearest_points_three_claims_and_the_trials_direction():
+    snapshot = snapshot_module()
+    from ite.study.sweep import nearest_point, study_star
+
+    points = pd.read_csv(RESULTS / "sweep.csv").drop_duplicates("scenario")
+    nearest = nearest_point(points, float(study_star(pd.read_csv(RESULTS / "lambda_star.csv"))["estimate"]))
+    claims = pd.read_csv(RESULTS / "claims.csv").set_index(["scenario", "metric"]).loc[nearest]
+    (sentence,) = [line for line in README.splitlines() if line.startswith("**Four-fold needs")]
+    trials = claims.loc["iterations"]
+    assert f"trials {snapshot._ratio(trials['ratio'], trials['ci_low'], trials['ci_high'])}, " in sentence
+    if trials["effect_shown"]:
+        side = "more" if trials["ratio"] < 1 else "fewer"
+        assert f"{side} trials with the modification" in sentence
+    assert snapshot.claims_held_words(claims["verdict"].to_dict()) in sentence
