@@ -325,8 +325,10 @@ def test_the_robustness_configs_plan_each_distinct_map_once(tmp_path, config, ma
     assert planned.returncode == 0, planned.stdout[-3000:]
     restored = planned.stdout.count("rule restore_map:")
     assert planned.stdout.count("rule build_map:") + restored == maps
-    if config == "robustness.yaml":  # every map the project ships belongs to the whole study
-        assert restored == len(shipped.read_manifest(ROOT / "maps"))
+    if config == "robustness.yaml":  # every dedicated map the project ships belongs to the whole study
+        # (the Pareto maps belong to config/robustness-pareto.yaml).
+        dedicated = [e for e in shipped.read_manifest(ROOT / "maps").values() if not e.identity.is_pareto]
+        assert restored == len(dedicated)
         # The throughput benchmark projects the study's build time from the same count.
         assert runpy.run_path(str(ROOT / "benchmarks" / "throughput.py"))["ROBUSTNESS_MAPS"] == maps
     off = tmp_path / "off.yaml"
@@ -448,10 +450,15 @@ def test_the_shipped_command_lists_the_maps_a_filter_leaves(capsys):
     expected = [n for n, e in entries.items() if e.identity.variant == "modified" and e.identity.seed == 0]
     assert sorted(row.split("`")[1] for row in rows) == sorted(expected)
     assert f"{len(expected)} of {len(entries)} shipped maps" in out
-    # A unit: the modified maps of that unit and every original map, which serves any unit.
+    # A unit: the modified maps of that unit, every original map and every Pareto map, which serve any unit.
     assert main(["shipped", "--folder", str(ROOT / "maps"), "--length-unit", "dm"]) == 0
     rows = [line for line in capsys.readouterr().out.splitlines() if line.startswith("| `")]
-    assert {row.split("|")[4].strip() for row in rows} == {"dm", "m (any)"}
+    units = {row.split("`")[1]: row.split("|")[4].strip() for row in rows}
+    paretos = {name for name, e in entries.items() if e.identity.is_pareto}
+    originals = {name for name, e in entries.items() if e.identity.variant == "original"}
+    assert {name for name, unit in units.items() if unit == "any"} == paretos
+    assert {name for name, unit in units.items() if unit == "m (any)"} == originals
+    assert set(units.values()) <= {"dm", "m (any)", "any"} and "dm" in units.values()
     assert main(["shipped", "--folder", str(ROOT / "maps"), "--map-seed", "99"]) == 1
     assert "no map of" in capsys.readouterr().err
 

@@ -66,13 +66,16 @@ def test_a_bad_unit_is_refused_naming_the_key_and_what_it_accepts(bad):
 
 
 def test_every_shipped_map_is_found_by_the_identity_its_config_asks_for():
-    # The whole robustness study plans every shipped map under the name the manifest records,
-    # and each map checks out when it is restored by that identity.
-    plan = design.plan(config_of("robustness.yaml"))
+    # The whole robustness study plans every shipped map under the name the manifest records (its
+    # Pareto maps: the Pareto check's config), and each map checks out when restored by that identity.
     entries = shipped.read_manifest(ROOT / "maps")
     assert len(entries) >= 21
     # The base's map-seed-0 maps are named plainly in a study ("original"), by their hash in maps/.
-    planned = {spec.identity.name(): spec.identity for spec in plan.maps.values()}
+    planned = {
+        spec.identity.name(): spec.identity
+        for config in ("robustness.yaml", "robustness-pareto.yaml")
+        for spec in design.plan(config_of(config)).maps.values()
+    }
     for name, entry in entries.items():
         assert name in planned, name
         assert shipped.find(entries, planned[name]) is entry
