@@ -1,6 +1,11 @@
-"""Helpers shared by the tests of maps, MAP-Elites, checkpoints and adaptation."""
+"""Helpers shared by the tests of maps, MAP-Elites, checkpoints and adaptation, and the benchmarks' loader."""
 
 from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 import pandas as pd
@@ -249,3 +254,17 @@ def per_map_rows(scenario, original, modified, metric="lateral_variance") -> pd.
             "ratio": np.asarray(original) / np.asarray(modified),
         }
     )
+
+
+def load_benchmark(script: str, module_name: str) -> ModuleType:
+    """``benchmarks/{script}.py`` imported as module ``module_name``, registered in ``sys.modules``
+    while it runs (a dataclass there looks its module up) and removed after."""
+    path = Path(__file__).resolve().parents[1] / "benchmarks" / f"{script}.py"
+    spec = importlib.util.spec_from_file_location(module_name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[module_name] = module
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        del sys.modules[module_name]
+    return module

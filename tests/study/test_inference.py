@@ -201,15 +201,10 @@ def test_the_conditional_interval_is_seeded():
 
 
 def _coverage_module():
-    import importlib.util
-
     from conftest import ROOT
+    from helpers import load_benchmark
 
-    script = ROOT / "benchmarks" / "interval_coverage.py"
-    spec = importlib.util.spec_from_file_location("coverage_benchmark", script)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module, ROOT
+    return load_benchmark("interval_coverage", "coverage_benchmark"), ROOT
 
 
 @pytest.mark.parametrize("metric", ["lateral_variance", "iterations", "max_forward"])

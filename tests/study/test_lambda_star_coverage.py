@@ -1,22 +1,16 @@
 """benchmarks/interval_coverage.py --lambda-star: the design kept, the model's own lambda* the truth."""
 
-import importlib.util
 import math
 
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT
-from helpers import per_map_rows
+from helpers import load_benchmark, per_map_rows
 
 
 @pytest.fixture(scope="module")
 def coverage():
-    script = ROOT / "benchmarks" / "interval_coverage.py"
-    spec = importlib.util.spec_from_file_location("coverage_benchmark", script)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("interval_coverage", "coverage_benchmark")
 
 
 def two_points_over_different_original_maps():

@@ -1,11 +1,8 @@
 """Extracted against dedicated maps, map level (ite.study.map_comparison, benchmarks/pareto_check.py)."""
 
-import importlib.util
-
 import pandas as pd
 import pytest
-from conftest import ROOT
-from helpers import quick
+from helpers import load_benchmark, quick
 
 from ite.qd import shipped
 from ite.qd.map_build import build_map
@@ -39,9 +36,7 @@ def test_the_measures_of_one_pair_by_hand():
 
 
 def test_the_check_pairs_each_shipped_dedicated_map_with_its_seeds_pareto_map(tmp_path):
-    spec = importlib.util.spec_from_file_location("pareto_check", ROOT / "benchmarks" / "pareto_check.py")
-    check = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(check)
+    check = load_benchmark("pareto_check", "pareto_check")
     folder = tmp_path / "maps"
     for fitness in ("pareto", "original", "modified"):
         build_map(fitness, 300, 2, tmp_path / fitness, quick(), progress=False)

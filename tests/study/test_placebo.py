@@ -1,12 +1,11 @@
 """benchmarks/interval_coverage.py --placebo: original maps against original maps, synthetic replicates."""
 
 import dataclasses
-import importlib.util
 
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT
+from helpers import load_benchmark
 from test_power import MODERATE, replicates_of
 
 from ite.study import analysis
@@ -17,11 +16,7 @@ CLAIM_NAMES = [claim["claim"] for claim in analysis.CLAIMS]
 
 @pytest.fixture(scope="module")
 def coverage():
-    script = ROOT / "benchmarks" / "interval_coverage.py"
-    spec = importlib.util.spec_from_file_location("coverage_benchmark", script)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_benchmark("interval_coverage", "coverage_benchmark")
 
 
 @pytest.fixture(scope="module")

@@ -1,28 +1,19 @@
 """benchmarks/power.py: the power of the study's rules, on synthetic replicates tables and the snapshot."""
 
-import importlib.util
 import itertools
 import math
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import ROOT
+from helpers import load_benchmark
 
 from ite.study import analysis, claims
 
 
 @pytest.fixture(scope="module")
 def power():
-    spec = importlib.util.spec_from_file_location("power_benchmark", ROOT / "benchmarks" / "power.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["power_benchmark"] = module  # its dataclass looks its module up there
-    try:
-        spec.loader.exec_module(module)
-    finally:
-        del sys.modules["power_benchmark"]
-    return module
+    return load_benchmark("power", "power_benchmark")
 
 
 #: Centres of the log per-map means: lateral variance, iterations, max forward.

@@ -1,24 +1,16 @@
 """benchmarks/mutations.py stays applicable: each breakage's text is in its file once, its tests exist."""
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
+from helpers import load_benchmark
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
 def mutations():
-    spec = importlib.util.spec_from_file_location("mutations", ROOT / "benchmarks" / "mutations.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["mutations"] = module
-    try:
-        spec.loader.exec_module(module)
-    finally:
-        del sys.modules["mutations"]
-    return module
+    return load_benchmark("mutations", "mutations")
 
 
 def test_every_mutation_applies_to_the_tree_and_names_existing_tests(mutations):
