@@ -266,8 +266,8 @@ def lambda_star_coverage(
             )
         return pd.concat(parts)
 
-    truth = lambda_star(table(dict.fromkeys(seeds, log_original.mean()), draw=False), points, method=method)
-    truth = truth["estimate"]
+    exact = table(dict.fromkeys(seeds, log_original.mean()), draw=False)
+    truth = lambda_star(exact, points, method=method)["estimate"]
     covered, crossed = 0, 0
     for _ in range(studies):
         drawn = dict(

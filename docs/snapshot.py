@@ -129,10 +129,14 @@ GIF_WIDTH = 480
 GIF_FPS = 10
 
 
+def _listed(words: list[str], conjunction: str) -> str:
+    """Words as a list in prose: ``a``, ``a and b``, ``a, b and c`` (or ``or``)."""
+    return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} {conjunction} {words[-1]}"
+
+
 def _either(values) -> str:
     """Distinct numbers in words, smallest first: ``5``, ``5 or 10``, ``5, 7 or 10``."""
-    words = [str(value) for value in sorted(set(values))]
-    return words[0] if len(words) == 1 else f"{', '.join(words[:-1])} or {words[-1]}"
+    return _listed([str(value) for value in sorted(set(values))], "or")
 
 
 def _map_counts(table: pd.DataFrame) -> str:
@@ -278,7 +282,7 @@ def claims_held_words(verdicts: Mapping[str, str]) -> str:
     for fate, kinds in (("fail", ("not reproduced", "opposite")), ("undecided", ("inconclusive",))):
         names = [name for metric, name in MEASURE_WORDS.items() if verdicts[metric] in kinds]
         if names:
-            listed = names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
+            listed = _listed(names, "and")
             plural = len(names) > 1
             if fate == "fail":
                 verb = "fail" if plural else "fails"
@@ -690,8 +694,7 @@ def shared_words(snapshot: Path) -> str:
             if equal:
                 which = f"the maps of {name}"
             else:
-                sizes = sorted({len(owners[other]) for other in again})
-                which = f"{' or '.join(map(str, sizes))} of the {len(mine)} maps of {name}"
+                which = f"{_either(len(owners[other]) for other in again)} of the {len(mine)} maps of {name}"
             words.append(
                 f"{', '.join(again)} {verb} again, under other settings, {which}: re-adaptations of the "
                 "same maps, not replications."

@@ -64,16 +64,16 @@ def shared_maps(maps: pd.DataFrame, display: Mapping[str, str] | None = None) ->
         # Semicolons: a point's name may hold a comma ("m (lambda 0.667), the default reading").
         return "; ".join((display or {}).get(scenario, scenario) for scenario in scenarios)
 
+    seed_of = dict(zip(maps["map"], maps["map_seed"], strict=True))
+
+    def seeds(names: frozenset[str]) -> str:
+        return _seeds([seed_of[name] for name in names])
+
     lines = []
     for variant in ("original", "modified"):
         rows = maps[maps["variant"] == variant]
         by_scenario = {scenario: of[variant] for scenario, of in maps_by_scenario(rows).items()}
         groups = _groups(by_scenario)
-        seed_of = dict(zip(rows["map"], rows["map_seed"], strict=True))
-
-        def seeds(names: frozenset[str], seed_of: Mapping[str, int] = seed_of) -> str:
-            return _seeds([seed_of[name] for name in names])
-
         for names, scenarios in groups.items():
             if len(scenarios) < 2:
                 continue
