@@ -271,6 +271,20 @@ def test_adding_a_scenario_moves_only_the_study_wide_holm():
     assert (first.p_replicates_holm[moved] > one.p_replicates_holm[moved]).all()
 
 
+def test_a_check_of_extracted_maps_is_a_holm_family_of_its_own():
+    # As above, b has p values Holm moves; as a check it must move none of a's, and be adjusted alone.
+    names = {"a": summary_of(), "b": summary_of(forward={0: (0.5, 0.7), 1: (0.5, 0.71)})}
+    statistics = {n: analysis.statistics_table(s, resamples=200) for n, s in names.items()}
+    alone = {n: robustness.claims_table({n: names[n]}, {n: statistics[n]})[0] for n in names}
+    both, _, _ = robustness.claims_table(names, statistics, checks=["b"])
+    for name, table in alone.items():
+        rows = both[both.scenario == name]
+        assert rows.p_replicates_holm.tolist() == pytest.approx(table.p_replicates_holm.tolist())
+    text = robustness.verdict_markdown(both, "a test scale.", checks=["b"])
+    assert "over all 3 scenario x claim tests of dedicated maps; the 3 tests" in text
+    assert "Of 1 scenarios of dedicated maps:" in text and "of the 1 scenarios of maps extracted" in text
+
+
 def test_the_robustness_verdict_states_the_primary_p_and_every_verdict():
     summaries = {"a": summary_of()}
     statistics = {"a": analysis.statistics_table(summaries["a"], resamples=300)}

@@ -49,6 +49,17 @@ def test_a_pareto_scenario_is_paired_with_the_dedicated_scenario_that_differs_in
     assert sources.source_pairs(alone) == {}
 
 
+def test_scenarios_of_extracted_maps_are_checks_only_beside_a_study_of_dedicated_maps():
+    pareto = {"maps": {"source": "pareto"}}
+    mixed = study(
+        paper={}, **{"paper-pareto": pareto, "cm-pareto": {"fitness": {"length_unit": "cm"}, **pareto}}
+    )
+    assert sources.check_scenarios(mixed) == ["paper-pareto", "cm-pareto"]
+    # A study that takes every map from Pareto maps is no check of itself.
+    whole = plan({**study().base_config, "maps": {"source": "pareto"}, "scenarios": {"a": {}, "b": {}}})
+    assert sources.check_scenarios(whole) == []
+
+
 def test_the_ratio_extracted_over_dedicated_and_its_two_welch_intervals_by_hand():
     # The dedicated twin has a fifth map seed, far off, which the extracted side lacks: left out.
     a, b = np.array([-0.03, 0.0, 0.03, 0.0]), np.array([-0.05, 0.05, 0.0, 0.0, 5.0])

@@ -80,6 +80,8 @@ DEDICATED_MAPS = {
 }
 # The scenarios whose maps come from Pareto maps, each with its dedicated twin (sources.csv).
 SOURCE_PAIRS = ite_sources.source_pairs(PLAN)
+# Those of them that check the method beside a study of dedicated maps: a Holm family of their own.
+PARETO_CHECKS = ite_sources.check_scenarios(PLAN)
 # Each extracted map beside the dedicated map it stands in for (map_sources.csv, Figure S6).
 MAP_SOURCE_PAIRS = ite_sources.map_pairs(PLAN, SOURCE_PAIRS)
 

@@ -75,6 +75,7 @@ rule robustness:
         source_pairs=SOURCE_PAIRS,
         pareto_points=PARETO_POINTS,
         curve_maps=ite_study.map_source(PLAN.base_config),
+        checks=PARETO_CHECKS,
     script:
         "../scripts/robustness.py"
 

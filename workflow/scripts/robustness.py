@@ -14,7 +14,10 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
     points = pd.DataFrame(list(params.points), columns=list(sweep.POINT_COLUMNS))
     pareto = pd.DataFrame(list(params.pareto_points), columns=list(sweep.POINT_COLUMNS))
     pairs = dict(params.source_pairs)
-    tables = robustness.study_tables(summaries, statistics, points, options, pairs, pareto, params.curve_maps)
+    checks = list(params.checks)
+    tables = robustness.study_tables(
+        summaries, statistics, points, options, pairs, pareto, params.curve_maps, checks
+    )
     claims = tables["claims"]
     records = [
         robustness.MapRecord(name, studies, load_map(path))
@@ -39,6 +42,8 @@ with logged(snakemake.log[0]):  # noqa: F821 - injected by Snakemake
             "(scenarios_only): the study-wide Holm p and lambda* are over these alone."
         )
     with open(outputs.verdict, "w") as out:
-        page = robustness.verdict_markdown(claims, scale, options["alpha"], maps, params.placebos, points)
+        page = robustness.verdict_markdown(
+            claims, scale, options["alpha"], maps, params.placebos, points, checks
+        )
         out.write(page)
     print(f"{len(claims)} claims rows, {len(tables['replicates'])} replicate rows, {len(maps)} maps")

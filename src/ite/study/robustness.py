@@ -19,7 +19,7 @@ per claim where it is reproduced and where not.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -120,6 +120,7 @@ def claims_table(
     statistics: Mapping[str, pd.DataFrame],
     method: str = "t-welch",
     alpha: float = 0.05,
+    checks: Collection[str] = (),
 ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """The claims (:data:`CLAIM_COLUMNS`), per-replicate (:data:`REPLICATE_COLUMNS`) and per-damage tables.
 
@@ -132,7 +133,8 @@ def claims_table(
     ``p_holm_scenario``, the primary p that decides significance, adjusts
     ``p_replicates`` by Holm's method over the scenario's three claims;
     ``p_replicates_holm`` adjusts them over the whole table, scenarios x
-    claims (secondary: it moves whenever a scenario is added); ``verdict``
+    claims (secondary: it moves whenever a scenario is added), the scenarios
+    of ``checks`` apart, which are adjusted over their own family; ``verdict``
     is the claim's rule applied (one of
     :data:`ite.study.analysis.VERDICTS`), and ``agrees`` means
     ``reproduced``; the ``_paired`` and ``_welch`` columns are both 95 %
@@ -153,6 +155,10 @@ def claims_table(
         The primary map-level interval (:data:`ite.study.inference.MAP_INTERVALS`).
     alpha : float
         The level the primary p is compared with.
+    checks : collection of str
+        Scenarios that check a method rather than the paper's claims (those whose maps are extracted
+        from Pareto maps): a family of their own for ``p_replicates_holm``, so that running the check
+        moves no study-wide p of the dedicated maps.
     """
     rows, replicates, damages = [], [], []
     for scenario, summary in summaries.items():
@@ -222,7 +228,9 @@ def claims_table(
                 }
             )
     table = pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
-    table["p_replicates_holm"] = holm(table["p_replicates"].to_numpy(float))
+    in_checks = table["scenario"].isin(list(checks)).to_numpy()
+    for family in (~in_checks, in_checks):
+        table.loc[family, "p_replicates_holm"] = holm(table.loc[family, "p_replicates"].to_numpy(float))
     table["effect_shown"] = [_significant(p, alpha) for p in table["p_holm_scenario"]]
     table["verdict_study_wide"] = [
         _study_wide_verdict(row, alpha) if row["n_maps"] >= 2 else row["verdict"]
@@ -395,6 +403,7 @@ def verdict_markdown(
     maps: pd.DataFrame | None = None,
     placebos: Sequence[str] = (),
     points: pd.DataFrame | None = None,
+    checks: Collection[str] = (),
 ) -> str:
     """Per claim: the paper's words, its rule, and each scenario's verdict with what it rests on.
 
@@ -422,8 +431,20 @@ def verdict_markdown(
         verdicts should read.
     points : pandas.DataFrame, optional
         The sweep's points, for their names.
+    checks : collection of str
+        The scenarios whose maps are extracted from Pareto maps (:func:`claims_table`): counted apart
+        from the scenarios of dedicated maps, and their study-wide Holm p said to be their own family's.
     """
     names = sweep.scenario_names(points)
+    in_checks = claims["scenario"].isin(list(checks))
+    n_checks = int(in_checks.sum())
+    family = f"over all {len(claims) - n_checks} scenario x claim tests"
+    if n_checks:
+        family += (
+            " of dedicated maps; the "
+            f"{n_checks} tests of the scenarios whose maps are extracted from Pareto maps, a check of that "
+            "method, make a family of their own"
+        )
 
     def name(scenario: str) -> str:
         return names.get(scenario, scenario)
@@ -448,7 +469,7 @@ def verdict_markdown(
         f"is in claims.csv beside it{history}). **Primary p**: the t-test that interval inverts, adjusted by "
         "Holm over the scenario's three claims, so that adding a scenario changes no other "
         f"scenario's p; an effect is shown when it is below {alpha:g}. The raw p, the study-wide "
-        f"Holm p (over all {len(claims)} scenario x claim tests) and the exact sign-flip p are "
+        f"Holm p ({family}) and the exact sign-flip p are "
         "reported beside it, never instead of it. With "
         f"{n_maps} maps the sign-flip test cannot give p below {sign_flip_floor(n_maps):.3g}: a "
         "smaller p rests on the t-test's normality of the per-map log ratios. Every map of both "
@@ -483,7 +504,13 @@ def verdict_markdown(
         if equivalence:
             header = header.replace("| verdict |", "| 90 % CI | equivalent | verdict |")
             rule += " --- | --- |"
-        counts = ", ".join(f"{(rows['verdict'] == v).sum()} {v}" for v in VERDICTS)
+        checked = rows["scenario"].isin(list(checks))
+        counts = ", ".join(f"{(rows.loc[~checked, 'verdict'] == v).sum()} {v}" for v in VERDICTS)
+        if checked.any():
+            counts = (
+                f"{counts}; of the {int(checked.sum())} scenarios of maps extracted from Pareto maps, "
+                + (", ".join(f"{(rows.loc[checked, 'verdict'] == v).sum()} {v}" for v in VERDICTS))
+            )
         lines += [
             f"## {claim['metric'].replace('_', ' ')}",
             "",
@@ -491,7 +518,7 @@ def verdict_markdown(
             "",
             f"Rule: {claim['rule']}.",
             "",
-            f"Of {len(rows)} scenarios: {counts}.",
+            f"Of {int((~checked).sum())} scenarios{' of dedicated maps' if checked.any() else ''}: {counts}.",
             "",
             header,
             rule,
@@ -557,6 +584,7 @@ def study_tables(
     source_pairs: Mapping[str, str] | None = None,
     pareto_points: pd.DataFrame | None = None,
     curve_maps: str = "dedicated",
+    checks: Collection[str] = (),
 ) -> dict[str, pd.DataFrame]:
     """The robustness job's tables from the scenarios' summaries and statistics (:data:`STUDY_TABLES`).
 
@@ -587,9 +615,12 @@ def study_tables(
         ``lambda*`` (a second row of ``lambda_star``), paired by map seed.
     curve_maps : str
         The ``maps.source`` of the study's own curve, as its row of ``lambda_star`` names it.
+    checks : collection of str
+        The scenarios whose maps are extracted from Pareto maps where the study's own are dedicated: a
+        study-wide Holm family of their own (:func:`claims_table`).
     """
     method, alpha = str(options["map_interval"]), float(options["alpha"])
-    claims, replicates, damages = claims_table(summaries, statistics, method, alpha)
+    claims, replicates, damages = claims_table(summaries, statistics, method, alpha, checks)
     pairing = "t-paired" if method == "t-paired" else "t-welch"
     own = sweep.lambda_star(replicates, points, method=pairing)
     stars = [sweep.lambda_star_frame(own, maps=curve_maps)]

@@ -93,6 +93,18 @@ def source_pairs(plan: Plan) -> dict[str, str]:
     return pairs
 
 
+def check_scenarios(plan: Plan) -> list[str]:
+    """The scenarios whose maps are extracted from Pareto maps in a study whose own maps are dedicated.
+
+    They check a method (can one archive stand in for a map per fitness?) rather than the paper's
+    claims, so the study-wide tests count them apart (:func:`ite.study.robustness.claims_table`).
+    Where the base config itself takes its maps from Pareto maps, they are the study: none is a check.
+    """
+    if map_source(plan.base_config) != "dedicated":
+        return []
+    return [study.name for study in plan.studies if map_source(study.config) == "pareto"]
+
+
 def map_pairs(plan: Plan, pairs: Mapping[str, str]) -> list[dict]:
     """Each extracted map beside the dedicated map it stands in for, once (:data:`MAP_PAIR_COLUMNS`).
 
