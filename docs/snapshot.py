@@ -233,6 +233,29 @@ def placebos(snapshot: Path) -> list[str]:
     return [scenario for scenario, variants in users.items() if set(variants) == {"original"}]
 
 
+def _dedicated(maps: pd.DataFrame) -> pd.DataFrame:
+    """The maps MAP-Elites built for their fitness: ``maps.csv`` without those extracted from Pareto maps."""
+    return maps[maps["source"].isna()] if "source" in maps else maps
+
+
+def check_scenarios(snapshot: Path) -> list[str]:
+    """The scenarios that adapt maps extracted from Pareto maps: a check of that method, whose claims
+    rows are no evidence on the paper's claims beside the study's dedicated maps (``maps.csv``)."""
+    from ite.study.map_sharing import maps_by_scenario
+
+    maps = pd.read_csv(snapshot / "maps.csv")
+    if "source" not in maps:
+        return []
+    extracted = maps_by_scenario(maps[maps["source"].notna()])
+    return [name for name in extracted if name not in maps_by_scenario(_dedicated(maps))]
+
+
+def study_claims(snapshot: Path) -> pd.DataFrame:
+    """``claims.csv`` without the rows of :func:`check_scenarios`: the study of the paper's claims."""
+    claims = pd.read_csv(snapshot / "claims.csv")
+    return claims[~claims["scenario"].isin(check_scenarios(snapshot))]
+
+
 def other_rows(snapshot: Path) -> list[str]:
     """The scenarios that are no point of the sweep, in the same short form; a placebo named so."""
     from ite.study.analysis import CLAIMS
@@ -457,7 +480,7 @@ def first_screen(snapshot: Path, links: str = "docs/results") -> str:
     from ite.study.sweep import nearest_point
 
     sweep = pd.read_csv(snapshot / "sweep.csv")
-    claims = pd.read_csv(snapshot / "claims.csv")
+    claims = study_claims(snapshot)
     star = study_star(pd.read_csv(snapshot / "lambda_star.csv"))
     by = claims.set_index(["scenario", "metric"])
     points = sweep.drop_duplicates("scenario")
@@ -649,13 +672,13 @@ def readme_caption(name: str, snapshot: Path) -> str:
         points = sweep["scenario"].nunique()
         return f"*{README_WORDS[name]}: {points} points of eq 7, {maps} maps per fitness at each.*"
     if name == "figS4_robustness":
-        claims = pd.read_csv(snapshot / "claims.csv")
+        claims = study_claims(snapshot)
         maps = _map_counts(claims)
         return (
             f"*{README_WORDS[name]}: {claims['scenario'].nunique()} scenarios, {maps} maps per fitness each.*"
         )
     if name == "figS3_map_measures":
-        maps = pd.read_csv(snapshot / "maps.csv")
+        maps = _dedicated(pd.read_csv(snapshot / "maps.csv"))
         seeds = _seeds(maps["map_seed"])
         return (
             f"*{README_WORDS[name]}: {len(maps)} maps of 300,000 evaluations ({seeds}), each kind "
@@ -838,6 +861,58 @@ def _pareto_star_words(snapshot: Path) -> str:
     )
 
 
+def _readings(first: pd.DataFrame, order: list[str], named: Mapping) -> list[tuple[str, str, str]]:
+    """Table 3's rows, ``(label, scenario, arm)``: the original fitness once, then eq 7 by lambda."""
+    rows = [("the original fitness", first["scenario"].iloc[0], "original")] if len(first) else []
+    return rows + [(named.get(scenario, (0.0, scenario))[1], scenario, "modified") for scenario in order]
+
+
+def _mean_ratio(pairs: pd.DataFrame, measure: str) -> str:
+    """The mean over ``map_sources.csv``'s rows of ``measure``, extracted / dedicated."""
+    return f"{(pairs[f'{measure}_extracted'] / pairs[f'{measure}_dedicated']).mean():.3g}"
+
+
+def map_level_rows(snapshot: Path, readings: list[tuple[str, str, str]]) -> list[str]:
+    """Table 3a, the maps themselves (``map_sources.csv``), each line led by a blank one: per reading
+    of Table 3, the means over its map seeds of each extracted map against its dedicated twin."""
+    path = snapshot / "map_sources.csv"
+    if not path.exists():
+        return []
+    pairs = pd.read_csv(path)
+    header = (
+        "| maps of | seeds | dedicated cells filled | coverage | QD-score | fitness difference in shared "
+        "cells, median [quartiles] | elites' median y at 5 s |"
+    )
+    rows = [header, "| --- |" + " --- |" * 6]
+    for label, scenario, arm in readings:
+        part = pairs[pairs["arm"] == arm]
+        # The original arm's extracted maps are the same for every twin: map_sources.csv holds them once.
+        part = part if arm == "original" else part[part["scenario"] == scenario]
+        if part.empty:
+            continue
+        mean = part.mean(numeric_only=True)
+        difference = (
+            f"{mean['difference_median']:.3g} [{mean['difference_q1']:.3g}, {mean['difference_q3']:.3g}]"
+        )
+        cells = [
+            str(len(part)),
+            f"{100 * part['shared_cells'].mean():.1f} %",
+            *(_mean_ratio(part, measure) for measure in ("coverage", "qd_score")),
+            difference,
+            _mean_ratio(part, "forward_distance_median"),
+        ]
+        rows.append(f"| {label} | " + " | ".join(cells) + " |")
+    return [
+        "",
+        "Table 3a. The maps themselves, extracted against dedicated, as means over the map seeds: the share "
+        "of the dedicated map's cells the extracted map fills; coverage, QD-score and the elites' median "
+        "forward distance as ratios extracted / dedicated; the fitness difference extracted - dedicated in "
+        "the cells both fill, in the reading's own unit (the per-seed median and quartiles, averaged).",
+        "",
+        *rows,
+    ]
+
+
 def pareto_section(snapshot: Path, links: str) -> list[str]:
     """The report's check of maps extracted from Pareto maps (``sources.csv``), each line led by a blank
     one: a sentence, Table 3 and Figure S6; nothing where the snapshot has no such scenario."""
@@ -872,10 +947,7 @@ def pareto_section(snapshot: Path, links: str) -> list[str]:
         return f"| {label} | " + " | ".join(cell((scenario, arm, metric)) for metric in MEASURE_WORDS) + " |"
 
     first = sources[sources["arm"] == "original"]
-    if len(first):
-        rows.append(line("the original fitness", first["scenario"].iloc[0], "original"))
-    for scenario in order:
-        rows.append(line(named.get(scenario, (0.0, scenario))[1], scenario, "modified"))
+    rows += [line(*reading) for reading in _readings(first, order, named)]
     # The original arm's extracted maps are the same for every twin: counted once, as the table shows them.
     judged = pd.concat(
         [first[first["scenario"] == first["scenario"].iloc[0]] if len(first) else first,
@@ -900,6 +972,7 @@ def pareto_section(snapshot: Path, links: str) -> list[str]:
         "",
         *rows,
     ]
+    lines += map_level_rows(snapshot, _readings(first, order, named))
     if (snapshot / "figS6_sources.png").exists():
         lines += [
             "",
@@ -1077,17 +1150,26 @@ def base_scale(results: Path) -> str:
 
 def robustness_scale(robustness: Path) -> str:
     """The robustness study's scale, read from its tables."""
-    claims = pd.read_csv(robustness / "robustness" / "claims.csv")
-    maps = pd.read_csv(robustness / "robustness" / "maps.csv")
+    claims = study_claims(robustness / "robustness")
+    every = pd.read_csv(robustness / "robustness" / "maps.csv")
+    maps = _dedicated(every)
     per = claims.drop_duplicates("scenario")
     originals = (maps["variant"] == "original").sum()
-    return (
+    scale = (
         f"{len(per)} scenarios, {_either(per['n_maps'])} maps per fitness in each "
         f"({_seeds(maps['map_seed'])}); {len(maps)} distinct maps of "
         f"{', '.join(f'{e:,}' for e in sorted(set(maps['evaluations'])))} evaluations ({originals} original, "
         f"stored in metres and shared by every scenario); {_either(per['n_experiments'])} paired "
         "experiments per scenario, M-BOA only."
     )
+    checks = check_scenarios(robustness / "robustness")
+    if checks:
+        extracted = every[every["source"].notna()]
+        scale += (
+            f" Beside them, the Pareto check: {len(checks)} scenarios whose {len(extracted)} maps are "
+            f"extracted from {extracted['source'].nunique()} Pareto maps ({_seeds(extracted['map_seed'])})."
+        )
+    return scale
 
 
 def main(

@@ -291,6 +291,21 @@ def test_a_scenario_of_extracted_maps_is_set_beside_its_dedicated_twin_and_is_no
     assert "base-pareto" not in set(pd.read_csv(tiny / "robustness" / "sweep.csv")["scenario"])
 
 
+def test_the_scenarios_of_extracted_maps_are_a_holm_family_of_their_own(tiny):
+    from ite.study.inference import holm
+
+    claims = pd.read_csv(tiny / "robustness" / "claims.csv")
+    checks = claims["scenario"].isin(["base-pareto", "unit-cm-pareto"])
+    assert checks.sum() == 6 and (~checks).sum() > 6
+    for family in (checks, ~checks):
+        part = claims[family]
+        assert part["p_replicates_holm"].tolist() == pytest.approx(
+            holm(part["p_replicates"]).tolist(), nan_ok=True
+        )
+    page = (tiny / "robustness" / "verdict.md").read_text()
+    assert "of the 2 scenarios of maps extracted from Pareto maps" in page
+
+
 def test_the_sweep_from_extracted_maps_is_a_second_curve_with_its_own_lambda_star(tiny):
     pareto = pd.read_csv(tiny / "robustness" / "pareto_sweep.csv")
     assert pareto.drop_duplicates("scenario").scenario.tolist() == ["base-pareto", "unit-cm-pareto"]

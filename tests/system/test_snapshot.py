@@ -807,3 +807,24 @@ def test_the_first_screen_gives_the_nearest_points_three_claims_and_the_trials_d
         side = "more" if trials["ratio"] < 1 else "fewer"
         assert f"{side} trials with the modification" in sentence
     assert snapshot.claims_held_words(claims["verdict"].to_dict()) in sentence
+
+
+def test_the_scenarios_of_extracted_maps_are_kept_out_of_the_study_of_the_claims(tmp_path):
+    snapshot = snapshot_module()
+    maps = pd.DataFrame(
+        [
+            {"map": "o0", "variant": "original", "map_seed": 0, "scenarios": "paper;unit-24", "source": None},
+            {"map": "m0", "variant": "modified", "map_seed": 0, "scenarios": "paper", "source": None},
+            {"map": "x0", "variant": "original", "map_seed": 0, "scenarios": "paper-pareto", "source": "p0"},
+            {"map": "y0", "variant": "modified", "map_seed": 0, "scenarios": "paper-pareto", "source": "p0"},
+        ]
+    )
+    maps.to_csv(tmp_path / "maps.csv", index=False)
+    claims = pd.DataFrame({"scenario": ["paper", "unit-24", "paper-pareto"], "verdict": ["a", "b", "c"]})
+    claims.to_csv(tmp_path / "claims.csv", index=False)
+    assert snapshot.check_scenarios(tmp_path) == ["paper-pareto"]
+    assert snapshot.study_claims(tmp_path)["scenario"].tolist() == ["paper", "unit-24"]
+    assert snapshot._dedicated(maps)["map"].tolist() == ["o0", "m0"]
+    # A snapshot from before the source column has no check.
+    maps.drop(columns="source").to_csv(tmp_path / "maps.csv", index=False)
+    assert snapshot.check_scenarios(tmp_path) == []

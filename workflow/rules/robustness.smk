@@ -121,6 +121,8 @@ rule figure_robustness:
     conda:
         "../envs/ite.yaml"
     threads: 1
+    params:
+        checks=PARETO_CHECKS,
     script:
         "../scripts/figure.py"
 

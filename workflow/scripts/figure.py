@@ -72,8 +72,11 @@ def map_measures(inputs, params):
 def robustness(inputs, params):
     from ite.figures.plots_robustness import plot_robustness
 
-    tables = (pd.read_csv(inputs.claims), pd.read_csv(inputs.replicates), pd.read_csv(inputs.sweep))
-    return plot_robustness(*tables)
+    claims, replicates = pd.read_csv(inputs.claims), pd.read_csv(inputs.replicates)
+    # The scenarios of maps extracted from Pareto maps check a method, which Figures S5 and S6 draw.
+    checks = set(params.checks)
+    claims, replicates = (table[~table["scenario"].isin(checks)] for table in (claims, replicates))
+    return plot_robustness(claims, replicates, pd.read_csv(inputs.sweep))
 
 
 def sweep(inputs, params):
