@@ -113,7 +113,7 @@ REGENERATE = (
     "python3 -m venv .venv && .venv/bin/pip install -e .",
     ".venv/bin/snakemake --cores 2 --configfile config/snapshot-main.yaml",
     ".venv/bin/snakemake --cores 2 --configfile config/robustness-shared-maps.yaml \\",
-    "    config/robustness-units.yaml config/robustness-snapshot.yaml",
+    "    config/robustness-units.yaml config/robustness-snapshot.yaml config/robustness-pareto.yaml",
     ".venv/bin/python docs/snapshot.py --results results --runs .snakemake/log/*.snakemake.log",
     "```",
     "",
