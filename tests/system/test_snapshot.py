@@ -328,10 +328,14 @@ def test_claims_csv_recomputes_from_the_committed_per_experiment_summaries():
         names = list(raw)
         for metric, adjusted in zip(names, holm_by_hand([raw[m] for m in names]), strict=True):
             assert part.loc[metric, "p_holm_scenario"] == pytest.approx(adjusted, rel=1e-9)
-    # The study-wide Holm, by hand over every row.
-    assert claims.p_replicates_holm.tolist() == pytest.approx(
-        holm_by_hand(claims.p_replicates.tolist()), rel=1e-9
-    )
+    # The study-wide Holm, by hand over every row of the dedicated maps, and apart over the Pareto check's.
+    checks = claims.scenario.isin(snapshot_module().check_scenarios(RESULTS))
+    assert checks.any() and (~checks).sum() == 45
+    for family in (~checks, checks):
+        part = claims[family]
+        assert part.p_replicates_holm.tolist() == pytest.approx(
+            holm_by_hand(part.p_replicates.tolist()), rel=1e-9
+        )
 
 
 def test_the_verdicts_say_what_their_csvs_say():
@@ -636,8 +640,12 @@ def test_the_pareto_check_is_a_section_of_the_report_only_where_the_snapshot_has
     snapshot = snapshot_module()
     for name in ("sources.csv", "pareto_sweep.csv", "lambda_star.csv"):
         shutil.copy(RESULTS / name, tmp_path / name)
-    assert snapshot.pareto_section(tmp_path, "results") == []  # the committed snapshot has none
     from ite.study.sources import SOURCE_COLUMNS
+
+    # The committed snapshot has the check; a snapshot without one (no rows) has no section.
+    assert snapshot.pareto_section(tmp_path, "results")[1] == "### One map for every weight"
+    pd.DataFrame(columns=list(SOURCE_COLUMNS)).to_csv(tmp_path / "sources.csv", index=False)
+    assert snapshot.pareto_section(tmp_path, "results") == []
 
     rows = []
     for scenario, verdicts in (("paper-pareto", ("as good", "undecided", "worse")),
@@ -655,6 +663,7 @@ def test_the_pareto_check_is_a_section_of_the_report_only_where_the_snapshot_has
     twins["scenario"] = twins["scenario"].map({"paper": "paper-pareto", "unit-cm": "cm-pareto"})
     twins.to_csv(tmp_path / "pareto_sweep.csv", index=False)
     star = pd.read_csv(RESULTS / "lambda_star.csv")
+    star = star[star["maps"].fillna("dedicated") != "pareto"]  # the committed snapshot's own curve
     pd.concat([star, star.assign(maps="pareto", estimate=12.5, ci_low=9.0, ci_high=20.0)]).to_csv(
         tmp_path / "lambda_star.csv", index=False
     )
