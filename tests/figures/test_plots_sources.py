@@ -45,7 +45,16 @@ def tables():
          "w_distance": 0.6, "w_variance": [0.0, 0.4, 0.4], "penalty_weight": [0.0, 2 / 3, 200 / 3],
          "on_curve": [False, True, True]}
     )  # fmt: skip
-    return pd.DataFrame(rows), pd.DataFrame(maps), points
+    maps = pd.DataFrame(maps)
+    # The elites' quartiles: y at 5 s 0.05, 0.1 and 0.15 either side of the median for seeds 0, 1 and 2,
+    # 0.1 on average (the extracted maps' 0.2-0.4, the dedicated ones' 0.3-0.5); the other two measures
+    # a tenth either side of their medians.
+    for measure in ("forward_distance", "max_forward", "lateral_variance"):
+        for side in ("extracted", "dedicated"):
+            median = maps[f"{measure}_median_{side}"]
+            spread = 0.1 + 0.05 * (maps["map_seed"] - 1) if measure == "forward_distance" else median / 10
+            maps[f"{measure}_q1_{side}"], maps[f"{measure}_q3_{side}"] = median - spread, median + spread
+    return pd.DataFrame(rows), maps, points
 
 
 def test_one_column_per_reading_the_original_first_then_by_lambda_named_as_every_page_names_it():
@@ -76,7 +85,7 @@ def test_the_map_level_panel_joins_each_measures_means_over_the_map_seeds():
 def test_each_interval_is_coloured_by_its_verdict_over_the_shaded_margin():
     figure = plots_sources.plot_sources(*tables())
     expected = (("lateral_variance", "as good"), ("iterations", "undecided"), ("max_forward", "worse"))
-    for ax, (metric, verdict) in zip(figure.axes[2:], expected, strict=True):
+    for ax, (metric, verdict) in zip(figure.axes[-3:], expected, strict=True):
         intervals = [line for line in ax.lines if line.get_gid() == plots_sources.INTERVAL_GID]
         assert len(intervals) == 2 * 4  # the 95 % and the 90 % interval of each column
         colours = {to_hex(line.get_color()) for line in intervals}
@@ -113,3 +122,20 @@ def test_the_thin_intervals_legend_names_the_level_the_table_was_written_at():
     mixed = sources.assign(level=np.where(sources.index % 2, 0.9, 0.95))
     with pytest.raises(ValueError, match="mixes interval levels"):
         plots_sources.plot_sources(mixed, maps, points)
+
+
+def test_the_distributions_panels_draw_each_sides_quartiles_averaged_over_the_seeds():
+    figure = plots_sources.plot_sources(*tables())
+    panel = figure.axes[2]  # y at 5 s, after the map level and the medians
+    boxes = [p for p in panel.patches if p.get_gid() == plots_sources.DISTRIBUTION_GID]
+    assert len(boxes) == 2 * 4  # extracted and dedicated in each of the four columns
+    spans = sorted((round(box.get_x(), 2), box.get_y(), box.get_y() + box.get_height()) for box in boxes)
+    # Column 1 (no penalty): extracted 0.2-0.4 left of dedicated 0.3-0.5.
+    assert spans[2][1:] == pytest.approx((0.2, 0.4)) and spans[3][1:] == pytest.approx((0.3, 0.5))
+    assert spans[2][0] < spans[3][0]
+    assert figure.axes[4].get_yscale() == "log"  # the lateral variance
+    # A map_sources.csv from before the quartiles draws no boxes, and no error.
+    sources, maps, points = tables()
+    old = maps.drop(columns=[c for c in maps if "_q1_" in c or "_q3_" in c])
+    figure = plots_sources.plot_sources(sources, old, points)
+    assert not [p for p in figure.axes[2].patches if p.get_gid() == plots_sources.DISTRIBUTION_GID]

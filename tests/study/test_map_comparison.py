@@ -33,6 +33,13 @@ def test_the_measures_of_one_pair_by_hand():
     assert measured["max_forward_median_dedicated"] == pytest.approx(0.5)
     assert measured["lateral_variance_median_extracted"] == pytest.approx(2e-3)
     assert measured["lateral_variance_median_dedicated"] == pytest.approx(2.5e-3)
+    # Quartiles by linear interpolation: of 0.1, 0.2, 0.6 at positions 0.5 and 1.5.
+    assert measured["forward_distance_q1_extracted"] == pytest.approx(0.15)
+    assert measured["forward_distance_q3_extracted"] == pytest.approx(0.4)
+    # Of 1, 2, 3, 5 (x 1e-3) at positions 0.75 and 2.25.
+    assert measured["lateral_variance_q1_dedicated"] == pytest.approx(1.75e-3)
+    assert measured["lateral_variance_q3_dedicated"] == pytest.approx(3.5e-3)
+    assert pd.isna(got["max_forward_q1_extracted"])
 
 
 def test_the_check_pairs_each_shipped_dedicated_map_with_its_seeds_pareto_map(tmp_path):

@@ -6,7 +6,11 @@ first, then eq 7 from no penalty up). The first panel is the map level
 the extracted map fills, and the extracted map's coverage and QD-score over
 the dedicated one's, as dots, with their means joined. The second is what
 the elites do: the median over each map's elites of ``y_T``, ``max_t y_t``
-and the lateral variance, extracted over dedicated. The other three are
+and the lateral variance, extracted over dedicated. The next three draw
+those distributions themselves, as Figure S3 does for the dedicated maps:
+per reading, a box from the first to the third quartile with its median,
+extracted beside dedicated, each quartile averaged over the map seeds
+(metres and m^2 whatever the reading's unit). The last three are
 the adaptation level (``sources.csv``): each claim's measure, extracted /
 dedicated, with its interval at the study's level (thin; ``level``, 95 % by
 default) and 90 % interval (thick), coloured
@@ -22,6 +26,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Rectangle
 from matplotlib.ticker import FuncFormatter
 
 from ite.figures.panels import figure_legend
@@ -47,6 +52,14 @@ ELITE_MEASURES: tuple[tuple[str, str, str], ...] = (
     ("max_forward_median", "elites' median max forward, extracted / dedicated", "D"),
     ("lateral_variance_median", "elites' median lateral variance, extracted / dedicated", "P"),
 )
+#: The distributions' panels: measure -> its axis label (the maps store the measures in metres).
+DISTRIBUTIONS: tuple[tuple[str, str], ...] = (
+    ("forward_distance", "elites' y at 5 s (m)"),
+    ("max_forward", "elites' max forward (m)"),
+    ("lateral_variance", "elites' lateral\nvariance (m^2)"),
+)
+#: Each side's colour in the distributions' panels.
+SIDE_COLOURS: dict[str, str] = {"extracted": "#7b1fa2", "dedicated": "#607d8b"}
 PANELS: tuple[tuple[str, str], ...] = (
     ("lateral_variance", "lateral variance,\nextracted / dedicated"),
     ("iterations", "trials,\nextracted / dedicated"),
@@ -59,6 +72,7 @@ ABOVE: dict[str, str] = {
     "max_forward": "extracted maps walk farther",
 }
 INTERVAL_GID, MAP_GID, MARGIN_GID = "source-interval", "map-level", "margin"
+DISTRIBUTION_GID = "elite-distribution"
 
 
 def interval_level(sources: pd.DataFrame) -> str:
@@ -115,8 +129,8 @@ def plot_sources(
     """
     columns = readings(sources, points)
     x = np.arange(len(columns))
-    fig = Figure(figsize=(max(8.5, 0.45 * len(columns) + 2.5), 12.5), layout="constrained")
-    axes = fig.subplots(2 + len(PANELS), 1, sharex=True)
+    fig = Figure(figsize=(max(8.5, 0.45 * len(columns) + 2.5), 18.5), layout="constrained")
+    axes = fig.subplots(2 + len(DISTRIBUTIONS) + len(PANELS), 1, sharex=True)
     _map_panel(
         axes[0], map_sources, columns, MAP_MEASURES, "The maps themselves: dots per map seed, means joined"
     )
@@ -125,7 +139,15 @@ def plot_sources(
     )
     axes[1].set_yscale("log")
     axes[1].set_ylabel("elites,\nextracted / dedicated", fontsize=8)
-    for ax, (metric, label) in zip(axes[2:], PANELS, strict=True):
+    spread = axes[2 : 2 + len(DISTRIBUTIONS)]
+    for ax, (measure, label) in zip(spread, DISTRIBUTIONS, strict=True):
+        _distribution_panel(ax, map_sources, columns, measure, label)
+    spread[0].set_title(
+        "Their distributions: first quartile, median, third quartile, each averaged over the map seeds",
+        fontsize=9,
+        loc="left",
+    )
+    for ax, (metric, label) in zip(axes[-len(PANELS) :], PANELS, strict=True):
         low, high = MARGIN
         ax.axhspan(low, high, color="#9bbb59", alpha=0.25, gid=MARGIN_GID, label=f"margin ({low:g}-{high:g})")
         ax.axhline(1.0, color="black", lw=0.8)
@@ -156,6 +178,10 @@ def plot_sources(
         for verdict, colour in SOURCE_COLOURS.items()
     ]
     proxies += [
+        Patch(facecolor=colour, alpha=0.5, edgecolor=colour, label=f"elites of the {side} maps")
+        for side, colour in SIDE_COLOURS.items()
+    ]
+    proxies += [
         Line2D([], [], color="k", lw=1.2, label=f"{interval_level(sources)} interval, map level (Welch)"),
         Line2D([], [], color="k", lw=4, label="90 % interval, the equivalence test"),
     ]
@@ -169,6 +195,36 @@ def plot_sources(
     return fig
 
 
+def _rows(map_sources: pd.DataFrame, scenario: str, arm: str) -> pd.DataFrame:
+    """A column's rows of ``map_sources.csv``: the original arm's extracted maps are the same for every
+    twin, so they are its rows whatever the scenario."""
+    rows = map_sources[map_sources["arm"] == arm]
+    return rows if arm == "original" else rows[rows["scenario"] == scenario]
+
+
+def _distribution_panel(
+    ax, map_sources: pd.DataFrame, columns: list[tuple[str, str, str]], measure: str, label: str
+) -> None:
+    """Per column, a box from the first to the third quartile of ``measure`` over the elites and a line at
+    its median, extracted left of dedicated, each averaged over the column's map seeds."""
+    for k, (_, scenario, arm) in enumerate(columns):
+        rows = _rows(map_sources, scenario, arm)
+        for offset, (side, colour) in zip((-0.17, 0.17), SIDE_COLOURS.items(), strict=True):
+            names = [f"{measure}_{q}_{side}" for q in ("q1", "median", "q3")]
+            if rows.empty or not all(name in rows for name in names):
+                continue  # a map_sources.csv from before the quartiles: no box to draw
+            q1, median, q3 = (float(rows[name].mean()) for name in names)
+            left = k + offset - 0.12
+            ax.add_patch(Rectangle((left, q1), 0.24, q3 - q1, facecolor=colour, alpha=0.5, edgecolor=colour,
+                                   gid=DISTRIBUTION_GID))  # fmt: skip
+            ax.plot([left, left + 0.24], [median, median], color=colour, lw=1.5, gid=DISTRIBUTION_GID)
+    if measure == "lateral_variance":
+        ax.set_yscale("log")
+    ax.autoscale_view()
+    ax.set_ylabel(label, fontsize=8)
+    ax.grid(True, axis="y", alpha=0.3)
+
+
 def _map_panel(
     ax, map_sources: pd.DataFrame, columns: list[tuple[str, str, str]], measures, title: str
 ) -> None:
@@ -177,8 +233,7 @@ def _map_panel(
     for column, label, marker in measures:
         means = []
         for k, (_, scenario, arm) in enumerate(columns):
-            rows = map_sources[(map_sources["arm"] == arm)]
-            rows = rows if arm == "original" else rows[rows["scenario"] == scenario]
+            rows = _rows(map_sources, scenario, arm)
             if column == "shared_cells":
                 values = rows["shared_cells"].to_numpy(float)
             else:

@@ -15,7 +15,9 @@ the same fitness and unit:
 * the median over each map's elites of ``y_T``, ``max_t y_t`` and the
   lateral variance (``{measure}_median_extracted`` and ``_dedicated``; NaN
   for a map without those columns): whether the two searches keep elites
-  that walk as far and as straight.
+  that walk as far and as straight; and their quartiles
+  (``{measure}_q1_{side}``, ``{measure}_q3_{side}``), the spread of each
+  distribution that Figure S6 draws.
 
 :func:`comparison_table` does it for every pair it is given, one row each.
 The adaptation-level comparison (ratios of the three claims' measures) is
@@ -33,6 +35,7 @@ import pandas as pd
 
 from ite.qd.maps import MEASURE_COLUMNS, N_CELLS
 
+SIDES: tuple[str, ...] = ("extracted", "dedicated")
 #: Columns of :func:`comparison_table`, after the labels it is given.
 COMPARISON_COLUMNS: tuple[str, ...] = (
     "coverage_extracted",
@@ -44,7 +47,9 @@ COMPARISON_COLUMNS: tuple[str, ...] = (
     "difference_median",
     "difference_q3",
     # The elites' medians of the three measures (metres, m^2), each map's own: what each search kept.
-    *(f"{measure}_median_{side}" for measure in MEASURE_COLUMNS for side in ("extracted", "dedicated")),
+    *(f"{measure}_median_{side}" for measure in MEASURE_COLUMNS for side in SIDES),
+    # And their quartiles: the distributions, not only their middles.
+    *(f"{measure}_{q}_{side}" for measure in MEASURE_COLUMNS for q in ("q1", "q3") for side in SIDES),
 )
 
 
@@ -75,7 +80,13 @@ def compare_maps(extracted: pd.DataFrame, dedicated: pd.DataFrame, qd_offset: fl
         **{
             f"{measure}_median_{side}": float(frame[measure].median()) if measure in frame else np.nan
             for measure in MEASURE_COLUMNS
-            for side, frame in (("extracted", extracted), ("dedicated", dedicated))
+            for side, frame in zip(SIDES, (extracted, dedicated), strict=True)
+        },
+        **{
+            f"{measure}_{name}_{side}": float(frame[measure].quantile(q)) if measure in frame else np.nan
+            for measure in MEASURE_COLUMNS
+            for name, q in (("q1", 0.25), ("q3", 0.75))
+            for side, frame in zip(SIDES, (extracted, dedicated), strict=True)
         },
     }
 
