@@ -166,8 +166,8 @@ def plot_sources(
         ax.text(0.99, 0.97, f"above 1: {ABOVE[metric]}", transform=ax.transAxes, ha="right", va="top",
                 fontsize=7, color="#37474f")  # fmt: skip
         ax.grid(True, axis="y", alpha=0.3)
-    for ax in axes[1:]:
-        # After each set_yscale, which resets them. Plain numbers on the log axes: 0.8, 1, 2, not 8 x 10^-1.
+    for ax in [axes[1], *axes[-len(PANELS) :]]:
+        # The ratio axes, after each set_yscale, which resets them: plain 0.8, 1, 2, not 8 x 10^-1.
         ax.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
         ax.yaxis.set_minor_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
         ax.tick_params(axis="y", which="minor", labelsize=7)
