@@ -978,8 +978,9 @@ def pareto_section(snapshot: Path, links: str) -> list[str]:
             "",
             f"![Figure S6]({links}/figS6_sources.png)",
             "",
-            "Figure S6, one map for every weight: the maps themselves (top), then each claim's measure "
-            "extracted / dedicated with its 95 % and 90 % intervals, coloured by verdict.",
+            "Figure S6, one map for every weight: the maps themselves and their elites' medians (top), the "
+            "elites' distributions of the three measures, extracted beside dedicated, then each claim's "
+            "measure extracted / dedicated with its 95 % and 90 % intervals, coloured by verdict.",
         ]
     return lines
 
