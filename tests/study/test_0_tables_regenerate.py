@@ -5,8 +5,8 @@
 and every scenario's ``summary.csv`` (``docs/results/scenarios/*/``). The
 tests here rebuild the config the snapshot ran with
 (``config/config.yaml`` with ``config/robustness-shared-maps.yaml``,
-``config/robustness-units.yaml`` and ``config/robustness-snapshot.yaml`` on
-top, merged and defaulted by Snakemake's own functions as the workflow
+``config/robustness-units.yaml``, ``config/robustness-snapshot.yaml`` and
+``config/robustness-pareto.yaml`` on top, merged and defaulted by Snakemake's own functions as the workflow
 does), plan it (:func:`ite.study.design.plan`: the scenarios, their order
 and the sweep's points), recompute each scenario's ``statistics.csv`` (its
 bootstrap with the config's seed and resamples, as the statistics job
@@ -54,7 +54,12 @@ CONFIG = ROOT / "config"
 SCHEMA = ROOT / "workflow" / "schemas" / "config.schema.yaml"
 SCRIPTS = ROOT / "workflow" / "scripts"
 #: The ``--configfile`` arguments of the snapshot's robustness runs (docs/results/SNAPSHOT.md), in order.
-ROBUSTNESS_LAYERS = ("robustness-shared-maps.yaml", "robustness-units.yaml", "robustness-snapshot.yaml")
+ROBUSTNESS_LAYERS = (
+    "robustness-shared-maps.yaml",
+    "robustness-units.yaml",
+    "robustness-snapshot.yaml",
+    "robustness-pareto.yaml",
+)
 #: Those of its base-study run.
 BASE_LAYERS = ("snapshot-main.yaml",)
 #: The tables of the robustness job this module regenerates (maps.csv needs the maps; verdict.md is words).
@@ -142,6 +147,7 @@ def regenerated(tmp_path_factory) -> SimpleNamespace:
             source_pairs=sources.source_pairs(plan),
             pareto_points=sweep.points_frame(sweep.penalty_points(plan, source="pareto")).to_dict("records"),
             curve_maps=design.map_source(plan.base_config),
+            checks=sources.check_scenarios(plan),
         ),
     )
     with pytest.MonkeyPatch.context() as patch:
@@ -193,7 +199,7 @@ def assert_same_table(ours: pd.DataFrame, theirs: pd.DataFrame, name: str, empty
 
 @pytest.mark.parametrize("name", TABLES)
 def test_the_committed_robustness_table_is_what_the_code_writes(regenerated, name):
-    # The snapshot has no scenario of maps extracted from Pareto maps, so nothing to set beside a twin.
+    # A study without scenarios of maps extracted from Pareto maps has nothing to set beside a twin.
     empty = (name == "sources.csv" and not sources.source_pairs(regenerated.plan)) or (
         name == "pareto_sweep.csv" and not sweep.penalty_points(regenerated.plan, source="pareto")
     )
@@ -204,7 +210,9 @@ def test_the_regeneration_reads_every_committed_scenario(regenerated):
     """The plan's scenarios are the committed folders, and claims.csv has them in the plan's order."""
     names = [s.name for s in regenerated.plan.studies]
     folders = sorted(p.parent.name for p in (RESULTS / "scenarios").glob("*/summary.csv"))
-    assert sorted(names) == folders and len(names) == 15
+    # The study's 15 scenarios of dedicated maps and the Pareto check's 30.
+    assert sorted(names) == folders and len(names) == 45
+    assert len(sources.check_scenarios(regenerated.plan)) == 30
     claims = regenerated.tables["claims.csv"]
     assert list(dict.fromkeys(claims["scenario"])) == names
 

@@ -256,6 +256,7 @@ def test_the_robustness_job_passes_alpha_and_the_interval_on(tmp_path, monkeypat
             source_pairs={},
             pareto_points=[],
             curve_maps="dedicated",
+            checks=[],
         ),
     )
     monkeypatch.setattr(maps, "load_map", stand_in_map_1000)
