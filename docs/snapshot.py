@@ -246,14 +246,15 @@ def check_scenarios(snapshot: Path) -> list[str]:
     maps = pd.read_csv(snapshot / "maps.csv")
     if "source" not in maps:
         return []
-    extracted = maps_by_scenario(maps[maps["source"].notna()])
-    return [name for name in extracted if name not in maps_by_scenario(_dedicated(maps))]
+    dedicated = maps_by_scenario(_dedicated(maps))
+    return [name for name in maps_by_scenario(maps[maps["source"].notna()]) if name not in dedicated]
 
 
-def study_claims(snapshot: Path) -> pd.DataFrame:
-    """``claims.csv`` without the rows of :func:`check_scenarios`: the study of the paper's claims."""
+def study_claims(snapshot: Path, checks: list[str] | None = None) -> pd.DataFrame:
+    """``claims.csv`` without the rows of ``checks`` (:func:`check_scenarios` unless given): the study of
+    the paper's claims."""
     claims = pd.read_csv(snapshot / "claims.csv")
-    return claims[~claims["scenario"].isin(check_scenarios(snapshot))]
+    return claims[~claims["scenario"].isin(check_scenarios(snapshot) if checks is None else checks)]
 
 
 def other_rows(snapshot: Path) -> list[str]:
@@ -875,6 +876,8 @@ def _mean_ratio(pairs: pd.DataFrame, measure: str) -> str:
 def map_level_rows(snapshot: Path, readings: list[tuple[str, str, str]]) -> list[str]:
     """Table 3a, the maps themselves (``map_sources.csv``), each line led by a blank one: per reading
     of Table 3, the means over its map seeds of each extracted map against its dedicated twin."""
+    from ite.study.sources import reading_rows
+
     path = snapshot / "map_sources.csv"
     if not path.exists():
         return []
@@ -885,9 +888,7 @@ def map_level_rows(snapshot: Path, readings: list[tuple[str, str, str]]) -> list
     )
     rows = [header, "| --- |" + " --- |" * 6]
     for label, scenario, arm in readings:
-        part = pairs[pairs["arm"] == arm]
-        # The original arm's extracted maps are the same for every twin: map_sources.csv holds them once.
-        part = part if arm == "original" else part[part["scenario"] == scenario]
+        part = reading_rows(pairs, scenario, arm)
         if part.empty:
             continue
         mean = part.mean(numeric_only=True)
@@ -1151,7 +1152,8 @@ def base_scale(results: Path) -> str:
 
 def robustness_scale(robustness: Path) -> str:
     """The robustness study's scale, read from its tables."""
-    claims = study_claims(robustness / "robustness")
+    checks = check_scenarios(robustness / "robustness")
+    claims = study_claims(robustness / "robustness", checks)
     every = pd.read_csv(robustness / "robustness" / "maps.csv")
     maps = _dedicated(every)
     per = claims.drop_duplicates("scenario")
@@ -1163,7 +1165,6 @@ def robustness_scale(robustness: Path) -> str:
         f"stored in metres and shared by every scenario); {_either(per['n_experiments'])} paired "
         "experiments per scenario, M-BOA only."
     )
-    checks = check_scenarios(robustness / "robustness")
     if checks:
         extracted = every[every["source"].notna()]
         scale += (

@@ -110,3 +110,15 @@ def test_without_pairs_or_with_one_map_a_side_there_is_no_row():
     assert sources.source_table(replicates, {"x-pareto": "x"}).empty
     empty = sources.source_table(replicates, {})
     assert empty.empty and list(empty.columns) == list(sources.SOURCE_COLUMNS)
+
+
+def test_a_readings_map_rows_are_its_scenarios_but_the_original_arms_which_serve_every_pair():
+    table = pd.DataFrame(
+        {
+            "scenario": ["a", "a", "b", "b"],
+            "arm": ["original", "modified", "original", "modified"],
+            "k": range(4),
+        }
+    )
+    assert sources.reading_rows(table, "b", "modified")["k"].tolist() == [3]
+    assert sources.reading_rows(table, "b", "original")["k"].tolist() == [0, 2]

@@ -30,7 +30,7 @@ from matplotlib.patches import Patch, Rectangle
 from matplotlib.ticker import FuncFormatter
 
 from ite.figures.panels import figure_legend
-from ite.study.sources import MARGIN
+from ite.study.sources import MARGIN, reading_rows
 from ite.study.sweep import lambda_text, point_label
 
 #: One colour per verdict of ``sources.csv``.
@@ -195,20 +195,13 @@ def plot_sources(
     return fig
 
 
-def _rows(map_sources: pd.DataFrame, scenario: str, arm: str) -> pd.DataFrame:
-    """A column's rows of ``map_sources.csv``: the original arm's extracted maps are the same for every
-    twin, so they are its rows whatever the scenario."""
-    rows = map_sources[map_sources["arm"] == arm]
-    return rows if arm == "original" else rows[rows["scenario"] == scenario]
-
-
 def _distribution_panel(
     ax, map_sources: pd.DataFrame, columns: list[tuple[str, str, str]], measure: str, label: str
 ) -> None:
     """Per column, a box from the first to the third quartile of ``measure`` over the elites and a line at
     its median, extracted left of dedicated, each averaged over the column's map seeds."""
     for k, (_, scenario, arm) in enumerate(columns):
-        rows = _rows(map_sources, scenario, arm)
+        rows = reading_rows(map_sources, scenario, arm)
         for offset, (side, colour) in zip((-0.17, 0.17), SIDE_COLOURS.items(), strict=True):
             names = [f"{measure}_{q}_{side}" for q in ("q1", "median", "q3")]
             if rows.empty or not all(name in rows for name in names):
@@ -233,7 +226,7 @@ def _map_panel(
     for column, label, marker in measures:
         means = []
         for k, (_, scenario, arm) in enumerate(columns):
-            rows = _rows(map_sources, scenario, arm)
+            rows = reading_rows(map_sources, scenario, arm)
             if column == "shared_cells":
                 values = rows["shared_cells"].to_numpy(float)
             else:

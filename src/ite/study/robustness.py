@@ -243,6 +243,11 @@ def claims_table(
     )
 
 
+def _tally(verdicts: pd.Series) -> str:
+    """How many of ``verdicts`` are each of :data:`ite.study.analysis.VERDICTS`, in words."""
+    return ", ".join(f"{(verdicts == verdict).sum()} {verdict}" for verdict in VERDICTS)
+
+
 def _study_wide_verdict(row: pd.Series, alpha: float) -> str:
     """A map-level row's verdict by its rule, the study-wide Holm p deciding whether an effect is shown."""
     shown = _significant(row["p_replicates_holm"], alpha)
@@ -505,11 +510,11 @@ def verdict_markdown(
             header = header.replace("| verdict |", "| 90 % CI | equivalent | verdict |")
             rule += " --- | --- |"
         checked = rows["scenario"].isin(list(checks))
-        counts = ", ".join(f"{(rows.loc[~checked, 'verdict'] == v).sum()} {v}" for v in VERDICTS)
+        counts = _tally(rows.loc[~checked, "verdict"])
         if checked.any():
-            counts = (
-                f"{counts}; of the {int(checked.sum())} scenarios of maps extracted from Pareto maps, "
-                + (", ".join(f"{(rows.loc[checked, 'verdict'] == v).sum()} {v}" for v in VERDICTS))
+            counts += (
+                f"; of the {int(checked.sum())} scenarios of maps extracted from Pareto maps, "
+                f"{_tally(rows.loc[checked, 'verdict'])}"
             )
         lines += [
             f"## {claim['metric'].replace('_', ' ')}",

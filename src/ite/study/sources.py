@@ -130,6 +130,14 @@ def map_pairs(plan: Plan, pairs: Mapping[str, str]) -> list[dict]:
     return out
 
 
+def reading_rows(map_sources: pd.DataFrame, scenario: str, arm: str) -> pd.DataFrame:
+    """The rows of ``map_sources.csv`` (:func:`map_pairs`) behind one reading: the original arm's
+    extracted maps are the same for every pair and appear once, so they are its rows whatever the
+    scenario; a modified arm's are its scenario's."""
+    rows = map_sources[map_sources["arm"] == arm]
+    return rows if arm == "original" else rows[rows["scenario"] == scenario]
+
+
 def source_verdict(metric: str, ci: tuple[float, float], eq: tuple[float, float]) -> str:
     """``as good``, ``worse``, ``better`` or ``undecided`` (module docstring), from the two intervals."""
     low, high = MARGIN
